@@ -1,0 +1,141 @@
+// Blade-element momentum theory for one element (Ning 2014).
+// CPU twin: src/kernel/bem.rs (same names, same order of operations).
+// Needs module-scope `polars: array<PolarRow>`.
+
+const PHI_EPS: f32 = 1e-4;
+const VY_MIN: f32 = 1e-3;
+
+struct Coeffs {
+    cl: f32,
+    cd: f32,
+}
+
+fn polar_lookup(start: u32, len: u32, alpha_in: f32) -> Coeffs {
+    var alpha = alpha_in;
+    if alpha > PI {
+        alpha -= 2.0 * PI;
+    }
+    if alpha < -PI {
+        alpha += 2.0 * PI;
+    }
+    var lo = 0u;
+    var hi = len - 1u;
+    for (var i = 0u; i < POLAR_SEARCH_STEPS; i++) {
+        if hi - lo > 1u {
+            let mid = (lo + hi) / 2u;
+            if polars[start + mid].alpha <= alpha {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+    }
+    let r0 = polars[start + lo];
+    let r1 = polars[start + hi];
+    let t = clamp((alpha - r0.alpha) / (r1.alpha - r0.alpha), 0.0, 1.0);
+    return Coeffs(r0.cl + t * (r1.cl - r0.cl), r0.cd + t * (r1.cd - r0.cd));
+}
+
+fn prandtl(half_b: f32, r: f32, r_tip: f32, r_hub: f32, sphi_abs: f32) -> f32 {
+    let ftip = half_b * (r_tip - r) / (r * sphi_abs);
+    let fhub = half_b * (r - r_hub) / (r_hub * sphi_abs);
+    let f = (2.0 / PI) * acos(exp(-ftip)) * ((2.0 / PI) * acos(exp(-fhub)));
+    return max(f, 1e-6);
+}
+
+struct Induction {
+    residual: f32,
+    a: f32,
+    ap: f32,
+    cn: f32,
+    ct: f32,
+}
+
+struct ElementInflow {
+    vx: f32,
+    vy: f32,
+    theta: f32,
+}
+
+fn induction(el: Element, half_b: f32, r_tip: f32, r_hub: f32, inflow: ElementInflow, phi: f32) -> Induction {
+    let sphi = sin(phi);
+    let cphi = cos(phi);
+    let c = polar_lookup(el.polar_start, el.polar_len, phi - inflow.theta);
+    let cn = c.cl * cphi + c.cd * sphi;
+    let ct = c.cl * sphi - c.cd * cphi;
+    let sphi_abs = max(abs(sphi), PHI_EPS);
+    let f = prandtl(half_b, el.r, r_tip, r_hub, sphi_abs);
+    let k = el.sigma_p * cn / (4.0 * f * sphi * sphi);
+    let kp = el.sigma_p * ct / (4.0 * f * sphi * cphi);
+    var a = 0.0;
+    if phi > 0.0 {
+        if k <= 2.0 / 3.0 {
+            a = k / (1.0 + k);
+        } else {
+            let g1 = 2.0 * f * k - (10.0 / 9.0 - f);
+            let g2 = max(2.0 * f * k - f * (4.0 / 3.0 - f), 0.0);
+            let g3 = 2.0 * f * k - (25.0 / 9.0 - 2.0 * f);
+            if abs(g3) < 1e-6 {
+                a = 1.0 - 1.0 / (2.0 * sqrt(g2));
+            } else {
+                a = (g1 - sqrt(g2)) / g3;
+            }
+        }
+    } else if k > 1.0 {
+        a = k / (k - 1.0);
+    }
+    let lambda_r = max(inflow.vy, VY_MIN) / inflow.vx;
+    var residual = sphi * (1.0 - k) - cphi / lambda_r * (1.0 - kp);
+    if phi > 0.0 {
+        residual = sphi / (1.0 - a) - cphi / lambda_r * (1.0 - kp);
+    }
+    return Induction(residual, a, kp / (1.0 - kp), cn, ct);
+}
+
+struct ElementSolution {
+    phi: f32,
+    ind: Induction,
+    f_n: f32,
+    f_t: f32,
+}
+
+fn solve_element(el: Element, half_b: f32, r_tip: f32, r_hub: f32, rho: f32, inflow: ElementInflow) -> ElementSolution {
+    var lo = PHI_EPS;
+    var hi = 0.5 * PI - PHI_EPS;
+    var flo = induction(el, half_b, r_tip, r_hub, inflow, lo);
+    var fhi = induction(el, half_b, r_tip, r_hub, inflow, hi);
+    if flo.residual * fhi.residual > 0.0 {
+        lo = -0.25 * PI;
+        hi = -PHI_EPS;
+        flo = induction(el, half_b, r_tip, r_hub, inflow, lo);
+        fhi = induction(el, half_b, r_tip, r_hub, inflow, hi);
+        if flo.residual * fhi.residual > 0.0 {
+            lo = 0.5 * PI + PHI_EPS;
+            hi = PI - PHI_EPS;
+            flo = induction(el, half_b, r_tip, r_hub, inflow, lo);
+            fhi = induction(el, half_b, r_tip, r_hub, inflow, hi);
+        }
+    }
+    var rlo = flo.residual;
+    for (var it = 0u; it < BEM_ITERATIONS; it++) {
+        let den = fhi.residual - rlo;
+        var x = 0.5 * (lo + hi);
+        if den != 0.0 {
+            x = hi - fhi.residual * (hi - lo) / den;
+        }
+        let fx = induction(el, half_b, r_tip, r_hub, inflow, x);
+        if fx.residual * fhi.residual < 0.0 {
+            lo = hi;
+            rlo = fhi.residual;
+        } else {
+            rlo *= 0.5;
+        }
+        hi = x;
+        fhi = fx;
+    }
+    let ind = fhi;
+    let u = inflow.vx * (1.0 - ind.a);
+    let v = inflow.vy * (1.0 + ind.ap);
+    let q = 0.5 * rho * (u * u + v * v) * el.chord;
+    return ElementSolution(hi, ind, q * ind.cn, q * ind.ct);
+}

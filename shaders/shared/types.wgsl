@@ -1,0 +1,105 @@
+// Structs and constants shared by every stage.
+// Keep in sync with src/kernel/types.rs (same names, same field order; f32 and u32 only).
+
+const MAX_POLAR_ROWS: u32 = 257u;
+const POLAR_SEARCH_STEPS: u32 = 8u;
+const BEM_ITERATIONS: u32 = 20u;
+const N_CHANNELS: u32 = 9u;
+
+const STATUS_OK: u32 = 0u;
+const STATUS_NON_FINITE: u32 = 1u;
+const STATUS_OVERSPEED: u32 = 2u;
+
+const PI: f32 = 3.14159265358979;
+
+// Rust twin: kernel::types::Params
+struct Params {
+    n_elements: u32,
+    n_blades: u32,
+    ctrl_every: u32,
+    decimation: u32,
+    chunk_samples: u32,
+    pad0: u32,
+    rho: f32,
+    r_tip: f32,
+    r_hub: f32,
+    inertia_total: f32,
+    inertia_rotor: f32,
+    gear_ratio: f32,
+    gen_eff: f32,
+    dt: f32,
+    ctrl_dt: f32,
+    filt_alpha: f32,
+    vs_ctin_sp: f32,
+    vs_rgn2_sp: f32,
+    vs_rtgn_sp: f32,
+    vs_rgn2_k: f32,
+    vs_sy_sp: f32,
+    vs_slope15: f32,
+    vs_slope25: f32,
+    vs_trgn_sp: f32,
+    vs_rt_pwr: f32,
+    vs_max_tq: f32,
+    vs_max_rat: f32,
+    vs_rgn3_mp: f32,
+    pc_kp: f32,
+    pc_ki: f32,
+    pc_kk: f32,
+    pc_ref_spd: f32,
+    pc_min_pit: f32,
+    pc_max_pit: f32,
+    pc_max_rat: f32,
+    overspeed: f32,
+}
+
+// Rust twin: kernel::types::Element
+struct Element {
+    r: f32,
+    dr: f32,
+    chord: f32,
+    twist: f32,
+    sigma_p: f32,
+    polar_start: u32,
+    polar_len: u32,
+    pad0: u32,
+}
+
+// Rust twin: kernel::types::PolarRow
+struct PolarRow {
+    alpha: f32,
+    cl: f32,
+    cd: f32,
+    cm: f32,
+}
+
+// Rust twin: kernel::types::CaseInput
+struct CaseInput {
+    wind_speed: f32,
+    seed_lo: u32,
+    seed_hi: u32,
+    pad0: u32,
+}
+
+// Rust twin: kernel::types::InstanceState
+struct InstanceState {
+    azimuth: f32,
+    omega: f32,
+    pitch: f32,
+    gen_tq: f32,
+    speed_filt: f32,
+    int_err: f32,
+    status: u32,
+    steps_done: u32,
+}
+
+// Rust twin: kernel::types::Dispatch
+struct Dispatch {
+    step0: u32,
+    n_steps: u32,
+    record: u32,
+    n_instances: u32,
+    slot0: u32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
+}

@@ -1,0 +1,45 @@
+//! Backend selection: `auto` takes a real GPU adapter where there is one and otherwise runs
+//! on the CPU, saying so.
+
+use crate::ensemble::{CpuStepper, Prepared, RunError, Stepper};
+use crate::gpu::{GpuContext, GpuStepper};
+
+/// Which backend the user asked for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum BackendChoice {
+    /// A GPU adapter if one is found, else the CPU.
+    Auto,
+    /// The GPU; an error if there is none.
+    Gpu,
+    /// The CPU (rayon).
+    Cpu,
+}
+
+/// Builds the stepper for a prepared ensemble. With `Auto`, a missing GPU is reported through
+/// `note` and the CPU is used.
+pub fn make_stepper(
+    choice: BackendChoice,
+    prep: &Prepared,
+    note: &mut dyn FnMut(&str),
+) -> Result<Box<dyn Stepper>, RunError> {
+    let cpu = || {
+        Box::new(CpuStepper::new(
+            prep.model.clone(),
+            prep.inputs.clone(),
+            prep.initial.clone(),
+        )) as Box<dyn Stepper>
+    };
+    if choice == BackendChoice::Cpu {
+        return Ok(cpu());
+    }
+    match GpuContext::new()
+        .and_then(|ctx| GpuStepper::new(ctx, &prep.model, &prep.inputs, &prep.initial))
+    {
+        Ok(g) => Ok(Box::new(g)),
+        Err(e) if choice == BackendChoice::Auto => {
+            note(&format!("no usable GPU ({e}); running on the CPU"));
+            Ok(cpu())
+        }
+        Err(e) => Err(RunError::Gpu(e.to_string())),
+    }
+}

@@ -1,0 +1,350 @@
+//! The lockstep runner: advances every instance in chunks of steps on a [`Stepper`] (CPU or
+//! GPU) and streams the decimated channels into per-case statistics and rainflow counts.
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::fatigue::del::DamageSum;
+use crate::fatigue::{Rainflow, Stats};
+use crate::kernel::types::{
+    CaseInput, Dispatch, InstanceState, N_CHANNELS, STATUS_NON_FINITE, STATUS_OK, STATUS_OVERSPEED,
+};
+use crate::model::channels::CHANNELS;
+use crate::model::{self, InitialOverride, ModelData, ModelError, StepSettings};
+use crate::turbine::{Turbine, TurbineError};
+
+use super::cases::{Case, expand};
+use super::spec::{Spec, SpecError};
+
+/// Errors of a run.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The spec is invalid.
+    #[error(transparent)]
+    Spec(#[from] SpecError),
+    /// The turbine files are invalid.
+    #[error(transparent)]
+    Turbine(#[from] TurbineError),
+    /// The model cannot be built from the settings.
+    #[error("{origin}: {source}")]
+    Model {
+        /// The spec file.
+        origin: String,
+        /// The cause.
+        source: ModelError,
+    },
+    /// The GPU failed.
+    #[error("GPU: {0}")]
+    Gpu(String),
+    /// A stepper did not take every step it was asked for.
+    #[error("{0}")]
+    Incomplete(String),
+}
+
+/// Advances all instances of an ensemble in lockstep.
+pub trait Stepper {
+    /// `cpu` or `gpu`.
+    fn backend(&self) -> &'static str;
+    /// Human-readable device name.
+    fn device(&self) -> String;
+    /// Takes `d.n_steps` steps of every instance; when `d.record` is set, writes the samples
+    /// to `out`, laid out `[instance][sample][channel]` with `chunk_samples` samples per
+    /// instance.
+    fn advance(&mut self, d: &Dispatch, out: &mut [f32]) -> Result<(), RunError>;
+    /// The current instance states.
+    fn states(&mut self) -> Result<Vec<InstanceState>, RunError>;
+}
+
+/// Most output samples per instance per chunk: 100 samples (5 s at 20 Hz) keep the output
+/// buffer at 3.6 kB per instance while one readback still covers many steps.
+pub const MAX_CHUNK_SAMPLES: u32 = 100;
+/// Largest output buffer (bytes): the storage-binding limit of the devices we target.
+pub const MAX_OUTPUT_BYTES: u64 = 128 << 20;
+
+/// A spec expanded into everything a stepper needs.
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    /// The spec.
+    pub spec: Spec,
+    /// The cases, in order.
+    pub cases: Vec<Case>,
+    /// Kernel data of the turbine.
+    pub model: ModelData,
+    /// Per-instance inputs.
+    pub inputs: Vec<CaseInput>,
+    /// Initial states.
+    pub initial: Vec<InstanceState>,
+}
+
+/// Expands a spec: cases, turbine, kernel data and initial states. `origin` is the spec's
+/// path (turbine paths are relative to it) or a label for a built-in spec.
+pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
+    let winds = spec.wind_speed_list(origin)?;
+    let cases = expand(&winds, spec.seeds, spec.sweep_seed);
+    let turbine = if spec.turbine == "nrel5mw" {
+        Turbine::nrel5mw()
+    } else {
+        let base = std::path::Path::new(origin)
+            .parent()
+            .map(std::path::Path::to_path_buf)
+            .unwrap_or_default();
+        Turbine::load(&base.join(&spec.turbine).display().to_string())?
+    };
+    let per_sample = (N_CHANNELS * 4 * cases.len()) as u64;
+    let chunk_samples = (MAX_OUTPUT_BYTES / per_sample).clamp(1, MAX_CHUNK_SAMPLES as u64) as u32;
+    let settings = StepSettings {
+        dt: spec.dt_s,
+        controller_dt: spec.controller_dt(),
+        decimation: spec.decimation,
+        chunk_samples,
+    };
+    let model = model::build(&turbine, &settings).map_err(|source| RunError::Model {
+        origin: origin.to_string(),
+        source,
+    })?;
+    let over = InitialOverride {
+        rotor_speed: spec
+            .initial
+            .rotor_speed_rpm
+            .map(|r| r * std::f64::consts::PI / 30.0),
+        pitch: spec.initial.pitch_deg.map(f64::to_radians),
+    };
+    let inputs: Vec<CaseInput> = cases
+        .iter()
+        .map(|c| CaseInput {
+            wind_speed: c.wind_speed as f32,
+            seed_lo: c.seed as u32,
+            seed_hi: (c.seed >> 32) as u32,
+            pad0: 0,
+        })
+        .collect();
+    let initial = inputs
+        .par_iter()
+        .map(|c| model::initial_state(&model, c.wind_speed, &over))
+        .collect();
+    Ok(Prepared {
+        spec: spec.clone(),
+        cases,
+        model,
+        inputs,
+        initial,
+    })
+}
+
+/// How a case ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CaseStatus {
+    /// Ran to the end.
+    Ok,
+    /// A state became NaN or infinite.
+    NonFinite,
+    /// The rotor exceeded the overspeed limit.
+    Overspeed,
+}
+
+impl CaseStatus {
+    /// Name written to outputs.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            CaseStatus::Ok => "ok",
+            CaseStatus::NonFinite => "non_finite",
+            CaseStatus::Overspeed => "overspeed",
+        }
+    }
+}
+
+/// Statistics and DEL of one channel of one case.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChannelResult {
+    /// Streaming statistics over the analysed window.
+    pub stats: Stats,
+    /// Wöhler exponent used (-).
+    pub m: f64,
+    /// Damage-equivalent load at n_eq = analysed seconds (units of the channel).
+    pub del: f64,
+}
+
+/// Results of one case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaseResult {
+    /// The case.
+    pub case: Case,
+    /// How it ended.
+    pub status: CaseStatus,
+    /// One entry per channel of [`CHANNELS`].
+    pub channels: Vec<ChannelResult>,
+}
+
+/// Progress of a run, passed to the caller's callback after each chunk.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// Steps done per instance (-).
+    pub steps_done: u64,
+    /// Steps in all per instance (-).
+    pub steps_total: u64,
+    /// Wall time so far (s).
+    pub elapsed_s: f64,
+}
+
+/// What a run returns.
+#[derive(Clone, Debug)]
+pub struct RunOutput {
+    /// One per case, in case order.
+    pub results: Vec<CaseResult>,
+    /// `cpu` or `gpu`.
+    pub backend: &'static str,
+    /// Device name.
+    pub device: String,
+    /// Steps per instance (-).
+    pub steps: u64,
+    /// Wall time of the stepping, set-up excluded (s).
+    pub wall_s: f64,
+    /// Simulated seconds of all instances, transient included (s).
+    pub sim_s: f64,
+    /// With [`RunOptions::capture`]: every analysed sample, `[case][sample][channel]`.
+    pub timeseries: Option<Vec<Vec<f32>>>,
+}
+
+/// Options of a run.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RunOptions {
+    /// Keep every analysed sample of every case (memory grows with duration; for tests and
+    /// small runs).
+    pub capture: bool,
+}
+
+struct ChannelAcc {
+    stats: Stats,
+    rainflow: Rainflow,
+    damage: DamageSum,
+}
+
+/// Runs a prepared ensemble on a stepper.
+pub fn run(
+    prep: &Prepared,
+    stepper: &mut dyn Stepper,
+    opts: RunOptions,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<RunOutput, RunError> {
+    let p = &prep.model.params;
+    let n = prep.cases.len();
+    let per = p.chunk_samples as usize * N_CHANNELS;
+    let chunk_steps = p.chunk_samples as u64 * p.decimation as u64;
+    let transient = prep.spec.transient_steps();
+    let analysed = prep.spec.analysed_steps();
+    let total = transient + analysed;
+    let mut out = vec![0.0f32; per * n];
+    let mut accs: Vec<Vec<ChannelAcc>> = (0..n)
+        .map(|_| {
+            CHANNELS
+                .iter()
+                .map(|c| ChannelAcc {
+                    stats: Stats::default(),
+                    rainflow: Rainflow::new(),
+                    damage: DamageSum::new(c.wohler_exponent()),
+                })
+                .collect()
+        })
+        .collect();
+    let mut series: Option<Vec<Vec<f32>>> = opts.capture.then(|| vec![Vec::new(); n]);
+    let mut non_finite = vec![false; n];
+    let start = Instant::now();
+    let mut done = 0u64;
+    while done < total {
+        let record = done >= transient;
+        let end = if record { total } else { transient };
+        let steps = (end - done).min(chunk_steps);
+        let d = Dispatch {
+            step0: done as u32,
+            n_steps: steps as u32,
+            record: record as u32,
+            n_instances: n as u32,
+            ..Dispatch::default()
+        };
+        stepper.advance(&d, &mut out)?;
+        if record {
+            let samples = steps.div_ceil(p.decimation as u64) as usize;
+            let feed = |((acc, o), bad): ((&mut Vec<ChannelAcc>, &[f32]), &mut bool)| {
+                for k in 0..samples {
+                    for (c, a) in acc.iter_mut().enumerate() {
+                        let x = o[k * N_CHANNELS + c];
+                        if !x.is_finite() {
+                            *bad = true;
+                            continue;
+                        }
+                        a.stats.push(x as f64);
+                        let damage = &mut a.damage;
+                        a.rainflow.push(x as f64, &mut |cy| damage.add(cy));
+                    }
+                }
+            };
+            accs.par_iter_mut()
+                .zip(out.par_chunks(per))
+                .zip(non_finite.par_iter_mut())
+                .for_each(feed);
+            if let Some(ts) = series.as_mut() {
+                for (i, s) in ts.iter_mut().enumerate() {
+                    s.extend_from_slice(&out[i * per..i * per + samples * N_CHANNELS]);
+                }
+            }
+        }
+        done += steps;
+        progress(Progress {
+            steps_done: done,
+            steps_total: total,
+            elapsed_s: start.elapsed().as_secs_f64(),
+        });
+    }
+    let states = stepper.states()?;
+    if let Some(s) = states
+        .iter()
+        .find(|s| s.status == STATUS_OK && s.steps_done as u64 != total)
+    {
+        return Err(RunError::Incomplete(format!(
+            "an instance took {} of {} steps: the driver cut a dispatch short",
+            s.steps_done, total
+        )));
+    }
+    let wall_s = start.elapsed().as_secs_f64();
+    let n_eq = prep.spec.duration_s;
+    let results = accs
+        .into_iter()
+        .enumerate()
+        .map(|(i, acc)| {
+            let status = match states[i].status {
+                STATUS_OK if non_finite[i] => CaseStatus::NonFinite,
+                STATUS_OK => CaseStatus::Ok,
+                STATUS_NON_FINITE => CaseStatus::NonFinite,
+                STATUS_OVERSPEED => CaseStatus::Overspeed,
+                _ => CaseStatus::NonFinite,
+            };
+            let channels = acc
+                .into_iter()
+                .map(|a| {
+                    let mut damage = a.damage;
+                    a.rainflow.finish(&mut |cy| damage.add(cy));
+                    ChannelResult {
+                        stats: a.stats,
+                        m: damage.m,
+                        del: damage.del(n_eq),
+                    }
+                })
+                .collect();
+            CaseResult {
+                case: prep.cases[i].clone(),
+                status,
+                channels,
+            }
+        })
+        .collect();
+    Ok(RunOutput {
+        results,
+        backend: stepper.backend(),
+        device: stepper.device(),
+        steps: total,
+        wall_s,
+        sim_s: n as f64 * total as f64 * prep.spec.dt_s,
+        timeseries: series,
+    })
+}

@@ -1,0 +1,252 @@
+//! The ensemble spec: a TOML file naming the turbine, the wind speeds and seeds of the sweep,
+//! and the time settings. Unknown keys and bad values are errors that name the key.
+
+use serde::Deserialize;
+
+/// Errors reading a spec.
+#[derive(Debug, thiserror::Error)]
+pub enum SpecError {
+    /// The file could not be read.
+    #[error("{path}: cannot read: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// Not valid TOML, or a key is unknown, missing or mistyped.
+    #[error("{path}: {message}")]
+    Toml {
+        /// The file.
+        path: String,
+        /// The parser's message, with line and key.
+        message: String,
+    },
+    /// A value is out of range.
+    #[error("{path}: key `{key}`: {message}")]
+    Value {
+        /// The file.
+        path: String,
+        /// The key.
+        key: &'static str,
+        /// What was expected.
+        message: String,
+    },
+}
+
+/// Wind speeds as a list (`[4, 6, 8]`) or a range string (`"4:24:2"`, start:stop:step with
+/// stop included).
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum WindSpeeds {
+    /// Explicit list (m/s).
+    List(Vec<f64>),
+    /// `start:stop:step` (m/s).
+    Range(String),
+}
+
+/// Initial conditions overriding the steady operating point.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// Initial rotor speed (rpm).
+    pub rotor_speed_rpm: Option<f64>,
+    /// Initial blade pitch (deg).
+    pub pitch_deg: Option<f64>,
+}
+
+/// A sweep, as written in `ensembles/*.toml`.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spec {
+    /// Name of the sweep, used in outputs.
+    pub name: String,
+    /// Turbine: `nrel5mw` (built in) or a path to a `turbine.toml`, relative to the spec.
+    #[serde(default = "default_turbine")]
+    pub turbine: String,
+    /// Hub-height wind speeds (m/s).
+    pub wind_speeds: WindSpeeds,
+    /// Seeds per wind speed (-).
+    #[serde(default = "default_seeds")]
+    pub seeds: u32,
+    /// Sweep seed from which every case's seed is derived (-).
+    #[serde(default)]
+    pub sweep_seed: u64,
+    /// Analysed duration after the transient (s).
+    pub duration_s: f64,
+    /// Transient simulated and discarded before the analysed window (s).
+    #[serde(default)]
+    pub transient_s: f64,
+    /// RK4 time step (s).
+    pub dt_s: f64,
+    /// Controller time step (s); a whole multiple of `dt_s`; default `dt_s`.
+    pub controller_dt_s: Option<f64>,
+    /// Integrator steps between output samples (-).
+    #[serde(default = "default_decimation")]
+    pub decimation: u32,
+    /// Initial conditions; default: the steady operating point at each wind speed.
+    #[serde(default)]
+    pub initial: InitialSpec,
+}
+
+fn default_turbine() -> String {
+    "nrel5mw".into()
+}
+fn default_seeds() -> u32 {
+    1
+}
+fn default_decimation() -> u32 {
+    1
+}
+
+/// The default ensemble of `gale run`: `ensembles/quick.toml`, embedded.
+pub const QUICK: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/ensembles/quick.toml"));
+
+impl Spec {
+    /// Parses and validates a spec; `origin` names the file in errors.
+    pub fn parse(text: &str, origin: &str) -> Result<Spec, SpecError> {
+        let spec: Spec = toml::from_str(text).map_err(|e| SpecError::Toml {
+            path: origin.to_string(),
+            message: e.to_string(),
+        })?;
+        spec.validate(origin)?;
+        Ok(spec)
+    }
+
+    /// Reads a spec file.
+    pub fn read(path: &std::path::Path) -> Result<Spec, SpecError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SpecError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        Spec::parse(&text, &path.display().to_string())
+    }
+
+    /// The built-in default ensemble.
+    pub fn quick() -> Spec {
+        match Spec::parse(QUICK, "<built-in ensembles/quick.toml>") {
+            Ok(s) => s,
+            Err(e) => panic!("built-in quick.toml is invalid: {e}"),
+        }
+    }
+
+    /// Controller time step (s).
+    pub fn controller_dt(&self) -> f64 {
+        self.controller_dt_s.unwrap_or(self.dt_s)
+    }
+
+    /// The wind speeds (m/s), expanded from a range if need be.
+    pub fn wind_speed_list(&self, origin: &str) -> Result<Vec<f64>, SpecError> {
+        let bad = |message: String| SpecError::Value {
+            path: origin.to_string(),
+            key: "wind_speeds",
+            message,
+        };
+        let list = match &self.wind_speeds {
+            WindSpeeds::List(v) => v.clone(),
+            WindSpeeds::Range(s) => {
+                let parts: Vec<&str> = s.split(':').collect();
+                let nums: Result<Vec<f64>, _> = parts.iter().map(|p| p.trim().parse()).collect();
+                let nums = match nums {
+                    Ok(n) if n.len() == 3 && n[2] > 0.0 && n[1] >= n[0] => n,
+                    _ => {
+                        return Err(bad(format!(
+                            "expected a list of numbers or \"start:stop:step\" with step > 0, found \"{s}\""
+                        )));
+                    }
+                };
+                let count = ((nums[1] - nums[0]) / nums[2] + 1e-9).floor() as usize + 1;
+                (0..count).map(|i| nums[0] + nums[2] * i as f64).collect()
+            }
+        };
+        if list.is_empty() {
+            return Err(bad("at least one wind speed is needed".into()));
+        }
+        if let Some(v) = list.iter().find(|v| !(**v >= 0.5 && **v <= 60.0)) {
+            return Err(bad(format!(
+                "wind speeds must lie in 0.5..60 m/s, found {v}"
+            )));
+        }
+        Ok(list)
+    }
+
+    fn validate(&self, origin: &str) -> Result<(), SpecError> {
+        let bad = |key: &'static str, message: String| SpecError::Value {
+            path: origin.to_string(),
+            key,
+            message,
+        };
+        self.wind_speed_list(origin)?;
+        if self.seeds == 0 {
+            return Err(bad(
+                "seeds",
+                "at least 1 seed per wind speed is needed".into(),
+            ));
+        }
+        if !(self.dt_s > 0.0 && self.dt_s <= 0.1) {
+            return Err(bad(
+                "dt_s",
+                format!("expected 0 < dt_s <= 0.1 s, found {}", self.dt_s),
+            ));
+        }
+        let ratio = self.controller_dt() / self.dt_s;
+        if !(ratio.round() >= 1.0 && (ratio - ratio.round()).abs() < 1e-6) {
+            return Err(bad(
+                "controller_dt_s",
+                format!(
+                    "must be a whole multiple of dt_s = {} s, found {} s",
+                    self.dt_s,
+                    self.controller_dt()
+                ),
+            ));
+        }
+        if self.decimation == 0 {
+            return Err(bad("decimation", "must be at least 1".into()));
+        }
+        if !(self.duration_s > 0.0 && self.duration_s.is_finite()) {
+            return Err(bad(
+                "duration_s",
+                format!("expected a positive duration, found {}", self.duration_s),
+            ));
+        }
+        if !(self.transient_s >= 0.0 && self.transient_s.is_finite()) {
+            return Err(bad(
+                "transient_s",
+                format!("expected zero or more seconds, found {}", self.transient_s),
+            ));
+        }
+        if self.analysed_steps() < 2 * self.decimation as u64 {
+            return Err(bad(
+                "duration_s",
+                "the analysed window must hold at least two output samples".into(),
+            ));
+        }
+        if let Some(r) = self.initial.rotor_speed_rpm
+            && !(0.0..=30.0).contains(&r)
+        {
+            return Err(bad(
+                "initial.rotor_speed_rpm",
+                format!("expected 0..30 rpm, found {r}"),
+            ));
+        }
+        if let Some(p) = self.initial.pitch_deg
+            && !(-10.0..=90.0).contains(&p)
+        {
+            return Err(bad(
+                "initial.pitch_deg",
+                format!("expected -10..90 deg, found {p}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Integrator steps of the transient (-).
+    pub fn transient_steps(&self) -> u64 {
+        (self.transient_s / self.dt_s).round() as u64
+    }
+
+    /// Integrator steps of the analysed window (-).
+    pub fn analysed_steps(&self) -> u64 {
+        (self.duration_s / self.dt_s).round() as u64
+    }
+}

@@ -1,0 +1,30 @@
+//! WGSL sources. WGSL has no imports: each stage is its shared files followed by the stage
+//! file, concatenated in a fixed order.
+
+/// `shaders/shared/types.wgsl`: structs mirrored from `kernel::types`.
+pub const TYPES: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/shaders/shared/types.wgsl"
+));
+/// `shaders/shared/bem.wgsl`: twin of `kernel::bem`.
+pub const BEM: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/shaders/shared/bem.wgsl"
+));
+/// `shaders/shared/controller.wgsl`: twin of `kernel::controller`.
+pub const CONTROLLER: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/shaders/shared/controller.wgsl"
+));
+/// `shaders/step.wgsl`: twin of `kernel::step`.
+pub const STEP: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/step.wgsl"));
+
+/// The full source of the step stage.
+pub fn step_source() -> String {
+    [TYPES, BEM, CONTROLLER, STEP].join("\n")
+}
+
+/// Every stage as (name, full source), for validation.
+pub fn stages() -> Vec<(&'static str, String)> {
+    vec![("step", step_source())]
+}

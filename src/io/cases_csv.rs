@@ -1,0 +1,49 @@
+//! `cases.csv`: one row per case, `case`, `wind_speed`, `seed`, `seed_index`, `status`, then
+//! `<Channel>_mean`, `_std`, `_min`, `_max`, `_del` for every channel. A second header-less
+//! convention is avoided on purpose: pandas reads it with `pd.read_csv("cases.csv")`.
+//! Units are those of the channel table (`model::channels`); wind speed in m/s.
+
+use crate::ensemble::CaseResult;
+use crate::model::channels::CHANNELS;
+
+/// Column names of `cases.csv`.
+pub fn header() -> Vec<String> {
+    let mut h: Vec<String> = ["case", "wind_speed", "seed", "seed_index", "status"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    for c in CHANNELS.iter() {
+        for s in ["mean", "std", "min", "max", "del"] {
+            h.push(format!("{}_{s}", c.name));
+        }
+    }
+    h
+}
+
+/// The whole file as bytes.
+pub fn to_bytes(results: &[CaseResult]) -> Result<Vec<u8>, csv::Error> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header())?;
+    for r in results {
+        let mut row = vec![
+            r.case.id.clone(),
+            format!("{}", r.case.wind_speed),
+            format!("{}", r.case.seed),
+            format!("{}", r.case.seed_index),
+            r.status.as_str().to_string(),
+        ];
+        for ch in &r.channels {
+            for v in [
+                ch.stats.mean(),
+                ch.stats.std(),
+                ch.stats.min(),
+                ch.stats.max(),
+                ch.del,
+            ] {
+                row.push(format!("{v:.9e}"));
+            }
+        }
+        w.write_record(&row)?;
+    }
+    w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
+}

@@ -1,0 +1,18 @@
+//! The per-instance step as CPU twins of the WGSL kernels.
+//!
+//! Each file here mirrors a file of `shaders/` of the same name: `types` ↔
+//! `shared/types.wgsl`, `bem` ↔ `shared/bem.wgsl`, `controller` ↔ `shared/controller.wgsl`,
+//! `step` ↔ `step.wgsl`. Plain loops, f32, fixed-size work, no allocation: the two sides are
+//! meant to be read side by side and to compute the same function.
+
+pub mod bem;
+pub mod controller;
+pub mod step;
+pub mod types;
+
+/// WGSL's `clamp(e, lo, hi)`, defined as `min(max(e, lo), hi)`. Unlike `f32::clamp` it never
+/// panics (a NaN bound in a diverging instance must not abort the sweep).
+#[inline]
+pub fn clampf(e: f32, lo: f32, hi: f32) -> f32 {
+    e.max(lo).min(hi)
+}

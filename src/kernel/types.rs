@@ -1,0 +1,206 @@
+//! Plain-old-data structs that cross to the GPU, and the constants both sides share.
+//!
+//! Keep in sync with `shaders/shared/types.wgsl`: same field order, same types (only `f32`
+//! and `u32`, so that `#[repr(C)]` and WGSL layouts agree without padding rules). The test
+//! `tests/shader_validation.rs` checks every struct's size against naga's layout.
+
+use bytemuck::{Pod, Zeroable};
+
+/// Most rows a polar may have: the polar lookup is a binary search of [`POLAR_SEARCH_STEPS`]
+/// fixed steps, which covers 2^8 + 1 rows.
+pub const MAX_POLAR_ROWS: usize = 257;
+/// Fixed number of bisection steps of the polar lookup (keeps GPU invocations in lockstep).
+pub const POLAR_SEARCH_STEPS: u32 = 8;
+/// Fixed number of Illinois (regula-falsi) iterations of the BEM inflow-angle solve.
+/// 20 iterations reach f32 resolution of the inflow angle for every element of the NREL 5-MW
+/// over 3–25 m/s and pitch 0–30° (`tests/bem_convergence.rs`).
+pub const BEM_ITERATIONS: u32 = 20;
+/// Most blades of a rotor.
+pub const MAX_BLADES: usize = 3;
+/// Most aerodynamic elements per blade.
+pub const MAX_ELEMENTS: usize = 64;
+/// Number of output channels per sample (see `model::channels`).
+pub const N_CHANNELS: usize = 9;
+
+/// Instance status: integrating normally.
+pub const STATUS_OK: u32 = 0;
+/// Instance status: a state became NaN or infinite; the instance has stopped.
+pub const STATUS_NON_FINITE: u32 = 1;
+/// Instance status: the rotor exceeded [`Params::overspeed`]; the instance has stopped.
+pub const STATUS_OVERSPEED: u32 = 2;
+
+/// Run-wide parameters: turbine, integrator and controller constants.
+/// WGSL twin: `Params` in `shaders/shared/types.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Params {
+    /// Aerodynamic elements per blade (-).
+    pub n_elements: u32,
+    /// Blades (-).
+    pub n_blades: u32,
+    /// Integrator steps between controller updates (-).
+    pub ctrl_every: u32,
+    /// Integrator steps between output samples (-).
+    pub decimation: u32,
+    /// Output samples per instance held in the output buffer (-).
+    pub chunk_samples: u32,
+    /// Unused; keeps the field count even.
+    pub pad0: u32,
+    /// Air density (kg/m³).
+    pub rho: f32,
+    /// Tip radius (m).
+    pub r_tip: f32,
+    /// Hub radius (m).
+    pub r_hub: f32,
+    /// Rotor plus generator inertia about the low-speed shaft (kg·m²).
+    pub inertia_total: f32,
+    /// Rotor inertia alone (kg·m²), for the low-speed-shaft torque.
+    pub inertia_rotor: f32,
+    /// Gearbox ratio (-).
+    pub gear_ratio: f32,
+    /// Generator efficiency (-).
+    pub gen_eff: f32,
+    /// Integrator time step (s).
+    pub dt: f32,
+    /// Controller time step, `ctrl_every * dt` (s).
+    pub ctrl_dt: f32,
+    /// Low-pass filter coefficient exp(-ctrl_dt · corner frequency) (-).
+    pub filt_alpha: f32,
+    /// Region 1/1½ generator speed (rad/s).
+    pub vs_ctin_sp: f32,
+    /// Region 1½/2 generator speed (rad/s).
+    pub vs_rgn2_sp: f32,
+    /// Rated generator speed (rad/s).
+    pub vs_rtgn_sp: f32,
+    /// Region-2 gain (N·m/(rad/s)²).
+    pub vs_rgn2_k: f32,
+    /// Synchronous speed of the region-2½ line (rad/s).
+    pub vs_sy_sp: f32,
+    /// Slope of the region-1½ line (N·m/(rad/s)).
+    pub vs_slope15: f32,
+    /// Slope of the region-2½ line (N·m/(rad/s)).
+    pub vs_slope25: f32,
+    /// Region 2/2½ generator speed (rad/s).
+    pub vs_trgn_sp: f32,
+    /// Rated mechanical power (W).
+    pub vs_rt_pwr: f32,
+    /// Maximum generator torque (N·m).
+    pub vs_max_tq: f32,
+    /// Maximum generator torque rate (N·m/s).
+    pub vs_max_rat: f32,
+    /// Minimum pitch for region 3 (rad).
+    pub vs_rgn3_mp: f32,
+    /// Pitch proportional gain (s).
+    pub pc_kp: f32,
+    /// Pitch integral gain (-).
+    pub pc_ki: f32,
+    /// Pitch gain-scheduling angle (rad).
+    pub pc_kk: f32,
+    /// Pitch-controller generator speed set point (rad/s).
+    pub pc_ref_spd: f32,
+    /// Minimum pitch (rad).
+    pub pc_min_pit: f32,
+    /// Maximum pitch (rad).
+    pub pc_max_pit: f32,
+    /// Maximum pitch rate (rad/s).
+    pub pc_max_rat: f32,
+    /// Rotor speed above which an instance is stopped as diverged (rad/s).
+    pub overspeed: f32,
+}
+
+/// One aerodynamic blade element. WGSL twin: `Element`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Element {
+    /// Radius of the element centre from the shaft axis (m).
+    pub r: f32,
+    /// Element length (m).
+    pub dr: f32,
+    /// Chord (m).
+    pub chord: f32,
+    /// Aerodynamic twist (rad).
+    pub twist: f32,
+    /// Local solidity B·c/(2π r) (-).
+    pub sigma_p: f32,
+    /// First row of the element's polar in the polar table (-).
+    pub polar_start: u32,
+    /// Rows of the element's polar (-).
+    pub polar_len: u32,
+    /// Unused.
+    pub pad0: u32,
+}
+
+/// One row of a polar. WGSL twin: `PolarRow`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct PolarRow {
+    /// Angle of attack (rad).
+    pub alpha: f32,
+    /// Lift coefficient (-).
+    pub cl: f32,
+    /// Drag coefficient (-).
+    pub cd: f32,
+    /// Pitching-moment coefficient (-).
+    pub cm: f32,
+}
+
+/// Per-instance inputs that do not change during a run. WGSL twin: `CaseInput`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct CaseInput {
+    /// Hub-height wind speed (m/s).
+    pub wind_speed: f32,
+    /// Low 32 bits of the case's random-stream seed.
+    pub seed_lo: u32,
+    /// High 32 bits of the case's random-stream seed.
+    pub seed_hi: u32,
+    /// Unused.
+    pub pad0: u32,
+}
+
+/// Per-instance state: continuous (azimuth, rotor speed) and the controller's discrete
+/// states. WGSL twin: `InstanceState`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct InstanceState {
+    /// Rotor azimuth of blade 1, 0..2π (rad).
+    pub azimuth: f32,
+    /// Rotor speed (rad/s).
+    pub omega: f32,
+    /// Collective blade pitch, held between controller updates (rad).
+    pub pitch: f32,
+    /// Generator torque command on the high-speed shaft (N·m).
+    pub gen_tq: f32,
+    /// Low-pass-filtered generator speed (rad/s).
+    pub speed_filt: f32,
+    /// Integral of the generator-speed error of the pitch controller (rad).
+    pub int_err: f32,
+    /// One of the `STATUS_*` values.
+    pub status: u32,
+    /// Steps this instance has taken (-): lets the host check that a driver ran every step
+    /// it was asked for (lavapipe cuts long loops short without an error).
+    pub steps_done: u32,
+}
+
+/// What one dispatch does. WGSL twin: `Dispatch` (a uniform).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Dispatch {
+    /// Global index of the first step of this dispatch (-).
+    pub step0: u32,
+    /// Steps to take (-).
+    pub n_steps: u32,
+    /// 1: write output samples every `decimation` steps from the first; 0: write none.
+    pub record: u32,
+    /// Instances in the ensemble (-).
+    pub n_instances: u32,
+    /// Output slot of this dispatch's first sample (-): a chunk may be split over several
+    /// dispatches.
+    pub slot0: u32,
+    /// Unused; uniforms are padded to 16 bytes.
+    pub pad0: u32,
+    /// Unused.
+    pub pad1: u32,
+    /// Unused.
+    pub pad2: u32,
+}

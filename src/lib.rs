@@ -1,0 +1,16 @@
+//! gale: GPU aeroelastic load ensembles.
+//!
+//! Computes wind-turbine loads for whole load-case sweeps at once: every case of a sweep is
+//! an instance advanced in lockstep with fixed-step RK4, on the GPU (WGSL through wgpu) or on
+//! the CPU (rayon), and its load channels stream into statistics and rainflow counting.
+//! See `README.md` for use and `../shared/DESIGN.md`-style notes in the module docs.
+
+pub mod aero;
+pub mod backend;
+pub mod ensemble;
+pub mod fatigue;
+pub mod gpu;
+pub mod io;
+pub mod kernel;
+pub mod model;
+pub mod turbine;

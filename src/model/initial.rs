@@ -1,0 +1,83 @@
+//! Initial states: the steady operating point of the controlled rotor at a wind speed, so
+//! that the transient before the analysed window is short.
+
+use crate::kernel::controller::torque_law;
+use crate::kernel::step::rotor_loads;
+use crate::kernel::types::{InstanceState, STATUS_OK};
+
+use super::ModelData;
+
+/// User-set initial conditions, overriding the steady operating point (as ElastoDyn's
+/// `RotSpeed` and `BlPitch` do).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct InitialOverride {
+    /// Initial rotor speed (rad/s).
+    pub rotor_speed: Option<f64>,
+    /// Initial collective pitch (rad).
+    pub pitch: Option<f64>,
+}
+
+/// Aerodynamic torque (N·m) at a rotor speed (rad/s) and pitch (rad).
+fn aero_torque(m: &ModelData, wind: f32, omega: f32, pitch: f32) -> f32 {
+    rotor_loads(&m.params, &m.elements, &m.polars, wind, omega, 0.0, pitch).torque
+}
+
+/// Bisection of `f` on `[lo, hi]` where `f(lo)` and `f(hi)` differ in sign.
+fn bisect(mut lo: f32, mut hi: f32, f: impl Fn(f32) -> f32) -> f32 {
+    let flo = f(lo);
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if (f(mid) > 0.0) == (flo > 0.0) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Steady operating point at `wind` (m/s): rotor speed (rad/s) and pitch (rad) where the
+/// aerodynamic torque balances the controller's generator torque. Below rated, pitch is
+/// zero and the speed follows the torque law; above rated, the speed is the pitch
+/// controller's set point and the pitch delivers rated power.
+pub fn steady_state(m: &ModelData, wind: f32) -> (f32, f32) {
+    let p = &m.params;
+    let n = p.gear_ratio;
+    let balance = |omega: f32| aero_torque(m, wind, omega, 0.0) - n * torque_law(p, omega * n, 0.0);
+    let lo = p.vs_ctin_sp / n;
+    let hi = p.vs_rtgn_sp / n;
+    if balance(lo) <= 0.0 {
+        return (lo, 0.0);
+    }
+    if balance(hi) < 0.0 {
+        return (bisect(lo, hi, balance), 0.0);
+    }
+    let omega = p.pc_ref_spd / n;
+    let rated_torque = p.vs_rt_pwr / omega;
+    let excess = |pitch: f32| aero_torque(m, wind, omega, pitch) - rated_torque;
+    if excess(p.pc_min_pit) <= 0.0 {
+        return (omega, p.pc_min_pit);
+    }
+    let pitch = bisect(p.pc_min_pit, 0.6f32.min(p.pc_max_pit), excess);
+    (omega, pitch)
+}
+
+/// The state an instance starts from: the steady operating point, or the user's values,
+/// with the controller's filter, torque and integrator consistent with it.
+pub fn initial_state(m: &ModelData, wind: f32, over: &InitialOverride) -> InstanceState {
+    let p = &m.params;
+    let (omega_ss, pitch_ss) = steady_state(m, wind);
+    let omega = over.rotor_speed.map_or(omega_ss, |v| v as f32);
+    let pitch = over.pitch.map_or(pitch_ss, |v| v as f32);
+    let gk = 1.0 / (1.0 + pitch / p.pc_kk);
+    InstanceState {
+        azimuth: 0.0,
+        omega,
+        pitch,
+        gen_tq: torque_law(p, omega * p.gear_ratio, pitch),
+        speed_filt: omega * p.gear_ratio,
+        int_err: pitch / (gk * p.pc_ki),
+        status: STATUS_OK,
+        steps_done: 0,
+    }
+}

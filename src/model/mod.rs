@@ -1,0 +1,179 @@
+//! The coupled turbine model: where turbine data, aerodynamics and control meet.
+//!
+//! This slice is a rigid rotor on a rigid shaft: states are azimuth and rotor speed, plus the
+//! controller's discrete states. [`build`] turns a [`Turbine`] and the integrator settings
+//! into the plain arrays the kernels step ([`ModelData`]); [`initial_state`] finds the state an
+//! instance starts from.
+
+pub mod channels;
+mod initial;
+
+pub use initial::{InitialOverride, initial_state, steady_state};
+
+use crate::kernel::types::{Element, Params, PolarRow};
+use crate::turbine::Turbine;
+
+/// Integrator and output settings of a run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepSettings {
+    /// RK4 time step (s).
+    pub dt: f64,
+    /// Controller time step (s); a whole multiple of `dt`.
+    pub controller_dt: f64,
+    /// Integrator steps between output samples (-).
+    pub decimation: u32,
+    /// Output samples per instance per chunk (-).
+    pub chunk_samples: u32,
+}
+
+/// Errors building a model.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum ModelError {
+    /// `controller_dt` is not a whole multiple of `dt`.
+    #[error(
+        "controller_dt_s = {controller_dt} s must be a whole multiple (at least 1) of dt_s = {dt} s"
+    )]
+    ControllerStep {
+        /// Controller step (s).
+        controller_dt: f64,
+        /// Integrator step (s).
+        dt: f64,
+    },
+    /// A setting is out of range.
+    #[error("{field}: {message}")]
+    Setting {
+        /// The setting.
+        field: &'static str,
+        /// What was expected.
+        message: String,
+    },
+}
+
+/// Everything the kernels read: run parameters, blade elements and the polar table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelData {
+    /// Run-wide parameters.
+    pub params: Params,
+    /// Blade elements, root to tip.
+    pub elements: Vec<Element>,
+    /// All polars, one after another; elements point into it.
+    pub polars: Vec<PolarRow>,
+}
+
+/// Rotor-speed limit as a multiple of the pitch controller's set point: an instance beyond
+/// it is stopped and flagged as diverged (1.5 × 12.1 rpm = 18.2 rpm for the NREL 5-MW).
+pub const OVERSPEED_FACTOR: f64 = 1.5;
+
+/// Builds the kernel data of a turbine for the given integrator settings.
+pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelError> {
+    if !(s.dt > 0.0 && s.dt <= 0.1) {
+        return Err(ModelError::Setting {
+            field: "dt_s",
+            message: format!("expected 0 < dt_s <= 0.1 s, found {}", s.dt),
+        });
+    }
+    let ratio = s.controller_dt / s.dt;
+    let ctrl_every = ratio.round();
+    if !(ctrl_every >= 1.0 && (ratio - ctrl_every).abs() < 1e-6) {
+        return Err(ModelError::ControllerStep {
+            controller_dt: s.controller_dt,
+            dt: s.dt,
+        });
+    }
+    if s.decimation == 0 || s.chunk_samples == 0 {
+        return Err(ModelError::Setting {
+            field: "decimation",
+            message: "must be at least 1".into(),
+        });
+    }
+    let mut polars = Vec::new();
+    let mut starts = Vec::new();
+    for af in &turbine.airfoils {
+        starts.push((polars.len() as u32, af.alpha.len() as u32));
+        for i in 0..af.alpha.len() {
+            polars.push(PolarRow {
+                alpha: af.alpha[i] as f32,
+                cl: af.cl[i] as f32,
+                cd: af.cd[i] as f32,
+                cm: af.cm[i] as f32,
+            });
+        }
+    }
+    let b = turbine.rotor.blades as f64;
+    let r_hub = turbine.rotor.hub_radius_m;
+    let elements = turbine
+        .elements
+        .iter()
+        .map(|e| {
+            let r = r_hub + e.span;
+            let (start, len) = starts[e.airfoil];
+            Element {
+                r: r as f32,
+                dr: e.dspan as f32,
+                chord: e.chord as f32,
+                twist: e.twist as f32,
+                sigma_p: (b * e.chord / (2.0 * std::f64::consts::PI * r)) as f32,
+                polar_start: start,
+                polar_len: len,
+                pad0: 0,
+            }
+        })
+        .collect();
+    let c = &turbine.controller;
+    let n = turbine.drivetrain.gearbox_ratio;
+    let controller_dt = ctrl_every * s.dt;
+    // Derived constants of the torque law, as in the baseline DISCON routine.
+    let sy_sp = c.vs_rated_speed_rad_s / (1.0 + 0.01 * c.vs_slip_percent);
+    let slope15 = c.vs_region2_gain_nm_s2 * c.vs_region2_start_rad_s * c.vs_region2_start_rad_s
+        / (c.vs_region2_start_rad_s - c.vs_cut_in_speed_rad_s);
+    let slope25 = (c.vs_rated_power_w / c.vs_rated_speed_rad_s) / (c.vs_rated_speed_rad_s - sy_sp);
+    let trgn_sp = if c.vs_region2_gain_nm_s2 == 0.0 {
+        sy_sp
+    } else {
+        (slope25 - (slope25 * (slope25 - 4.0 * c.vs_region2_gain_nm_s2 * sy_sp)).sqrt())
+            / (2.0 * c.vs_region2_gain_nm_s2)
+    };
+    let params = Params {
+        n_elements: turbine.elements.len() as u32,
+        n_blades: turbine.rotor.blades,
+        ctrl_every: ctrl_every as u32,
+        decimation: s.decimation,
+        chunk_samples: s.chunk_samples,
+        pad0: 0,
+        rho: turbine.environment.air_density_kg_m3 as f32,
+        r_tip: turbine.rotor.tip_radius_m as f32,
+        r_hub: r_hub as f32,
+        inertia_total: turbine.drivetrain_inertia() as f32,
+        inertia_rotor: turbine.rotor.inertia_kg_m2 as f32,
+        gear_ratio: n as f32,
+        gen_eff: turbine.drivetrain.generator_efficiency as f32,
+        dt: s.dt as f32,
+        ctrl_dt: controller_dt as f32,
+        filt_alpha: (-controller_dt * c.corner_frequency_rad_s).exp() as f32,
+        vs_ctin_sp: c.vs_cut_in_speed_rad_s as f32,
+        vs_rgn2_sp: c.vs_region2_start_rad_s as f32,
+        vs_rtgn_sp: c.vs_rated_speed_rad_s as f32,
+        vs_rgn2_k: c.vs_region2_gain_nm_s2 as f32,
+        vs_sy_sp: sy_sp as f32,
+        vs_slope15: slope15 as f32,
+        vs_slope25: slope25 as f32,
+        vs_trgn_sp: trgn_sp as f32,
+        vs_rt_pwr: c.vs_rated_power_w as f32,
+        vs_max_tq: c.vs_max_torque_nm as f32,
+        vs_max_rat: c.vs_max_torque_rate_nm_s as f32,
+        vs_rgn3_mp: c.vs_region3_min_pitch_rad as f32,
+        pc_kp: c.pc_kp_s as f32,
+        pc_ki: c.pc_ki as f32,
+        pc_kk: c.pc_kk_rad as f32,
+        pc_ref_spd: c.pc_ref_speed_rad_s as f32,
+        pc_min_pit: c.pc_min_pitch_rad as f32,
+        pc_max_pit: c.pc_max_pitch_rad as f32,
+        pc_max_rat: c.pc_max_rate_rad_s as f32,
+        overspeed: (OVERSPEED_FACTOR * c.pc_ref_speed_rad_s / n) as f32,
+    };
+    Ok(ModelData {
+        params,
+        elements,
+        polars,
+    })
+}

@@ -1,0 +1,168 @@
+//! Turbine definitions: the plain data a model is built from.
+//!
+//! A turbine is a TOML file (`turbine.toml`) beside a blade table (`blade.csv`) and a folder
+//! of airfoil polars (`airfoils/<name>.csv`). The NREL 5-MW is built in
+//! ([`Turbine::nrel5mw`]); its files live in `ensembles/turbines/nrel5mw/` and are embedded
+//! in the binary so that `gale` runs without any data directory.
+
+mod nrel5mw;
+mod parse;
+
+pub use parse::TurbineError;
+
+use serde::Deserialize;
+
+/// One aerodynamic blade node with its integration weight (the blade is the same for every
+/// blade of the rotor). Built from the node table by the trapezoidal rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BladeElement {
+    /// Node position, measured along the blade from the root (m).
+    pub span: f64,
+    /// Trapezoidal integration weight along the blade (m).
+    pub dspan: f64,
+    /// Aerodynamic twist, positive towards feather (rad).
+    pub twist: f64,
+    /// Chord (m).
+    pub chord: f64,
+    /// Index into [`Turbine::airfoils`].
+    pub airfoil: usize,
+}
+
+/// A static airfoil polar: lift, drag and moment coefficients over angle of attack.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Airfoil {
+    /// Name of the polar (file stem).
+    pub name: String,
+    /// Angle of attack, strictly increasing, covering -π..π (rad).
+    pub alpha: Vec<f64>,
+    /// Lift coefficient (-).
+    pub cl: Vec<f64>,
+    /// Drag coefficient (-).
+    pub cd: Vec<f64>,
+    /// Pitching-moment coefficient about the quarter chord (-).
+    pub cm: Vec<f64>,
+}
+
+/// Rotor data of `turbine.toml`, section `[rotor]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RotorSpec {
+    /// Number of blades (-).
+    pub blades: u32,
+    /// Rotor (tip) radius from the shaft axis (m).
+    pub tip_radius_m: f64,
+    /// Hub radius: blade root distance from the shaft axis (m).
+    pub hub_radius_m: f64,
+    /// Hub height above ground (m).
+    pub hub_height_m: f64,
+    /// Rotor inertia about the shaft, blades and hub (kg·m²).
+    pub inertia_kg_m2: f64,
+    /// Blade table file, relative to the turbine file.
+    pub blade_file: String,
+    /// Airfoil folder, relative to the turbine file.
+    pub airfoil_dir: String,
+}
+
+/// Drivetrain data, section `[drivetrain]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DrivetrainSpec {
+    /// Gearbox ratio, generator speed over rotor speed (-).
+    pub gearbox_ratio: f64,
+    /// Gearbox efficiency (-); only 1.0 is modelled so far.
+    pub gearbox_efficiency: f64,
+    /// Generator inertia about the high-speed shaft (kg·m²).
+    pub generator_inertia_kg_m2: f64,
+    /// Generator efficiency, electrical over mechanical power (-).
+    pub generator_efficiency: f64,
+}
+
+/// Ambient conditions, section `[environment]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentSpec {
+    /// Air density (kg/m³).
+    pub air_density_kg_m3: f64,
+}
+
+/// Parameters of the NREL 5-MW baseline controller (Jonkman et al. 2009, ch. 7), section
+/// `[controller]`. Speeds are generator (high-speed-shaft) speeds.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSpec {
+    /// Corner frequency of the single-pole low-pass filter on generator speed (rad/s).
+    pub corner_frequency_rad_s: f64,
+    /// Transitional generator speed between regions 1 and 1½ (rad/s).
+    pub vs_cut_in_speed_rad_s: f64,
+    /// Transitional generator speed between regions 1½ and 2 (rad/s).
+    pub vs_region2_start_rad_s: f64,
+    /// Rated generator speed (rad/s).
+    pub vs_rated_speed_rad_s: f64,
+    /// Optimal-mode gain of region 2 (N·m/(rad/s)²).
+    pub vs_region2_gain_nm_s2: f64,
+    /// Synchronous-speed slip of the region-2½ induction-machine line (%).
+    pub vs_slip_percent: f64,
+    /// Rated mechanical generator power (W).
+    pub vs_rated_power_w: f64,
+    /// Maximum generator torque (N·m).
+    pub vs_max_torque_nm: f64,
+    /// Maximum generator torque rate (N·m/s).
+    pub vs_max_torque_rate_nm_s: f64,
+    /// Pitch above which the torque law is region 3 (rad).
+    pub vs_region3_min_pitch_rad: f64,
+    /// Proportional gain of the pitch controller at zero pitch (s).
+    pub pc_kp_s: f64,
+    /// Integral gain of the pitch controller at zero pitch (-).
+    pub pc_ki: f64,
+    /// Pitch at which the pitch sensitivity has doubled (rad).
+    pub pc_kk_rad: f64,
+    /// Generator speed set point of the pitch controller (rad/s).
+    pub pc_ref_speed_rad_s: f64,
+    /// Minimum pitch (rad).
+    pub pc_min_pitch_rad: f64,
+    /// Maximum pitch (rad).
+    pub pc_max_pitch_rad: f64,
+    /// Maximum pitch rate (rad/s).
+    pub pc_max_rate_rad_s: f64,
+}
+
+/// A complete turbine definition.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Turbine {
+    /// Descriptive name.
+    pub name: String,
+    /// Rotor geometry and inertia.
+    pub rotor: RotorSpec,
+    /// Gearbox and generator.
+    pub drivetrain: DrivetrainSpec,
+    /// Air properties.
+    pub environment: EnvironmentSpec,
+    /// Baseline controller parameters.
+    pub controller: ControllerSpec,
+    /// Aerodynamic blade elements, root to tip.
+    pub elements: Vec<BladeElement>,
+    /// Airfoil polars referenced by [`BladeElement::airfoil`].
+    pub airfoils: Vec<Airfoil>,
+}
+
+impl Turbine {
+    /// The built-in NREL 5-MW reference turbine (data embedded from
+    /// `ensembles/turbines/nrel5mw/`).
+    pub fn nrel5mw() -> Turbine {
+        nrel5mw::load()
+    }
+
+    /// Loads a turbine by name (`nrel5mw`) or from the path of a `turbine.toml`.
+    pub fn load(name_or_path: &str) -> Result<Turbine, TurbineError> {
+        if name_or_path == "nrel5mw" {
+            return Ok(Turbine::nrel5mw());
+        }
+        parse::from_dir_file(std::path::Path::new(name_or_path))
+    }
+
+    /// Rotor plus generator inertia about the low-speed shaft (kg·m²).
+    pub fn drivetrain_inertia(&self) -> f64 {
+        let n = self.drivetrain.gearbox_ratio;
+        self.rotor.inertia_kg_m2 + n * n * self.drivetrain.generator_inertia_kg_m2
+    }
+}

@@ -1,0 +1,54 @@
+//! The built-in NREL 5-MW: the project's own data files, embedded at compile time.
+
+use super::Turbine;
+use super::parse::{Source, assemble};
+
+macro_rules! turbine_file {
+    ($name:literal) => {
+        include_str!(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/ensembles/turbines/nrel5mw/",
+            $name
+        ))
+    };
+}
+
+const TURBINE: &str = turbine_file!("turbine.toml");
+const BLADE: &str = turbine_file!("blade.csv");
+const AIRFOILS: [(&str, &str); 8] = [
+    ("Cylinder1", turbine_file!("airfoils/Cylinder1.csv")),
+    ("Cylinder2", turbine_file!("airfoils/Cylinder2.csv")),
+    ("DU40_A17", turbine_file!("airfoils/DU40_A17.csv")),
+    ("DU35_A17", turbine_file!("airfoils/DU35_A17.csv")),
+    ("DU30_A17", turbine_file!("airfoils/DU30_A17.csv")),
+    ("DU25_A17", turbine_file!("airfoils/DU25_A17.csv")),
+    ("DU21_A17", turbine_file!("airfoils/DU21_A17.csv")),
+    ("NACA64_A17", turbine_file!("airfoils/NACA64_A17.csv")),
+];
+
+/// Parses the embedded files. They are part of the binary and covered by tests, so a parse
+/// failure is a build defect, not a user error.
+pub(super) fn load() -> Turbine {
+    let airfoils: Vec<Source> = AIRFOILS
+        .iter()
+        .map(|(name, text)| Source {
+            name: (*name).to_string(),
+            origin: format!("<built-in nrel5mw>/airfoils/{name}.csv"),
+            text: (*text).to_string(),
+        })
+        .collect();
+    let turbine = Source {
+        name: "turbine.toml".into(),
+        origin: "<built-in nrel5mw>/turbine.toml".into(),
+        text: TURBINE.into(),
+    };
+    let blade = Source {
+        name: "blade.csv".into(),
+        origin: "<built-in nrel5mw>/blade.csv".into(),
+        text: BLADE.into(),
+    };
+    match assemble(&turbine, &blade, &airfoils) {
+        Ok(t) => t,
+        Err(e) => panic!("built-in NREL 5-MW data is invalid: {e}"),
+    }
+}

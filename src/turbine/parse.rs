@@ -1,0 +1,350 @@
+//! Reading turbine files: `turbine.toml`, the blade table and the airfoil polars.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use super::{
+    Airfoil, BladeElement, ControllerSpec, DrivetrainSpec, EnvironmentSpec, RotorSpec, Turbine,
+};
+
+/// Errors reading a turbine definition; each names the file and, where it can, the line or key.
+#[derive(Debug, thiserror::Error)]
+pub enum TurbineError {
+    /// A file could not be read.
+    #[error("{path}: cannot read: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// `turbine.toml` is not valid or has a missing, unknown or mistyped key.
+    #[error("{path}: {message}")]
+    Toml {
+        /// The file.
+        path: String,
+        /// What the TOML parser says, with the key and line.
+        message: String,
+    },
+    /// A table row is malformed.
+    #[error("{path}, line {line}: {message}")]
+    Table {
+        /// The file.
+        path: String,
+        /// 1-based line number in the file.
+        line: usize,
+        /// What was expected.
+        message: String,
+    },
+    /// A value is out of its physical range.
+    #[error("{path}: {field}: {message}")]
+    Value {
+        /// The file.
+        path: String,
+        /// The key or column.
+        field: String,
+        /// What was expected.
+        message: String,
+    },
+}
+
+/// Text of one input file with the name it is reported under.
+pub(super) struct Source {
+    pub name: String,
+    pub origin: String,
+    pub text: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTurbine {
+    name: String,
+    rotor: RotorSpec,
+    drivetrain: DrivetrainSpec,
+    environment: EnvironmentSpec,
+    controller: ControllerSpec,
+}
+
+fn read(path: &Path) -> Result<String, TurbineError> {
+    std::fs::read_to_string(path).map_err(|source| TurbineError::Io {
+        path: path.display().to_string(),
+        source,
+    })
+}
+
+/// Reads `turbine.toml` at `path` and the blade and airfoil files it names.
+pub(super) fn from_dir_file(path: &Path) -> Result<Turbine, TurbineError> {
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let turbine = Source {
+        name: "turbine.toml".into(),
+        origin: path.display().to_string(),
+        text: read(path)?,
+    };
+    let raw = parse_toml(&turbine)?;
+    let blade_path = dir.join(&raw.rotor.blade_file);
+    let blade = Source {
+        name: raw.rotor.blade_file.clone(),
+        origin: blade_path.display().to_string(),
+        text: read(&blade_path)?,
+    };
+    let names = airfoil_names(&blade)?;
+    let af_dir: PathBuf = dir.join(&raw.rotor.airfoil_dir);
+    let mut airfoils = Vec::new();
+    for name in names {
+        let p = af_dir.join(format!("{name}.csv"));
+        airfoils.push(Source {
+            text: read(&p)?,
+            origin: p.display().to_string(),
+            name,
+        });
+    }
+    assemble(&turbine, &blade, &airfoils)
+}
+
+fn parse_toml(src: &Source) -> Result<RawTurbine, TurbineError> {
+    toml::from_str(&src.text).map_err(|e| TurbineError::Toml {
+        path: src.origin.clone(),
+        message: e.to_string(),
+    })
+}
+
+/// Data rows of a `#`-commented CSV with a header: (1-based line number, fields).
+fn rows(src: &Source, header: &[&str]) -> Result<Vec<(usize, Vec<String>)>, TurbineError> {
+    let mut out = Vec::new();
+    let mut seen_header = false;
+    for (i, line) in src.text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let fields: Vec<String> = line.split(',').map(|f| f.trim().to_string()).collect();
+        if !seen_header {
+            if fields != header {
+                return Err(TurbineError::Table {
+                    path: src.origin.clone(),
+                    line: i + 1,
+                    message: format!("expected the header `{}`", header.join(",")),
+                });
+            }
+            seen_header = true;
+            continue;
+        }
+        if fields.len() != header.len() {
+            return Err(TurbineError::Table {
+                path: src.origin.clone(),
+                line: i + 1,
+                message: format!("expected {} fields, found {}", header.len(), fields.len()),
+            });
+        }
+        out.push((i + 1, fields));
+    }
+    Ok(out)
+}
+
+fn number(src: &Source, line: usize, column: &str, text: &str) -> Result<f64, TurbineError> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(TurbineError::Table {
+            path: src.origin.clone(),
+            line,
+            message: format!("column `{column}`: expected a number, found `{text}`"),
+        }),
+    }
+}
+
+const BLADE_HEADER: [&str; 4] = ["span_m", "twist_deg", "chord_m", "airfoil"];
+const AIRFOIL_HEADER: [&str; 4] = ["alpha_deg", "cl", "cd", "cm"];
+
+fn airfoil_names(blade: &Source) -> Result<Vec<String>, TurbineError> {
+    let mut names: Vec<String> = Vec::new();
+    for (_, f) in rows(blade, &BLADE_HEADER)? {
+        if !names.contains(&f[3]) {
+            names.push(f[3].clone());
+        }
+    }
+    Ok(names)
+}
+
+fn parse_airfoil(src: &Source) -> Result<Airfoil, TurbineError> {
+    let mut af = Airfoil {
+        name: src.name.clone(),
+        alpha: Vec::new(),
+        cl: Vec::new(),
+        cd: Vec::new(),
+        cm: Vec::new(),
+    };
+    for (line, f) in rows(src, &AIRFOIL_HEADER)? {
+        let alpha = number(src, line, "alpha_deg", &f[0])?.to_radians();
+        if let Some(&last) = af.alpha.last()
+            && alpha <= last
+        {
+            return Err(TurbineError::Table {
+                path: src.origin.clone(),
+                line,
+                message: "alpha_deg must increase strictly from row to row".into(),
+            });
+        }
+        af.alpha.push(alpha);
+        af.cl.push(number(src, line, "cl", &f[1])?);
+        af.cd.push(number(src, line, "cd", &f[2])?);
+        af.cm.push(number(src, line, "cm", &f[3])?);
+    }
+    let covers = af.alpha.len() >= 2
+        && af.alpha[0] <= -std::f64::consts::PI + 1e-9
+        && af.alpha[af.alpha.len() - 1] >= std::f64::consts::PI - 1e-9;
+    if !covers {
+        return Err(TurbineError::Value {
+            path: src.origin.clone(),
+            field: "alpha_deg".into(),
+            message: "the polar must cover -180..180 deg".into(),
+        });
+    }
+    if af.alpha.len() > crate::kernel::types::MAX_POLAR_ROWS {
+        return Err(TurbineError::Value {
+            path: src.origin.clone(),
+            field: "alpha_deg".into(),
+            message: format!(
+                "{} rows; at most {} are supported",
+                af.alpha.len(),
+                crate::kernel::types::MAX_POLAR_ROWS
+            ),
+        });
+    }
+    Ok(af)
+}
+
+fn positive(src: &Source, field: &str, v: f64) -> Result<(), TurbineError> {
+    if v > 0.0 && v.is_finite() {
+        Ok(())
+    } else {
+        Err(TurbineError::Value {
+            path: src.origin.clone(),
+            field: field.into(),
+            message: format!("expected a positive number, found {v}"),
+        })
+    }
+}
+
+/// Trapezoidal integration weights over the blade, with the load taken as zero at the root
+/// (span 0) and the tip (span `blade_len`), where Prandtl's hub and tip loss factors vanish.
+/// Nodes on the root or the tip are dropped: their load is zero. This is how AeroDyn and
+/// CCBlade integrate node loads into rotor loads.
+fn node_weights(nodes: &[(f64, f64, f64, usize)], blade_len: f64) -> Vec<BladeElement> {
+    let inner: Vec<&(f64, f64, f64, usize)> = nodes
+        .iter()
+        .filter(|n| n.0 > 1e-9 && n.0 < blade_len - 1e-9)
+        .collect();
+    let mut out = Vec::new();
+    for (i, n) in inner.iter().enumerate() {
+        let before = if i == 0 { 0.0 } else { inner[i - 1].0 };
+        let after = if i + 1 == inner.len() {
+            blade_len
+        } else {
+            inner[i + 1].0
+        };
+        out.push(BladeElement {
+            span: n.0,
+            dspan: 0.5 * (after - before),
+            twist: n.1,
+            chord: n.2,
+            airfoil: n.3,
+        });
+    }
+    out
+}
+
+/// Builds a turbine from the text of its files, validating every field.
+pub(super) fn assemble(
+    turbine: &Source,
+    blade: &Source,
+    airfoil_sources: &[Source],
+) -> Result<Turbine, TurbineError> {
+    let raw = parse_toml(turbine)?;
+    let r = &raw.rotor;
+    positive(turbine, "rotor.tip_radius_m", r.tip_radius_m)?;
+    positive(turbine, "rotor.hub_radius_m", r.hub_radius_m)?;
+    positive(turbine, "rotor.inertia_kg_m2", r.inertia_kg_m2)?;
+    positive(
+        turbine,
+        "drivetrain.gearbox_ratio",
+        raw.drivetrain.gearbox_ratio,
+    )?;
+    positive(
+        turbine,
+        "environment.air_density_kg_m3",
+        raw.environment.air_density_kg_m3,
+    )?;
+    if r.hub_radius_m >= r.tip_radius_m {
+        return Err(TurbineError::Value {
+            path: turbine.origin.clone(),
+            field: "rotor.hub_radius_m".into(),
+            message: "must be smaller than rotor.tip_radius_m".into(),
+        });
+    }
+    if r.blades == 0 || r.blades as usize > crate::kernel::types::MAX_BLADES {
+        return Err(TurbineError::Value {
+            path: turbine.origin.clone(),
+            field: "rotor.blades".into(),
+            message: format!("expected 1..={}", crate::kernel::types::MAX_BLADES),
+        });
+    }
+    if (raw.drivetrain.gearbox_efficiency - 1.0).abs() > 1e-12 {
+        return Err(TurbineError::Value {
+            path: turbine.origin.clone(),
+            field: "drivetrain.gearbox_efficiency".into(),
+            message: "only a lossless gearbox (1.0) is modelled so far".into(),
+        });
+    }
+    let airfoils = airfoil_sources
+        .iter()
+        .map(parse_airfoil)
+        .collect::<Result<Vec<_>, _>>()?;
+    let blade_len = r.tip_radius_m - r.hub_radius_m;
+    // Nodes: (span, twist, chord, airfoil index).
+    let mut nodes: Vec<(f64, f64, f64, usize)> = Vec::new();
+    for (line, f) in rows(blade, &BLADE_HEADER)? {
+        let span = number(blade, line, "span_m", &f[0])?;
+        let increasing = nodes.last().is_none_or(|n| span > n.0);
+        if !(0.0..=blade_len + 1e-9).contains(&span) || !increasing {
+            return Err(TurbineError::Table {
+                path: blade.origin.clone(),
+                line,
+                message: format!(
+                    "span_m must increase from node to node and lie on the blade (0..={blade_len} m)"
+                ),
+            });
+        }
+        let Some(airfoil) = airfoils.iter().position(|a| a.name == f[3]) else {
+            return Err(TurbineError::Table {
+                path: blade.origin.clone(),
+                line,
+                message: format!("airfoil `{}` has no polar file", f[3]),
+            });
+        };
+        let twist = number(blade, line, "twist_deg", &f[1])?.to_radians();
+        let chord = number(blade, line, "chord_m", &f[2])?;
+        nodes.push((span, twist, chord, airfoil));
+    }
+    let elements = node_weights(&nodes, blade_len);
+    if elements.is_empty() || elements.len() > crate::kernel::types::MAX_ELEMENTS {
+        return Err(TurbineError::Value {
+            path: blade.origin.clone(),
+            field: "rows".into(),
+            message: format!(
+                "expected 1..={} blade elements, found {}",
+                crate::kernel::types::MAX_ELEMENTS,
+                elements.len()
+            ),
+        });
+    }
+    Ok(Turbine {
+        name: raw.name,
+        rotor: raw.rotor,
+        drivetrain: raw.drivetrain,
+        environment: raw.environment,
+        controller: raw.controller,
+        elements,
+        airfoils,
+    })
+}
