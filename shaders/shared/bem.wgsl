@@ -75,8 +75,8 @@ fn induction(el: Element, half_b: f32, r_tip: f32, r_hub: f32, inflow: ElementIn
             let g1 = 2.0 * f * k - (10.0 / 9.0 - f);
             let g2 = max(2.0 * f * k - f * (4.0 / 3.0 - f), 0.0);
             let g3 = 2.0 * f * k - (25.0 / 9.0 - 2.0 * f);
-            if abs(g3) < 1e-6 {
-                a = 1.0 - 1.0 / (2.0 * sqrt(g2));
+            if g1 >= 0.0 {
+                a = (2.0 * f * k - 4.0 / 9.0) / (g1 + sqrt(g2));
             } else {
                 a = (g1 - sqrt(g2)) / g3;
             }
@@ -120,14 +120,14 @@ fn solve_element(el: Element, half_b: f32, r_tip: f32, r_hub: f32, rho: f32, inf
     for (var it = 0u; it < BEM_ITERATIONS; it++) {
         let den = fhi.residual - rlo;
         var x = 0.5 * (lo + hi);
-        if den != 0.0 {
+        if it >= BEM_BISECTIONS && den != 0.0 {
             x = hi - fhi.residual * (hi - lo) / den;
         }
         let fx = induction(el, half_b, r_tip, r_hub, inflow, x);
         if fx.residual * fhi.residual < 0.0 {
             lo = hi;
             rlo = fhi.residual;
-        } else {
+        } else if it >= BEM_BISECTIONS {
             rlo *= 0.5;
         }
         hi = x;

@@ -4,6 +4,7 @@
 const MAX_POLAR_ROWS: u32 = 257u;
 const POLAR_SEARCH_STEPS: u32 = 8u;
 const BEM_ITERATIONS: u32 = 20u;
+const BEM_BISECTIONS: u32 = 6u;
 const N_CHANNELS: u32 = 9u;
 
 const STATUS_OK: u32 = 0u;

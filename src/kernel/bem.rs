@@ -8,7 +8,7 @@
 //! lockstep. Read this file next to the WGSL: same names, same order of operations.
 
 use super::clampf;
-use super::types::{BEM_ITERATIONS, Element, POLAR_SEARCH_STEPS, PolarRow};
+use super::types::{BEM_BISECTIONS, BEM_ITERATIONS, Element, POLAR_SEARCH_STEPS, PolarRow};
 
 use std::f32::consts::PI;
 
@@ -94,7 +94,7 @@ pub struct ElementInflow {
 
 /// Residual of Ning (2014), eq. 19 (momentum and empirical region, φ > 0) or eq. 20
 /// (propeller-brake region, φ < 0), with the induction factors of eq. 14–18 and Buhl's
-/// correction for k > 2/3.
+/// correction for k > 2/3 (rearranged to stay accurate in f32, see below).
 pub fn induction(
     el: &Element,
     polars: &[PolarRow],
@@ -121,8 +121,11 @@ pub fn induction(
             let g1 = 2.0 * f * k - (10.0 / 9.0 - f);
             let g2 = (2.0 * f * k - f * (4.0 / 3.0 - f)).max(0.0);
             let g3 = 2.0 * f * k - (25.0 / 9.0 - 2.0 * f);
-            if g3.abs() < 1e-6 {
-                a = 1.0 - 1.0 / (2.0 * g2.sqrt());
+            // (g1 - √g2)/g3 is 0/0 where g3 → 0 and loses every digit of f32 near it;
+            // multiplied through by (g1 + √g2) it is (2Fk - 4/9)/(g1 + √g2), exact and
+            // well conditioned wherever g1 ≥ 0 (and g3 = 0 implies g1 = 5/3 - F > 0).
+            if g1 >= 0.0 {
+                a = (2.0 * f * k - 4.0 / 9.0) / (g1 + g2.sqrt());
             } else {
                 a = (g1 - g2.sqrt()) / g3;
             }
@@ -158,7 +161,10 @@ pub struct ElementSolution {
 }
 
 /// Solves one element: picks the bracket of Ning (2014, section 2.3) whose ends have
-/// residuals of opposite sign, then takes [`BEM_ITERATIONS`] Illinois steps.
+/// residuals of opposite sign, then takes [`BEM_ITERATIONS`] steps: [`BEM_BISECTIONS`]
+/// bisections, which shrink the bracket to where the residual is close to linear, then
+/// Illinois (modified regula falsi) steps. Illinois alone can stall on the steep residual
+/// near φ = 0 within a fixed budget.
 #[allow(clippy::too_many_arguments)]
 pub fn solve_element(
     el: &Element,
@@ -186,17 +192,17 @@ pub fn solve_element(
         }
     }
     let mut rlo = flo.residual;
-    for _ in 0..BEM_ITERATIONS {
+    for it in 0..BEM_ITERATIONS {
         let den = fhi.residual - rlo;
         let mut x = 0.5 * (lo + hi);
-        if den != 0.0 {
+        if it >= BEM_BISECTIONS && den != 0.0 {
             x = hi - fhi.residual * (hi - lo) / den;
         }
         let fx = induction(el, polars, half_b, r_tip, r_hub, inflow, x);
         if fx.residual * fhi.residual < 0.0 {
             lo = hi;
             rlo = fhi.residual;
-        } else {
+        } else if it >= BEM_BISECTIONS {
             rlo *= 0.5;
         }
         hi = x;

@@ -11,10 +11,13 @@ use bytemuck::{Pod, Zeroable};
 pub const MAX_POLAR_ROWS: usize = 257;
 /// Fixed number of bisection steps of the polar lookup (keeps GPU invocations in lockstep).
 pub const POLAR_SEARCH_STEPS: u32 = 8;
-/// Fixed number of Illinois (regula-falsi) iterations of the BEM inflow-angle solve.
+/// Fixed number of iterations of the BEM inflow-angle solve (bisections, then Illinois).
 /// 20 iterations reach f32 resolution of the inflow angle for every element of the NREL 5-MW
 /// over 3–25 m/s and pitch 0–30° (`tests/bem_convergence.rs`).
 pub const BEM_ITERATIONS: u32 = 20;
+/// How many of the [`BEM_ITERATIONS`] are bisections before the Illinois steps: 6 shrink
+/// the bracket 64-fold, to 0.025 rad for the usual 0..π/2 bracket.
+pub const BEM_BISECTIONS: u32 = 6;
 /// Most blades of a rotor.
 pub const MAX_BLADES: usize = 3;
 /// Most aerodynamic elements per blade.

@@ -1,0 +1,97 @@
+//! The fixed-budget BEM solve converges for every element of the NREL 5-MW at every wind
+//! speed 3–25 m/s, pitch 0–30° and rotor speed over and beyond the operating range.
+//!
+//! Reference: the same residual R(φ) (Ning 2014, eq. 19–20) solved by 60 bisection steps in
+//! the same bracket, i.e. to f32 resolution of φ, independently of the kernel's bisection and
+//! Illinois steps. The kernel's φ must agree within 1e-6 rad: a few f32 ulps of φ (1.2e-7 at
+//! φ = 1 rad), since both end on neighbouring f32 values of the same root.
+//!
+//! This test found that Buhl's formula (g1 - √g2)/g3 loses all f32 digits next to g3 = 0
+//! (errors of 3e-4 rad near the tip); the kernel now uses the rearranged form.
+
+use gale::kernel::bem::{ElementInflow, PHI_EPS, residual, solve_element};
+use gale::model::{StepSettings, build};
+use gale::turbine::Turbine;
+
+use std::f32::consts::PI;
+
+fn bisection(f: impl Fn(f32) -> f32, mut lo: f32, mut hi: f32) -> f32 {
+    let flo = f(lo);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if (f(mid) > 0.0) == (flo > 0.0) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[test]
+fn converges_over_the_whole_operating_envelope() {
+    let t = Turbine::nrel5mw();
+    let settings = StepSettings {
+        dt: 0.01,
+        controller_dt: 0.01,
+        decimation: 1,
+        chunk_samples: 1,
+    };
+    let m = build(&t, &settings).expect("model");
+    let p = m.params;
+    let half_b = 0.5 * p.n_blades as f32;
+    let mut worst = (0.0f32, String::new());
+    let mut count = 0;
+    for wind10 in (30..=250).step_by(10) {
+        let wind = wind10 as f32 / 10.0;
+        for pitch_deg in (0..=30).step_by(2) {
+            for rpm in [3.0f32, 6.9, 9.0, 12.1, 15.0] {
+                let omega = rpm * PI / 30.0;
+                for el in &m.elements {
+                    let inflow = ElementInflow {
+                        vx: wind,
+                        vy: omega * el.r,
+                        theta: el.twist + (pitch_deg as f32).to_radians(),
+                    };
+                    let f = |phi| residual(el, &m.polars, half_b, p.r_tip, p.r_hub, &inflow, phi);
+                    let brackets = [
+                        (PHI_EPS, 0.5 * PI - PHI_EPS),
+                        (-0.25 * PI, -PHI_EPS),
+                        (0.5 * PI + PHI_EPS, PI - PHI_EPS),
+                    ];
+                    let Some(&(lo, hi)) = brackets.iter().find(|(a, b)| f(*a) * f(*b) <= 0.0)
+                    else {
+                        panic!(
+                            "no bracket at {wind} m/s, {pitch_deg} deg, {rpm} rpm, r {}",
+                            el.r
+                        );
+                    };
+                    let reference = bisection(f, lo, hi);
+                    let sol =
+                        solve_element(el, &m.polars, half_b, p.r_tip, p.r_hub, p.rho, &inflow);
+                    let err = (sol.phi - reference).abs();
+                    count += 1;
+                    if err > worst.0 {
+                        worst = (
+                            err,
+                            format!(
+                                "{wind} m/s, {pitch_deg} deg, {rpm} rpm, r {} m: kernel {} reference {}",
+                                el.r, sol.phi, reference
+                            ),
+                        );
+                    }
+                }
+            }
+        }
+    }
+    eprintln!(
+        "{count} element solves; largest inflow-angle error {:.2e} rad at {}",
+        worst.0, worst.1
+    );
+    assert!(
+        worst.0 < 1e-6,
+        "BEM solve not converged: {:.3e} rad at {}",
+        worst.0,
+        worst.1
+    );
+}

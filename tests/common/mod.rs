@@ -1,0 +1,44 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use gale::ensemble::{CpuStepper, Prepared, RunOptions, RunOutput, Spec, prepare, run};
+use gale::gpu::{GpuContext, GpuStepper, gpu_required};
+
+/// Parses an inline spec.
+pub fn spec(text: &str) -> Spec {
+    Spec::parse(text, "<test spec>").expect("test spec is valid")
+}
+
+/// Runs a prepared ensemble on the CPU.
+pub fn run_cpu(prep: &Prepared, capture: bool) -> RunOutput {
+    let mut s = CpuStepper::new(
+        prep.model.clone(),
+        prep.inputs.clone(),
+        prep.initial.clone(),
+    );
+    run(prep, &mut s, RunOptions { capture }, &mut |_| {}).expect("CPU run")
+}
+
+/// Runs a prepared ensemble on the GPU; `None` (with a loud message) where there is no
+/// adapter, unless GALE_REQUIRE_GPU is set, in which case a missing adapter fails the test.
+pub fn run_gpu(prep: &Prepared, capture: bool) -> Option<RunOutput> {
+    let ctx = match GpuContext::new() {
+        Ok(c) => c,
+        Err(e) => {
+            if gpu_required() {
+                panic!("GALE_REQUIRE_GPU is set but no GPU adapter is available: {e}");
+            }
+            eprintln!(
+                "\n*** SKIPPING GPU TEST: {e} (set GALE_REQUIRE_GPU=1 to make this a failure) ***\n"
+            );
+            return None;
+        }
+    };
+    let mut s = GpuStepper::new(ctx, &prep.model, &prep.inputs, &prep.initial).expect("GPU set-up");
+    Some(run(prep, &mut s, RunOptions { capture }, &mut |_| {}).expect("GPU run"))
+}
+
+/// Prepares an inline spec.
+pub fn prepared(text: &str) -> Prepared {
+    prepare(&spec(text), "<test spec>").expect("prepare")
+}

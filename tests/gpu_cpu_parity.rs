@@ -1,0 +1,139 @@
+//! GPU and CPU compute the same function: the WGSL kernel on the GPU (lavapipe in CI) and
+//! its Rust twin on the CPU are run on the same instances, and every sample of every channel
+//! of every case is compared, then every statistic and every DEL.
+//!
+//! The instances start away from equilibrium (10 rpm, 3° pitch) so that every channel moves
+//! through a controller transient: a steady start would compare constants.
+//!
+//! Tolerances, from f32 rounding: both sides run the same f32 operations in the same order,
+//! but the GPU's `sin`, `cos`, `acos` and `exp` differ from Rust's libm by a few ulp
+//! (relative 1e-7..1e-6). The closed loop amplifies such differences: the BEM residual
+//! (converged to a few ulp of φ, `tests/bem_convergence.rs`), the rotor equilibrium and the
+//! PI pitch controller, whose integrator and rate limit turn a 1e-7 speed difference into a
+//! pitch difference that persists. Measured on lavapipe (llvmpipe, Mesa 22.3.6): largest
+//! difference 8.4e-5 of the channel scale, in BldPitch1 at 12 m/s, where the controller
+//! crosses from region 2½ to 3; everything else stays below 2e-5. The bound is 2e-4 of each
+//! channel's scale (its largest magnitude in the case): above the measured 8.4e-5 by a
+//! margin for other drivers, and far below any physical effect (a 0.01 % load error).
+
+mod common;
+
+use gale::model::channels::CHANNELS;
+
+const SPEC: &str = r#"
+name = "parity"
+wind_speeds = [5.0, 9.0, 12.0, 18.0, 24.0]
+seeds = 1
+duration_s = 20.0
+transient_s = 0.0
+dt_s = 0.0125
+controller_dt_s = 0.025
+decimation = 2
+[initial]
+rotor_speed_rpm = 10.0
+pitch_deg = 3.0
+"#;
+
+/// Relative tolerance on the scale of each channel (see the module comment).
+const REL_TOL: f64 = 2e-4;
+
+#[must_use]
+struct Diff {
+    worst: f64,
+    what: String,
+}
+
+fn dump(name: &str, data: &[Vec<f32>]) -> String {
+    let path = std::env::temp_dir().join(format!("gale-parity-{name}.csv"));
+    let mut text = String::new();
+    for (c, s) in data.iter().enumerate() {
+        for row in s.chunks(CHANNELS.len()) {
+            text.push_str(&format!("{c}"));
+            for v in row {
+                text.push_str(&format!(",{v}"));
+            }
+            text.push('\n');
+        }
+    }
+    let _ = std::fs::write(&path, text);
+    path.display().to_string()
+}
+
+#[test]
+fn gpu_matches_cpu_on_every_channel() {
+    let prep = common::prepared(SPEC);
+    let cpu = common::run_cpu(&prep, true);
+    let Some(gpu) = common::run_gpu(&prep, true) else {
+        return;
+    };
+    let (cs, gs) = (
+        cpu.timeseries.as_ref().unwrap(),
+        gpu.timeseries.as_ref().unwrap(),
+    );
+    let nch = CHANNELS.len();
+    let mut diff = Diff {
+        worst: 0.0,
+        what: String::new(),
+    };
+    for (case, (c, g)) in cs.iter().zip(gs).enumerate() {
+        assert_eq!(c.len(), g.len());
+        assert!(!c.is_empty());
+        for ch in 0..nch {
+            let scale = c
+                .iter()
+                .skip(ch)
+                .step_by(nch)
+                .fold(0.0f64, |m, v| m.max((*v as f64).abs()));
+            let scale = scale.max(1e-3);
+            for (k, (a, b)) in c
+                .iter()
+                .skip(ch)
+                .step_by(nch)
+                .zip(g.iter().skip(ch).step_by(nch))
+                .enumerate()
+            {
+                let d = (*a as f64 - *b as f64).abs() / scale;
+                if d > diff.worst {
+                    diff = Diff {
+                        worst: d,
+                        what: format!(
+                            "case {case} {} sample {k}: cpu {a} gpu {b}",
+                            CHANNELS[ch].name
+                        ),
+                    };
+                }
+            }
+            let rc = &cpu.results[case].channels[ch];
+            let rg = &gpu.results[case].channels[ch];
+            let stats = [
+                ("mean", rc.stats.mean(), rg.stats.mean()),
+                ("std", rc.stats.std(), rg.stats.std()),
+                ("min", rc.stats.min(), rg.stats.min()),
+                ("max", rc.stats.max(), rg.stats.max()),
+                ("del", rc.del, rg.del),
+            ];
+            for (name, a, b) in stats {
+                let d = (a - b).abs() / scale;
+                if d > diff.worst {
+                    diff = Diff {
+                        worst: d,
+                        what: format!("case {case} {} {name}: cpu {a} gpu {b}", CHANNELS[ch].name),
+                    };
+                }
+            }
+        }
+        assert_eq!(cpu.results[case].status, gpu.results[case].status);
+    }
+    eprintln!(
+        "largest GPU-CPU difference: {:.3e} of scale at {}",
+        diff.worst, diff.what
+    );
+    if diff.worst > REL_TOL {
+        let a = dump("cpu", cs);
+        let b = dump("gpu", gs);
+        panic!(
+            "GPU and CPU differ by {:.3e} of the channel scale (tolerance {REL_TOL:e}) at {}; series in {a} and {b}",
+            diff.worst, diff.what
+        );
+    }
+}

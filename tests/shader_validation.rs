@@ -1,0 +1,103 @@
+//! Every WGSL stage parses and validates with naga, and every struct shared with Rust has
+//! the same size on both sides. A broken shader or a drifted struct fails here, before any
+//! GPU run.
+
+use gale::gpu::shaders;
+use gale::kernel::types::{CaseInput, Dispatch, Element, InstanceState, Params, PolarRow};
+
+fn validate(name: &str, src: &str) -> naga::Module {
+    let module = match naga::front::wgsl::parse_str(src) {
+        Ok(m) => m,
+        Err(e) => panic!("{name}: WGSL parse error:\n{}", e.emit_to_string(src)),
+    };
+    let mut v = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::empty(),
+    );
+    if let Err(e) = v.validate(&module) {
+        panic!("{name}: naga validation error:\n{}", e.emit_to_string(src));
+    }
+    module
+}
+
+fn struct_size(module: &naga::Module, name: &str) -> u32 {
+    for (_, ty) in module.types.iter() {
+        if ty.name.as_deref() == Some(name)
+            && let naga::TypeInner::Struct { span, .. } = ty.inner
+        {
+            return span;
+        }
+    }
+    panic!("struct {name} not found in the WGSL module");
+}
+
+#[test]
+fn every_stage_validates() {
+    for (name, src) in shaders::stages() {
+        validate(name, &src);
+    }
+}
+
+#[test]
+fn shared_structs_match_rust_layout() {
+    let module = validate("step", &shaders::step_source());
+    let pairs = [
+        ("Params", std::mem::size_of::<Params>()),
+        ("Element", std::mem::size_of::<Element>()),
+        ("PolarRow", std::mem::size_of::<PolarRow>()),
+        ("CaseInput", std::mem::size_of::<CaseInput>()),
+        ("InstanceState", std::mem::size_of::<InstanceState>()),
+        ("Dispatch", std::mem::size_of::<Dispatch>()),
+    ];
+    for (name, rust) in pairs {
+        assert_eq!(
+            struct_size(&module, name) as usize,
+            rust,
+            "{name}: WGSL and Rust sizes differ"
+        );
+    }
+}
+
+/// Field names must agree too, in order: a swapped pair of f32 fields keeps the size and
+/// breaks the physics.
+#[test]
+fn shared_struct_fields_match_rust_order() {
+    let module = validate("step", &shaders::step_source());
+    let rust_src = include_str!("../src/kernel/types.rs");
+    for name in [
+        "Params",
+        "Element",
+        "PolarRow",
+        "CaseInput",
+        "InstanceState",
+        "Dispatch",
+    ] {
+        let wgsl: Vec<String> = module
+            .types
+            .iter()
+            .find(|(_, t)| t.name.as_deref() == Some(name))
+            .map(|(_, t)| match &t.inner {
+                naga::TypeInner::Struct { members, .. } => members
+                    .iter()
+                    .map(|m| m.name.clone().unwrap_or_default())
+                    .collect(),
+                _ => Vec::new(),
+            })
+            .unwrap_or_default();
+        let start = rust_src
+            .find(&format!("pub struct {name} {{"))
+            .unwrap_or_else(|| panic!("{name} not in types.rs"));
+        let body = &rust_src[start..start + rust_src[start..].find("\n}").unwrap_or(0)];
+        let rust: Vec<String> = body
+            .lines()
+            .filter_map(|l| l.trim().strip_prefix("pub "))
+            .filter_map(|l| l.split(':').next())
+            .filter(|f| !f.starts_with("struct"))
+            .map(|f| f.trim().to_string())
+            .collect();
+        assert_eq!(
+            wgsl, rust,
+            "{name}: field order differs between WGSL and Rust"
+        );
+    }
+}
