@@ -16,6 +16,11 @@
 //! channel's scale (its largest magnitude in the case): above the measured 8.4e-5 by a
 //! margin for other drivers, and far below any physical effect (a 0.01 % load error).
 
+#![allow(
+    clippy::needless_range_loop,
+    reason = "channels index three parallel arrays"
+)]
+
 mod common;
 
 use gale::model::channels::CHANNELS;

@@ -4,7 +4,11 @@
 //! collective pitch) are discrete states, updated every `ctrl_every` steps and held between
 //! updates. Output samples are taken at the start of a step, from the first RK4 stage.
 
-#![expect(clippy::needless_range_loop, reason = "kept comparable to the shader")]
+#![expect(
+    clippy::needless_range_loop,
+    clippy::manual_is_multiple_of,
+    reason = "kept comparable to the shader"
+)]
 
 use super::bem::{ElementInflow, solve_element};
 use super::controller::controller_update;

@@ -1,0 +1,82 @@
+//! Rotor power and thrust coefficients of the BEM against an independent reference.
+//!
+//! Reference: ROSCO's rotor-performance table for the NREL 5-MW, `Cp_Ct_Cq.NREL5MW.txt`
+//! (NREL/ROSCO, Examples/Test_Cases/NREL-5MW, written by the ROSCO toolbox with CCBlade from
+//! the same blade and polars, with the turbine's precone and shaft tilt). Values copied below
+//! as (tip-speed ratio, pitch deg, Cp, Ct).
+//!
+//! Differences and tolerances: this slice has no tilt (5°) and no precone (-2.5°), worth
+//! about -1.5 % on Cp and Ct in the reference; over the whole table within TSR 4–12 and pitch
+//! 0–25° where Cp > 0.2, gale's Cp is above the reference by 0.007 on average and by 0.020 at
+//! most (at pitch 0, TSR 7.5, where the peak is), and Ct differs by at most 0.044. Tolerances:
+//! |ΔCp| ≤ 0.025 and |ΔCt| ≤ 0.03 at the points below, where the largest seen are 0.0196
+//! and 0.020.
+
+use gale::aero::rotor_coefficients;
+use gale::model::{StepSettings, build};
+use gale::turbine::Turbine;
+
+const ROSCO: [(f64, f64, f64, f64); 10] = [
+    (4.0, 0.0, 0.212709, 0.36252),
+    (6.0, 0.0, 0.434596, 0.649128),
+    (7.5, 0.0, 0.465861, 0.778188),
+    (9.0, 0.0, 0.452807, 0.866582),
+    (12.0, 0.0, 0.368316, 1.001379),
+    (7.5, 5.0, 0.367325, 0.484132),
+    (10.0, 5.0, 0.315806, 0.452996),
+    (6.0, 10.0, 0.1937, 0.231775),
+    (5.0, 15.0, 0.071726, 0.090382),
+    (4.0, 20.0, 0.025448, 0.038061),
+];
+
+#[test]
+fn cp_ct_match_rosco_table() {
+    let t = Turbine::nrel5mw();
+    let settings = StepSettings {
+        dt: 0.01,
+        controller_dt: 0.01,
+        decimation: 1,
+        chunk_samples: 1,
+    };
+    let m = build(&t, &settings).expect("model");
+    let mut failures = Vec::new();
+    for (tsr, pitch, cp, ct) in ROSCO {
+        // The table is for 11.4 m/s; the coefficients of a rigid rotor without Reynolds
+        // effects do not depend on the wind speed.
+        let c = rotor_coefficients(&m, tsr, pitch.to_radians(), 11.4);
+        eprintln!(
+            "TSR {tsr:4.1} pitch {pitch:4.1}: Cp {:.4} vs {cp:.4} ({:+.4}), Ct {:.4} vs {ct:.4} ({:+.4})",
+            c.cp,
+            c.cp - cp,
+            c.ct,
+            c.ct - ct
+        );
+        if (c.cp - cp).abs() > 0.025 || (c.ct - ct).abs() > 0.03 {
+            failures.push(format!(
+                "TSR {tsr} pitch {pitch}: Cp {} vs {cp}, Ct {} vs {ct}",
+                c.cp, c.ct
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The coefficients must not depend on wind speed (a check that speeds and forces are
+/// scaled consistently).
+#[test]
+fn coefficients_do_not_depend_on_wind_speed() {
+    let t = Turbine::nrel5mw();
+    let settings = StepSettings {
+        dt: 0.01,
+        controller_dt: 0.01,
+        decimation: 1,
+        chunk_samples: 1,
+    };
+    let m = build(&t, &settings).expect("model");
+    let a = rotor_coefficients(&m, 7.5, 0.0, 6.0);
+    let b = rotor_coefficients(&m, 7.5, 0.0, 18.0);
+    assert!(
+        (a.cp - b.cp).abs() < 1e-4 && (a.ct - b.ct).abs() < 1e-4,
+        "{a:?} {b:?}"
+    );
+}

@@ -1,0 +1,151 @@
+//! The command line end to end: `gale run` on a small spec writes `cases.csv` (one row per
+//! case, the documented columns, readable by any CSV reader) and `summary.json`, on the CPU
+//! and on the GPU; a bad spec is refused with a message naming the file and the key.
+
+use std::process::Command;
+
+const SPEC: &str = r#"
+name = "cli"
+wind_speeds = "8:12:4"
+seeds = 2
+duration_s = 4.0
+transient_s = 1.0
+dt_s = 0.0125
+decimation = 4
+"#;
+
+fn gale(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_gale"))
+        .args(args)
+        .output()
+        .expect("gale runs")
+}
+
+fn check_outputs(dir: &std::path::Path) {
+    let csv = std::fs::read_to_string(dir.join("cases.csv")).expect("cases.csv");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    assert_eq!(
+        &header[..5],
+        ["case", "wind_speed", "seed", "seed_index", "status"]
+    );
+    for ch in [
+        "RotSpeed",
+        "GenSpeed",
+        "GenPwr",
+        "GenTq",
+        "BldPitch1",
+        "RotThrust",
+        "RotTorq",
+        "RootMxc1",
+        "RootMyc1",
+    ] {
+        for s in ["mean", "std", "min", "max", "del"] {
+            assert!(
+                header.contains(&format!("{ch}_{s}").as_str()),
+                "{ch}_{s} missing"
+            );
+        }
+    }
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 4, "2 wind speeds x 2 seeds");
+    assert!(
+        rows.iter()
+            .all(|r| r.split(',').count() == header.len() && r.contains(",ok,"))
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).expect("summary"))
+            .expect("json");
+    for key in [
+        "backend",
+        "device",
+        "cases",
+        "steps",
+        "wall_s",
+        "sim_s_per_wall_s",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks {key}");
+    }
+    assert_eq!(summary["cases"], 4);
+    assert_eq!(summary["steps"], 400);
+}
+
+#[test]
+fn run_writes_cases_and_summary_on_cpu() {
+    let dir = std::env::temp_dir().join(format!("gale-cli-cpu-{}", std::process::id()));
+    let spec = dir.with_extension("toml");
+    std::fs::write(&spec, SPEC).expect("spec");
+    let out = gale(&[
+        "run",
+        spec.to_str().unwrap(),
+        "--backend",
+        "cpu",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    check_outputs(&dir);
+}
+
+#[test]
+fn run_writes_cases_and_summary_on_gpu() {
+    if gale::gpu::GpuContext::new().is_err() && !gale::gpu::gpu_required() {
+        eprintln!(
+            "\n*** SKIPPING GPU CLI TEST: no GPU adapter (set GALE_REQUIRE_GPU=1 to fail instead) ***\n"
+        );
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("gale-cli-gpu-{}", std::process::id()));
+    let spec = dir.with_extension("toml");
+    std::fs::write(&spec, SPEC).expect("spec");
+    let out = gale(&[
+        "run",
+        spec.to_str().unwrap(),
+        "--backend",
+        "gpu",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    check_outputs(&dir);
+}
+
+#[test]
+fn bad_spec_names_file_and_key() {
+    let spec = std::env::temp_dir().join(format!("gale-cli-bad-{}.toml", std::process::id()));
+    std::fs::write(&spec, SPEC.replace("seeds = 2", "seeds = 2\nseedz = 3")).expect("spec");
+    let out = gale(&[
+        "run",
+        spec.to_str().unwrap(),
+        "--backend",
+        "cpu",
+        "--out",
+        "/nonexistent/never",
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(spec.to_str().unwrap()) && err.contains("seedz"),
+        "{err}"
+    );
+
+    std::fs::write(
+        &spec,
+        SPEC.replace("dt_s = 0.0125", "dt_s = 0.0125\ncontroller_dt_s = 0.02"),
+    )
+    .expect("spec");
+    let out = gale(&["run", spec.to_str().unwrap(), "--backend", "cpu"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("controller_dt_s"),
+        "{err}"
+    );
+}

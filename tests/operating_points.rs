@@ -1,0 +1,89 @@
+//! Steady operating points of the controlled rigid rotor against OpenFAST.
+//!
+//! Reference: OpenFAST steady states of the land-based NREL 5-MW with a rigid structure and
+//! the baseline (DISCON) controller, `NREL5MW_Oper_Onshore_Rigid_Discon.csv` (ebranlard/welib,
+//! data/NREL5MW, commit 6c8f155c1b7f4fb3fb7da6273f3b9509f177995e). Values copied below:
+//! wind speed, RotSpeed (rpm), BldPitch (deg), GenPower (kW), RtAeroFxh (kN, aerodynamic
+//! thrust; the file's RotThrust adds the rotor weight along the tilted shaft, 93.5 kN).
+//!
+//! Why they differ, and the tolerances: this slice has no shaft tilt (5°) and no precone
+//! (-2.5°), which in OpenFAST reduce the wind normal to the rotor by cos 5° and the swept area
+//! by cos² 2.5°; it has no tower influence and no aerodynamic-centre offsets. Its rotor Cp is
+//! therefore 3–4 % above OpenFAST's at pitch 0 (`tests/bem_cp_table.rs`). Below rated the
+//! torque law turns a Cp excess into speed (Ω ∝ Cp^(1/3) on the K·ω² law) and power; at 6 m/s
+//! the rotor is in region 1½, whose steep torque line turns a 0.9 % speed excess into 7 %
+//! torque and power. Tolerances below rated: rotor speed 2.5 %, power 10 %, thrust 8 %.
+//! Above rated, speed and power are regulated (0.5 %) and pitch absorbs the Cp excess:
+//! within 1°. Measured (this test's output): speed +0.4..+2.2 %, power +4.9..+7.8 %, thrust
+//! +0.7..+5.9 %, pitch +0.42..+0.49°.
+
+mod common;
+
+/// (wind m/s, RotSpeed rpm, BldPitch deg, GenPower kW, RtAeroFxh kN) from the file above.
+const OPENFAST: [(f64, f64, f64, f64, f64); 5] = [
+    (6.0, 7.8777, 0.0, 686.505, 221.0298),
+    (8.0, 8.9983, 0.0, 1681.2708, 361.2011),
+    (11.0, 11.8609, 0.0, 4413.6597, 669.6163),
+    (15.0, 12.1, 9.9572, 5000.0019, 416.2098),
+    (20.0, 12.1, 17.0944, 5000.0142, 310.4598),
+];
+
+#[test]
+fn steady_states_match_openfast_rigid() {
+    let prep = common::prepared(
+        r#"
+name = "operating points"
+wind_speeds = [6.0, 8.0, 11.0, 15.0, 20.0]
+duration_s = 10.0
+transient_s = 60.0
+dt_s = 0.0125
+decimation = 4
+"#,
+    );
+    let out = common::run_cpu(&prep, false);
+    let ch = |name: &str| gale::model::channels::index_of(name).expect("channel");
+    let mut failures = Vec::new();
+    for (r, &(ws, rpm, pitch, power, thrust)) in out.results.iter().zip(OPENFAST.iter()) {
+        assert_eq!(r.case.wind_speed, ws);
+        let mean = |name: &str| r.channels[ch(name)].stats.mean();
+        let above = ws > 11.4;
+        let checks = [
+            (
+                "RotSpeed",
+                mean("RotSpeed"),
+                rpm,
+                if above { 0.005 } else { 0.025 },
+            ),
+            (
+                "GenPwr",
+                mean("GenPwr"),
+                power,
+                if above { 0.005 } else { 0.10 },
+            ),
+            ("RotThrust", mean("RotThrust"), thrust, 0.08),
+        ];
+        for (name, got, want, tol) in checks {
+            let rel = (got - want) / want;
+            eprintln!(
+                "{ws:5.1} m/s {name:10} gale {got:10.3}  OpenFAST {want:10.3}  {:+.2} %",
+                100.0 * rel
+            );
+            if rel.abs() > tol {
+                failures.push(format!(
+                    "{ws} m/s {name}: {got} vs {want} ({:+.2} %, tolerance {} %)",
+                    100.0 * rel,
+                    100.0 * tol
+                ));
+            }
+        }
+        let got = mean("BldPitch1");
+        eprintln!(
+            "{ws:5.1} m/s BldPitch1  gale {got:10.3}  OpenFAST {pitch:10.3}  {:+.2} deg",
+            got - pitch
+        );
+        if (got - pitch).abs() > 1.0 {
+            failures.push(format!("{ws} m/s BldPitch1: {got} vs {pitch} deg"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
