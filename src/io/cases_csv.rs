@@ -1,7 +1,7 @@
 //! `cases.csv`: one row per case, `case`, `wind_speed`, `seed`, `seed_index`, `status`, then
-//! `<Channel>_mean`, `_std`, `_min`, `_max`, `_del` for every channel. A second header-less
-//! convention is avoided on purpose: pandas reads it with `pd.read_csv("cases.csv")`.
-//! Units are those of the channel table (`model::channels`); wind speed in m/s.
+//! `<Channel>_mean`, `_std`, `_min`, `_max`, `_del` for every channel; one header line, so
+//! `pd.read_csv("cases.csv")` reads it. Units are those of the channel table
+//! (`model::channels`, also listed in `summary.json`); wind speed in m/s.
 
 use crate::ensemble::CaseResult;
 use crate::model::channels::CHANNELS;

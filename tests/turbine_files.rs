@@ -1,0 +1,72 @@
+//! Turbine files from disk: the project's own NREL 5-MW files load to the same turbine as the
+//! embedded copy, and a broken file is refused with its path, line and what was expected.
+
+use gale::turbine::Turbine;
+use std::path::{Path, PathBuf};
+
+fn copy_nrel5mw(tag: &str) -> PathBuf {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("ensembles/turbines/nrel5mw");
+    let dst = std::env::temp_dir().join(format!("gale-turbine-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(dst.join("airfoils")).expect("dir");
+    for f in ["turbine.toml", "blade.csv"] {
+        std::fs::copy(src.join(f), dst.join(f)).expect("copy");
+    }
+    for e in std::fs::read_dir(src.join("airfoils")).expect("airfoils") {
+        let e = e.expect("entry");
+        std::fs::copy(e.path(), dst.join("airfoils").join(e.file_name())).expect("copy");
+    }
+    dst
+}
+
+#[test]
+fn files_on_disk_equal_the_built_in_turbine() {
+    let dir = copy_nrel5mw("same");
+    let t = Turbine::load(dir.join("turbine.toml").to_str().unwrap()).expect("loads");
+    assert_eq!(t, Turbine::nrel5mw());
+    // 19 AeroDyn nodes; the root and tip nodes carry no load, leaving 17 integration nodes.
+    // Their trapezoidal weights plus the root's and tip's half segments cover the 61.5 m blade.
+    assert_eq!(t.elements.len(), 17);
+    let inner: f64 = t.elements.iter().map(|e| e.dspan).sum();
+    let first = t.elements[0].span;
+    let last = t.elements[16].span;
+    let length = inner + 0.5 * first + 0.5 * (61.5 - last);
+    assert!((length - 61.5).abs() < 1e-9, "{length}");
+}
+
+#[test]
+fn a_bad_blade_row_names_file_and_line() {
+    let dir = copy_nrel5mw("bad-row");
+    let blade = dir.join("blade.csv");
+    let text = std::fs::read_to_string(&blade).expect("read");
+    std::fs::write(
+        &blade,
+        text.replace("10.2500,13.308,4.557", "10.2500,13.308,x4.557"),
+    )
+    .expect("write");
+    let err = Turbine::load(dir.join("turbine.toml").to_str().unwrap())
+        .expect_err("must fail")
+        .to_string();
+    assert!(
+        err.contains("blade.csv") && err.contains("line 12") && err.contains("chord_m"),
+        "{err}"
+    );
+}
+
+#[test]
+fn an_unknown_key_is_named() {
+    let dir = copy_nrel5mw("bad-key");
+    let path = dir.join("turbine.toml");
+    let text = std::fs::read_to_string(&path).expect("read");
+    std::fs::write(
+        &path,
+        text.replace("blades = 3", "blades = 3\nblade_count = 3"),
+    )
+    .expect("write");
+    let err = Turbine::load(path.to_str().unwrap())
+        .expect_err("must fail")
+        .to_string();
+    assert!(
+        err.contains("turbine.toml") && err.contains("blade_count"),
+        "{err}"
+    );
+}
