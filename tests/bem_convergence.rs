@@ -9,9 +9,9 @@
 //! This test found that Buhl's formula (g1 - √g2)/g3 loses all f32 digits next to g3 = 0
 //! (errors of 3e-4 rad near the tip); the kernel now uses the rearranged form.
 
+mod common;
+
 use gale::kernel::bem::{ElementInflow, PHI_EPS, residual, solve_element};
-use gale::model::{StepSettings, build};
-use gale::turbine::Turbine;
 
 use std::f32::consts::PI;
 
@@ -30,14 +30,7 @@ fn bisection(f: impl Fn(f32) -> f32, mut lo: f32, mut hi: f32) -> f32 {
 
 #[test]
 fn converges_over_the_whole_operating_envelope() {
-    let t = Turbine::nrel5mw();
-    let settings = StepSettings {
-        dt: 0.01,
-        controller_dt: 0.01,
-        decimation: 1,
-        chunk_samples: 1,
-    };
-    let m = build(&t, &settings).expect("model");
+    let m = common::nrel5mw_model();
     let p = m.params;
     let half_b = 0.5 * p.n_blades as f32;
     let mut worst = (0.0f32, String::new());

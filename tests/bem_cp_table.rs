@@ -12,9 +12,9 @@
 //! |ΔCp| ≤ 0.025 and |ΔCt| ≤ 0.03 at the points below, where the largest seen are 0.0196
 //! and 0.020.
 
+mod common;
+
 use gale::aero::rotor_coefficients;
-use gale::model::{StepSettings, build};
-use gale::turbine::Turbine;
 
 const ROSCO: [(f64, f64, f64, f64); 10] = [
     (4.0, 0.0, 0.212709, 0.36252),
@@ -31,14 +31,7 @@ const ROSCO: [(f64, f64, f64, f64); 10] = [
 
 #[test]
 fn cp_ct_match_rosco_table() {
-    let t = Turbine::nrel5mw();
-    let settings = StepSettings {
-        dt: 0.01,
-        controller_dt: 0.01,
-        decimation: 1,
-        chunk_samples: 1,
-    };
-    let m = build(&t, &settings).expect("model");
+    let m = common::nrel5mw_model();
     let mut failures = Vec::new();
     for (tsr, pitch, cp, ct) in ROSCO {
         // The table is for 11.4 m/s; the coefficients of a rigid rotor without Reynolds
@@ -65,14 +58,7 @@ fn cp_ct_match_rosco_table() {
 /// scaled consistently).
 #[test]
 fn coefficients_do_not_depend_on_wind_speed() {
-    let t = Turbine::nrel5mw();
-    let settings = StepSettings {
-        dt: 0.01,
-        controller_dt: 0.01,
-        decimation: 1,
-        chunk_samples: 1,
-    };
-    let m = build(&t, &settings).expect("model");
+    let m = common::nrel5mw_model();
     let a = rotor_coefficients(&m, 7.5, 0.0, 6.0);
     let b = rotor_coefficients(&m, 7.5, 0.0, 18.0);
     assert!(

@@ -70,16 +70,15 @@ fn check_outputs(dir: &std::path::Path) {
     assert_eq!(summary["steps"], 400);
 }
 
-#[test]
-fn run_writes_cases_and_summary_on_cpu() {
-    let dir = std::env::temp_dir().join(format!("gale-cli-cpu-{}", std::process::id()));
+fn run_backend(backend: &str) {
+    let dir = std::env::temp_dir().join(format!("gale-cli-{backend}-{}", std::process::id()));
     let spec = dir.with_extension("toml");
     std::fs::write(&spec, SPEC).expect("spec");
     let out = gale(&[
         "run",
         spec.to_str().unwrap(),
         "--backend",
-        "cpu",
+        backend,
         "--out",
         dir.to_str().unwrap(),
     ]);
@@ -92,6 +91,11 @@ fn run_writes_cases_and_summary_on_cpu() {
 }
 
 #[test]
+fn run_writes_cases_and_summary_on_cpu() {
+    run_backend("cpu");
+}
+
+#[test]
 fn run_writes_cases_and_summary_on_gpu() {
     if gale::gpu::GpuContext::new().is_err() && !gale::gpu::gpu_required() {
         eprintln!(
@@ -99,23 +103,7 @@ fn run_writes_cases_and_summary_on_gpu() {
         );
         return;
     }
-    let dir = std::env::temp_dir().join(format!("gale-cli-gpu-{}", std::process::id()));
-    let spec = dir.with_extension("toml");
-    std::fs::write(&spec, SPEC).expect("spec");
-    let out = gale(&[
-        "run",
-        spec.to_str().unwrap(),
-        "--backend",
-        "gpu",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    check_outputs(&dir);
+    run_backend("gpu");
 }
 
 #[test]

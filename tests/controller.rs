@@ -6,19 +6,13 @@
 //! pitch-rate limit 8 °/s, and the gain schedule whose gain has halved at
 //! PC_KK = 6.302336° (section 7.2, Figure 7-3).
 
+mod common;
+
 use gale::kernel::controller::{controller_update, torque_law};
 use gale::kernel::types::InstanceState;
-use gale::model::{StepSettings, build};
-use gale::turbine::Turbine;
 
 fn params() -> gale::kernel::types::Params {
-    let s = StepSettings {
-        dt: 0.0125,
-        controller_dt: 0.0125,
-        decimation: 1,
-        chunk_samples: 1,
-    };
-    build(&Turbine::nrel5mw(), &s).expect("model").params
+    common::nrel5mw_model().params
 }
 
 const RPM: f32 = std::f32::consts::PI / 30.0;
