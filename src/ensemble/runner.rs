@@ -82,15 +82,12 @@ pub struct Prepared {
 pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
     let winds = spec.wind_speed_list(origin)?;
     let cases = expand(&winds, spec.seeds, spec.sweep_seed);
-    let turbine = if spec.turbine == "nrel5mw" {
-        Turbine::nrel5mw()
-    } else {
-        let base = std::path::Path::new(origin)
-            .parent()
-            .map(std::path::Path::to_path_buf)
-            .unwrap_or_default();
-        Turbine::load(&base.join(&spec.turbine).display().to_string())?
+    // A built-in name passes through; a path is relative to the spec file.
+    let turbine_ref = match std::path::Path::new(origin).parent() {
+        Some(base) if spec.turbine != "nrel5mw" => base.join(&spec.turbine).display().to_string(),
+        _ => spec.turbine.clone(),
     };
+    let turbine = Turbine::load(&turbine_ref)?;
     let per_sample = (N_CHANNELS * 4 * cases.len()) as u64;
     let chunk_samples = (MAX_OUTPUT_BYTES / per_sample).clamp(1, MAX_CHUNK_SAMPLES as u64) as u32;
     let settings = StepSettings {

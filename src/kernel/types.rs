@@ -111,13 +111,13 @@ pub struct Params {
     pub overspeed: f32,
 }
 
-/// One aerodynamic blade element. WGSL twin: `Element`.
+/// One aerodynamic blade node with its integration weight. WGSL twin: `Element`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Element {
-    /// Radius of the element centre from the shaft axis (m).
+    /// Radius of the node from the shaft axis (m).
     pub r: f32,
-    /// Element length (m).
+    /// Trapezoidal integration weight along the blade (m).
     pub dr: f32,
     /// Chord (m).
     pub chord: f32,
