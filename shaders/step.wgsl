@@ -1,7 +1,8 @@
 // One instance per invocation advanced over a dispatch of fixed RK4 steps.
 // CPU twin: src/kernel/step.rs (same names, same order of operations).
-// Prepended at load time: shared/types.wgsl, shared/bem.wgsl, shared/controller.wgsl,
-// shared/inflow.wgsl.
+// Prepended at load time: shared/types.wgsl, shared/mathf.wgsl, shared/bem.wgsl,
+// shared/controller.wgsl, shared/inflow.wgsl, shared/tower.wgsl, shared/unsteady.wgsl,
+// shared/aero.wgsl.
 
 @group(0) @binding(0) var<storage, read> params: Params;
 @group(0) @binding(1) var<storage, read> elements: array<Element>;
@@ -11,47 +12,13 @@
 @group(0) @binding(5) var<storage, read_write> outputs: array<f32>;
 @group(0) @binding(6) var<uniform> disp: Dispatch;
 @group(0) @binding(7) var<storage, read> wind: array<f32>;
+@group(0) @binding(8) var<storage, read> tower: array<TowerNode>;
+@group(0) @binding(9) var<storage, read_write> aero: array<f32>;
 
 const WORKGROUP_SIZE: u32 = 64u;
 
-struct RotorLoads {
-    thrust: f32,
-    torque: f32,
-    root_mxc1: f32,
-    root_myc1: f32,
-}
-
 fn is_finite(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
-}
-
-fn rotor_loads(p: Params, wind_speed: f32, wbase: u32, x_t: f32, omega: f32, azimuth: f32, pitch: f32) -> RotorLoads {
-    let half_b = 0.5 * f32(p.n_blades);
-    var loads = RotorLoads(0.0, 0.0, 0.0, 0.0);
-    for (var b = 0u; b < p.n_blades; b++) {
-        let psi = azimuth + 2.0 * PI * f32(b) / f32(p.n_blades);
-        let sp = sin(psi);
-        let cp = cos(psi);
-        for (var e = 0u; e < p.n_elements; e++) {
-            let el = elements[e];
-            var vx = wind_speed;
-            var vt = 0.0;
-            if p.wind_mode == 1u {
-                let uvw = field_wind(p, wbase, -el.r * sp, p.hub_height + el.r * cp, x_t);
-                vx = uvw.x;
-                vt = uvw.y * cp + uvw.z * sp;
-            }
-            let inflow = ElementInflow(vx, omega * el.r + vt, el.twist + pitch);
-            let sol = solve_element(el, half_b, p.r_tip, p.r_hub, p.rho, inflow);
-            loads.thrust += sol.f_n * el.dr;
-            loads.torque += sol.f_t * el.r * el.dr;
-            if b == 0u {
-                loads.root_mxc1 += sol.f_t * (el.r - p.r_hub) * el.dr;
-                loads.root_myc1 += sol.f_n * (el.r - p.r_hub) * el.dr;
-            }
-        }
-    }
-    return loads;
 }
 
 fn rotor_accel(p: Params, aero_torque: f32, gen_tq: f32) -> f32 {
@@ -69,6 +36,8 @@ fn write_sample(p: Params, s: InstanceState, loads: RotorLoads, accel: f32, base
     outputs[base + 6u] = (loads.torque - p.inertia_rotor * accel) * 0.001;
     outputs[base + 7u] = loads.root_mxc1 * 0.001;
     outputs[base + 8u] = loads.root_myc1 * 0.001;
+    outputs[base + 9u] = loads.tower_fx * 0.001;
+    outputs[base + 10u] = loads.tower_my * 0.001;
 }
 
 fn field_time(p: Params, d: Dispatch, step: u32, frac: f32) -> f32 {
@@ -88,6 +57,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let dt = p.dt;
     let out0 = inst * p.chunk_samples * N_CHANNELS;
     let wbase = inst * p.wind_slices * p.wind_ny * p.wind_nz * 3u;
+    let abase = inst * p.aero_stride;
     for (var i = 0u; i < d.n_steps; i++) {
         let gstep = d.step0 + i;
         let record = d.record != 0u && i % p.decimation == 0u;
@@ -100,10 +70,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             }
             continue;
         }
-        if gstep % p.ctrl_every == 0u {
+        if p.ctrl_mode == CTRL_BASELINE && gstep % p.ctrl_every == 0u {
             s = controller_update(p, s);
         }
-        let w = case_in.wind_speed;
         let az0 = s.azimuth;
         let om0 = s.omega;
         var x1 = 0.0;
@@ -114,19 +83,36 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             x2 = field_time(p, d, gstep, 0.5);
             x4 = field_time(p, d, gstep, 1.0);
         }
-        let l1 = rotor_loads(p, w, wbase, x1, om0, az0, s.pitch);
+        var inp = RotorInput(case_in.wind_speed, x1, om0, az0, s.pitch, vec3<f32>(0.0, 0.0, 0.0), 0u, dt);
+        var l1 = rotor_loads(p, wbase, abase, inp);
         let a1 = rotor_accel(p, l1.torque, s.gen_tq);
         if record {
+            if (p.aero_flags & AERO_TOWER_DRAG) != 0u {
+                let td = tower_drag(p, wbase, x1, case_in.wind_speed);
+                l1.tower_fx = td.x;
+                l1.tower_my = td.y;
+            }
             write_sample(p, s, l1, a1, base);
         }
         let om2 = om0 + 0.5 * dt * a1;
-        let l2 = rotor_loads(p, w, wbase, x2, om2, az0 + 0.5 * dt * om0, s.pitch);
+        inp.x_t = x2;
+        inp.omega = om2;
+        inp.azimuth = az0 + 0.5 * dt * om0;
+        inp.stage = 1u;
+        let l2 = rotor_loads(p, wbase, abase, inp);
         let a2 = rotor_accel(p, l2.torque, s.gen_tq);
         let om3 = om0 + 0.5 * dt * a2;
-        let l3 = rotor_loads(p, w, wbase, x2, om3, az0 + 0.5 * dt * om2, s.pitch);
+        inp.omega = om3;
+        inp.azimuth = az0 + 0.5 * dt * om2;
+        inp.stage = 2u;
+        let l3 = rotor_loads(p, wbase, abase, inp);
         let a3 = rotor_accel(p, l3.torque, s.gen_tq);
         let om4 = om0 + dt * a3;
-        let l4 = rotor_loads(p, w, wbase, x4, om4, az0 + dt * om3, s.pitch);
+        inp.x_t = x4;
+        inp.omega = om4;
+        inp.azimuth = az0 + dt * om3;
+        inp.stage = 3u;
+        let l4 = rotor_loads(p, wbase, abase, inp);
         let a4 = rotor_accel(p, l4.torque, s.gen_tq);
         s.omega = om0 + dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
         var az = az0 + dt / 6.0 * (om0 + 2.0 * om2 + 2.0 * om3 + om4);

@@ -27,14 +27,21 @@ pub fn make_stepper(
             prep.model.clone(),
             prep.inputs.clone(),
             prep.initial.clone(),
+            prep.initial_aero.clone(),
         )) as Box<dyn Stepper>
     };
     if choice == BackendChoice::Cpu {
         return Ok(cpu());
     }
-    match GpuContext::new()
-        .and_then(|ctx| GpuStepper::new(ctx, &prep.model, &prep.inputs, &prep.initial))
-    {
+    match GpuContext::new().and_then(|ctx| {
+        GpuStepper::new(
+            ctx,
+            &prep.model,
+            &prep.inputs,
+            &prep.initial,
+            &prep.initial_aero,
+        )
+    }) {
         Ok(g) => Ok(Box::new(g)),
         Err(e) if choice == BackendChoice::Auto => {
             note(&format!("no usable GPU ({e}); running on the CPU"));

@@ -3,20 +3,25 @@
 //! of every case is compared, then every statistic and every DEL.
 //!
 //! The instances start away from equilibrium (10 rpm, 3° pitch) so that every channel moves
-//! through a controller transient: a steady start would compare constants.
+//! through a controller transient: a steady start would compare constants. The steady
+//! ensemble also turns the wind 8° off the shaft horizontally and 2° up, so that the skewed
+//! wake and the cyclic inflow act.
 //!
-//! Tolerances, from f32 rounding: both sides run the same f32 operations in the same order,
-//! but the GPU's `sin`, `cos`, `acos` and `exp` differ from Rust's libm by a few ulp
-//! (relative 1e-7..1e-6). The closed loop amplifies such differences: the BEM residual
-//! (converged to a few ulp of φ, `tests/bem_convergence.rs`), the rotor equilibrium and the
-//! PI pitch controller, whose integrator and rate limit turn a 1e-7 speed difference into a
-//! pitch difference that persists. Measured on lavapipe (llvmpipe, Mesa 22.3.6): largest
-//! difference 8.4e-5 of the channel scale, in BldPitch1 at 12 m/s, where the controller
-//! crosses from region 2½ to 3; everything else stays below 2e-5. The bound is 2e-4 of each
-//! channel's scale (its largest magnitude in the case): above the measured 8.4e-5 by a
-//! margin for other drivers, and far below any physical effect (a 0.01 % load error). The
-//! turbulent ensemble (every element sampling a class-B field per RK4 stage) measured 7.7e-5,
-//! in RootMxc1 at 16 m/s, under the same bound.
+//! Tolerances, from f32 rounding: both sides run the same f32 operations in the same order.
+//! `atan2` and `acos`, whose GPU built-ins are loose (lavapipe: 3e-6 and 1.6e-4 rad), are the
+//! kernels' own twins (`kernel::mathf`); the remaining built-ins (`sin`, `cos`, `exp`, `log`,
+//! `tan`) differ from Rust's libm by a few ulp (measured on lavapipe: relative 1e-7..4e-7). The
+//! closed loop amplifies such differences: the BEM residual, the rotor equilibrium and the PI
+//! pitch controller, whose integrator and rate limit turn a 1e-7 speed difference into a pitch
+//! difference that persists. Measured on lavapipe (llvmpipe, Mesa 22.3.6) with every
+//! aerodynamic correction on (tower shadow and drag, skewed wake, dynamic wake and stall, shear,
+//! tilt and precone): largest difference 7.2e-6 of the channel scale in the steady ensemble
+//! (BldPitch1 at 12 m/s, where the controller crosses from region 2½ to 3) and 1.9e-6 in the
+//! turbulent one (RotThrust at 16 m/s). Before the twins, GPU `acos` in the Prandtl factor alone
+//! put 1.5e-4 into RootMxc1; a tower shadow cut off sharply at the tower top put 5.7e-4 into one
+//! sample (the shadow now fades out above the top). The bound is 2e-5 of each channel's scale
+//! (its largest magnitude in the case): nearly three times the measured 7.2e-6, and far below
+//! any physical effect.
 
 #![allow(
     clippy::needless_range_loop,
@@ -39,10 +44,20 @@ decimation = 2
 [initial]
 rotor_speed_rpm = 10.0
 pitch_deg = 3.0
+[aero]
+tower_shadow = true
+tower_drag = true
+skew = true
+dynamic_wake = true
+dynamic_stall = true
+shear = "power"
+shear_exponent = 0.2
+inflow_horizontal_deg = 8.0
+inflow_vertical_deg = 2.0
 "#;
 
 /// Relative tolerance on the scale of each channel (see the module comment).
-const REL_TOL: f64 = 2e-4;
+const REL_TOL: f64 = 2e-5;
 
 #[must_use]
 struct Diff {
@@ -67,7 +82,8 @@ fn dump(name: &str, data: &[Vec<f32>]) -> String {
 }
 
 /// A turbulent ensemble: class B fields on a 9 × 9 grid, every element sampling the field in
-/// the kernels (trilinear, per RK4 stage), three seeds at two wind speeds.
+/// the kernels (trilinear, per RK4 stage), three seeds at two wind speeds; every aerodynamic
+/// correction on (the defaults).
 const TURBULENT: &str = r#"
 name = "parity-turbulent"
 wind_speeds = [9.0, 16.0]
@@ -81,6 +97,12 @@ turbulence_class = "B"
 grid = 9
 size_m = 140.0
 dt_s = 0.1
+[aero]
+tower_shadow = true
+tower_drag = true
+skew = true
+dynamic_wake = true
+dynamic_stall = true
 "#;
 
 #[test]

@@ -3,7 +3,9 @@
 //! GPU run.
 
 use gale::gpu::shaders;
-use gale::kernel::types::{CaseInput, Dispatch, Element, InstanceState, Params, PolarRow};
+use gale::kernel::types::{
+    CaseInput, Dispatch, Element, InstanceState, Params, PolarRow, TowerNode,
+};
 
 fn validate(name: &str, src: &str) -> naga::Module {
     let module = match naga::front::wgsl::parse_str(src) {
@@ -48,6 +50,7 @@ fn shared_structs_match_rust_layout() {
         ("CaseInput", std::mem::size_of::<CaseInput>()),
         ("InstanceState", std::mem::size_of::<InstanceState>()),
         ("Dispatch", std::mem::size_of::<Dispatch>()),
+        ("TowerNode", std::mem::size_of::<TowerNode>()),
     ];
     for (name, rust) in pairs {
         assert_eq!(
@@ -71,6 +74,7 @@ fn shared_struct_fields_match_rust_order() {
         "CaseInput",
         "InstanceState",
         "Dispatch",
+        "TowerNode",
     ] {
         let wgsl: Vec<String> = module
             .types

@@ -13,7 +13,13 @@ struct Coeffs {
     cd: f32,
 }
 
-fn polar_lookup(start: u32, len: u32, alpha_in: f32) -> Coeffs {
+struct PolarCell {
+    lo: u32,
+    hi: u32,
+    t: f32,
+}
+
+fn polar_cell(start: u32, len: u32, alpha_in: f32) -> PolarCell {
     var alpha = alpha_in;
     if alpha > PI {
         alpha -= 2.0 * PI;
@@ -35,14 +41,37 @@ fn polar_lookup(start: u32, len: u32, alpha_in: f32) -> Coeffs {
     }
     let r0 = polars[start + lo];
     let r1 = polars[start + hi];
-    let t = clamp((alpha - r0.alpha) / (r1.alpha - r0.alpha), 0.0, 1.0);
-    return Coeffs(r0.cl + t * (r1.cl - r0.cl), r0.cd + t * (r1.cd - r0.cd));
+    return PolarCell(start + lo, start + hi, clamp((alpha - r0.alpha) / (r1.alpha - r0.alpha), 0.0, 1.0));
+}
+
+fn polar_lookup(start: u32, len: u32, alpha: f32) -> Coeffs {
+    let c = polar_cell(start, len, alpha);
+    let r0 = polars[c.lo];
+    let r1 = polars[c.hi];
+    return Coeffs(r0.cl + c.t * (r1.cl - r0.cl), r0.cd + c.t * (r1.cd - r0.cd));
+}
+
+fn polar_row(start: u32, len: u32, alpha: f32) -> PolarRow {
+    let c = polar_cell(start, len, alpha);
+    let r0 = polars[c.lo];
+    let r1 = polars[c.hi];
+    let t = c.t;
+    return PolarRow(
+        r0.alpha + t * (r1.alpha - r0.alpha),
+        r0.cl + t * (r1.cl - r0.cl),
+        r0.cd + t * (r1.cd - r0.cd),
+        r0.cm + t * (r1.cm - r0.cm),
+        r0.f_st + t * (r1.f_st - r0.f_st),
+        r0.cl_fs + t * (r1.cl_fs - r0.cl_fs),
+        r0.cl_inv + t * (r1.cl_inv - r0.cl_inv),
+        0.0,
+    );
 }
 
 fn prandtl(half_b: f32, r: f32, r_tip: f32, r_hub: f32, sphi_abs: f32) -> f32 {
     let ftip = half_b * (r_tip - r) / (r * sphi_abs);
     let fhub = half_b * (r - r_hub) / (r_hub * sphi_abs);
-    let f = (2.0 / PI) * acos(exp(-ftip)) * ((2.0 / PI) * acos(exp(-fhub)));
+    let f = (2.0 / PI) * acos_k(exp(-ftip)) * ((2.0 / PI) * acos_k(exp(-fhub)));
     return max(f, 1e-6);
 }
 

@@ -5,7 +5,22 @@ const MAX_POLAR_ROWS: u32 = 257u;
 const POLAR_SEARCH_STEPS: u32 = 8u;
 const BEM_ITERATIONS: u32 = 20u;
 const BEM_BISECTIONS: u32 = 6u;
-const N_CHANNELS: u32 = 9u;
+const N_CHANNELS: u32 = 11u;
+const MAX_TOWER_NODES: u32 = 32u;
+const AERO_STATES: u32 = 5u;
+
+const AERO_TOWER_SHADOW: u32 = 1u;
+const AERO_TOWER_DRAG: u32 = 2u;
+const AERO_SKEW: u32 = 4u;
+const AERO_DYNAMIC_WAKE: u32 = 8u;
+const AERO_DYNAMIC_STALL: u32 = 16u;
+
+const SHEAR_NONE: u32 = 0u;
+const SHEAR_POWER: u32 = 1u;
+const SHEAR_LOG: u32 = 2u;
+
+const CTRL_BASELINE: u32 = 0u;
+const CTRL_FIXED: u32 = 1u;
 
 const STATUS_OK: u32 = 0u;
 const STATUS_NON_FINITE: u32 = 1u;
@@ -61,6 +76,22 @@ struct Params {
     wind_dz: f32,
     wind_dt: f32,
     hub_height: f32,
+    aero_flags: u32,
+    ctrl_mode: u32,
+    shear_law: u32,
+    n_tower: u32,
+    shear_exp: f32,
+    roughness: f32,
+    flow_h: f32,
+    flow_v: f32,
+    tilt: f32,
+    precone: f32,
+    overhang: f32,
+    tower_height: f32,
+    dw_k: f32,
+    ds_chords: f32,
+    skew_factor: f32,
+    aero_stride: u32,
 }
 
 // Rust twin: kernel::types::Element
@@ -81,6 +112,18 @@ struct PolarRow {
     cl: f32,
     cd: f32,
     cm: f32,
+    f_st: f32,
+    cl_fs: f32,
+    cl_inv: f32,
+    pad0: f32,
+}
+
+// Rust twin: kernel::types::TowerNode
+struct TowerNode {
+    z: f32,
+    d: f32,
+    cd: f32,
+    dz: f32,
 }
 
 // Rust twin: kernel::types::CaseInput

@@ -67,6 +67,7 @@ pub fn run(args: &Args) -> Result<()> {
             decimation: 1,
             chunk_samples: 1,
             wind: None,
+            aero: gale::model::AeroSettings::default(),
         },
     )?;
     let mut w = csv::Writer::from_writer(Vec::new());

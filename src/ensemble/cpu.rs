@@ -15,15 +15,23 @@ pub struct CpuStepper {
     model: ModelData,
     cases: Vec<CaseInput>,
     states: Vec<InstanceState>,
+    aero: Vec<f32>,
 }
 
 impl CpuStepper {
-    /// A stepper for these instances, starting from `states`.
-    pub fn new(model: ModelData, cases: Vec<CaseInput>, states: Vec<InstanceState>) -> CpuStepper {
+    /// A stepper for these instances, starting from `states` and the aerodynamic element
+    /// states `aero` (`aero_stride` values per instance).
+    pub fn new(
+        model: ModelData,
+        cases: Vec<CaseInput>,
+        states: Vec<InstanceState>,
+        aero: Vec<f32>,
+    ) -> CpuStepper {
         CpuStepper {
             model,
             cases,
             states,
+            aero,
         }
     }
 }
@@ -46,14 +54,25 @@ impl Stepper for CpuStepper {
         } else {
             0
         };
+        let stride = p.aero_stride as usize;
+        let buffers = m.buffers();
+        let aero_parts: Vec<&mut [f32]> = if stride > 0 {
+            self.aero.chunks_mut(stride).collect()
+        } else {
+            self.states
+                .iter()
+                .map(|_| <&mut [f32]>::default())
+                .collect()
+        };
         self.states
             .par_iter_mut()
             .zip(self.cases.par_iter())
             .zip(out.par_chunks_mut(per))
+            .zip(aero_parts.into_par_iter())
             .enumerate()
-            .for_each(|(i, ((s, c), o))| {
+            .for_each(|(i, (((s, c), o), a))| {
                 let w = &wind[(i * per_wind).min(wind.len())..((i + 1) * per_wind).min(wind.len())];
-                step_instance(p, &m.elements, &m.polars, c, w, s, d, o)
+                step_instance(&buffers, c, w, a, s, d, o)
             });
         Ok(())
     }

@@ -1,5 +1,6 @@
 //! Ensembles: specs, case expansion and the lockstep runners.
 
+pub mod aero;
 pub mod aggregate;
 pub mod cases;
 pub mod cpu;

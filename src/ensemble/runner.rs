@@ -76,6 +76,8 @@ pub struct Prepared {
     pub inputs: Vec<CaseInput>,
     /// Initial states.
     pub initial: Vec<InstanceState>,
+    /// Initial aerodynamic element states, `model.params.aero_stride` values per instance.
+    pub initial_aero: Vec<f32>,
     /// Wöhler exponent of each channel (-).
     pub wohler: Vec<f64>,
     /// Turbulent inflow, if any.
@@ -92,6 +94,13 @@ impl Prepared {
             model: self.model.clone(),
             inputs: indices.iter().map(|&i| self.inputs[i]).collect(),
             initial: indices.iter().map(|&i| self.initial[i]).collect(),
+            initial_aero: indices
+                .iter()
+                .flat_map(|&i| {
+                    let n = self.model.params.aero_stride as usize;
+                    self.initial_aero[i * n..(i + 1) * n].iter().copied()
+                })
+                .collect(),
             wohler: self.wohler.clone(),
             wind: self.wind.clone(),
         }
@@ -146,6 +155,7 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
         decimation: spec.decimation,
         chunk_samples,
         wind: wind.as_ref().map(|w| w.layout),
+        aero: spec.aero.settings(),
     };
     let model = model::build(&turbine, &settings).map_err(|source| RunError::Model {
         origin: origin.to_string(),
@@ -167,9 +177,14 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
             pad0: 0,
         })
         .collect();
-    let initial = inputs
+    let initial: Vec<InstanceState> = inputs
         .par_iter()
         .map(|c| model::initial_state(&model, c.wind_speed, &over))
+        .collect();
+    let initial_aero = inputs
+        .par_iter()
+        .zip(initial.par_iter())
+        .flat_map_iter(|(c, s)| model::initial_aero(&model, c.wind_speed, s))
         .collect();
     Ok(Prepared {
         spec: spec.clone(),
@@ -177,6 +192,7 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
         model,
         inputs,
         initial,
+        initial_aero,
         wohler: spec.wohler_exponents(),
         wind,
     })

@@ -195,6 +195,9 @@ pub struct Spec {
     /// Structural model per component.
     #[serde(default)]
     pub model: ModelSpec,
+    /// Aerodynamic corrections and steady inflow.
+    #[serde(default)]
+    pub aero: super::aero::AeroSpec,
     /// Case ids whose analysed time series are written (CSV and OpenFAST `.out`).
     #[serde(default)]
     pub timeseries: Vec<String>,
@@ -442,6 +445,9 @@ impl Spec {
                     ),
                 ));
             }
+        }
+        if let Err((key, message)) = self.aero.validate() {
+            return Err(bad(key, message));
         }
         if let Some(r) = self.initial.rotor_speed_rpm
             && !(0.0..=30.0).contains(&r)

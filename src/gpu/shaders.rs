@@ -6,6 +6,11 @@ pub const TYPES: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/shaders/shared/types.wgsl"
 ));
+/// `shaders/shared/mathf.wgsl`: twin of `kernel::mathf`.
+pub const MATHF: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/shaders/shared/mathf.wgsl"
+));
 /// `shaders/shared/bem.wgsl`: twin of `kernel::bem`.
 pub const BEM: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -21,12 +26,30 @@ pub const INFLOW: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/shaders/shared/inflow.wgsl"
 ));
+/// `shaders/shared/tower.wgsl`: twin of `kernel::tower`.
+pub const TOWER: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/shaders/shared/tower.wgsl"
+));
+/// `shaders/shared/unsteady.wgsl`: twin of `kernel::unsteady`.
+pub const UNSTEADY: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/shaders/shared/unsteady.wgsl"
+));
+/// `shaders/shared/aero.wgsl`: twin of `kernel::aero`.
+pub const AERO: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/shaders/shared/aero.wgsl"
+));
 /// `shaders/step.wgsl`: twin of `kernel::step`.
 pub const STEP: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/step.wgsl"));
 
 /// The full source of the step stage.
 pub fn step_source() -> String {
-    [TYPES, BEM, CONTROLLER, INFLOW, STEP].join("\n")
+    [
+        TYPES, MATHF, BEM, CONTROLLER, INFLOW, TOWER, UNSTEADY, AERO, STEP,
+    ]
+    .join("\n")
 }
 
 /// Every stage as (name, full source), for validation.

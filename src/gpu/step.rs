@@ -36,15 +36,24 @@ pub const LAVAPIPE_LOOP_BUDGET: u32 = 60_000;
 
 /// Most steps one dispatch may take. On a CPU (software) adapter the step loop must stay
 /// within [`LAVAPIPE_LOOP_BUDGET`] iterations of its inner loops: per step, 4 RK4 stages ×
-/// blades × elements, each element taking `BEM_ITERATIONS` + 1 loop trips, and 3 more for
-/// the field sampling. Rounded down to
+/// blades × elements, each element taking `BEM_ITERATIONS` + 1 loop trips, 3 more for the
+/// field sampling, one per tower node for the shadow's diameter and two per element state,
+/// plus one per tower node for the drag of a recorded step. Rounded down to
 /// whole output intervals so that samples stay on the global decimation grid.
 pub fn max_steps_per_dispatch(software: bool, p: &crate::kernel::types::Params) -> u32 {
     if !software {
         return u32::MAX;
     }
-    let per_step =
-        4 * p.n_blades * (p.n_elements * (crate::kernel::types::BEM_ITERATIONS + 4) + 1) + 8;
+    let per_step = 4
+        * p.n_blades
+        * (p.n_elements
+            * (crate::kernel::types::BEM_ITERATIONS
+                + 4
+                + p.n_tower
+                + 2 * crate::kernel::types::AERO_STATES as u32)
+            + 1)
+        + p.n_tower
+        + 8;
     let steps = (LAVAPIPE_LOOP_BUDGET / per_step).max(1);
     (steps / p.decimation * p.decimation).max(p.decimation)
 }
@@ -81,6 +90,7 @@ impl GpuStepper {
         model: &ModelData,
         cases: &[CaseInput],
         states: &[InstanceState],
+        aero: &[f32],
     ) -> Result<GpuStepper, GpuError> {
         let n = cases.len() as u32;
         let out_len = (n as u64) * model.params.chunk_samples as u64 * N_CHANNELS as u64 * 4;
@@ -131,6 +141,27 @@ impl GpuStepper {
                 usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             });
+            let tower = storage(
+                &ctx,
+                "tower",
+                bytemuck::cast_slice(if model.tower.is_empty() {
+                    &[crate::kernel::types::TowerNode {
+                        z: 0.0,
+                        d: 1.0,
+                        cd: 0.0,
+                        dz: 0.0,
+                    }]
+                } else {
+                    model.tower.as_slice()
+                }),
+                copy,
+            );
+            let aero_buf = storage(
+                &ctx,
+                "aero",
+                bytemuck::cast_slice(if aero.is_empty() { &[0.0f32; 4] } else { aero }),
+                copy,
+            );
             let p = &model.params;
             let wind_len = if p.wind_mode == 1 {
                 n as u64 * (p.wind_slices * p.wind_ny * p.wind_nz * 3) as u64 * 4
@@ -153,6 +184,8 @@ impl GpuStepper {
                 &out_buf,
                 &dispatch_buf,
                 &wind_buf,
+                &tower,
+                &aero_buf,
             ]
             .iter()
             .enumerate()

@@ -8,6 +8,7 @@
 //! lockstep. Read this file next to the WGSL: same names, same order of operations.
 
 use super::clampf;
+use super::mathf::acos_k;
 use super::types::{BEM_BISECTIONS, BEM_ITERATIONS, Element, POLAR_SEARCH_STEPS, PolarRow};
 
 use std::f32::consts::PI;
@@ -30,9 +31,20 @@ pub struct Coeffs {
     pub cd: f32,
 }
 
-/// Linear interpolation of a polar at `alpha` (rad), wrapped into -π..π, by a fixed-step
-/// binary search over rows `start..start + len`.
-pub fn polar_lookup(polars: &[PolarRow], start: u32, len: u32, alpha_in: f32) -> Coeffs {
+/// Where an angle of attack falls in a polar: the bracketing rows and the fraction between.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PolarCell {
+    /// Index of the lower row in the polar table (-).
+    pub lo: usize,
+    /// Index of the upper row (-).
+    pub hi: usize,
+    /// Fraction from the lower to the upper row, 0..1 (-).
+    pub t: f32,
+}
+
+/// Locates `alpha` (rad), wrapped into -π..π, in rows `start..start + len` by a fixed-step
+/// binary search.
+pub fn polar_cell(polars: &[PolarRow], start: u32, len: u32, alpha_in: f32) -> PolarCell {
     let mut alpha = alpha_in;
     if alpha > PI {
         alpha -= 2.0 * PI;
@@ -54,10 +66,40 @@ pub fn polar_lookup(polars: &[PolarRow], start: u32, len: u32, alpha_in: f32) ->
     }
     let r0 = polars[(start + lo) as usize];
     let r1 = polars[(start + hi) as usize];
-    let t = clampf((alpha - r0.alpha) / (r1.alpha - r0.alpha), 0.0, 1.0);
+    PolarCell {
+        lo: (start + lo) as usize,
+        hi: (start + hi) as usize,
+        t: clampf((alpha - r0.alpha) / (r1.alpha - r0.alpha), 0.0, 1.0),
+    }
+}
+
+/// Lift and drag of a polar at `alpha` (rad), linearly interpolated.
+pub fn polar_lookup(polars: &[PolarRow], start: u32, len: u32, alpha: f32) -> Coeffs {
+    let c = polar_cell(polars, start, len, alpha);
+    let r0 = polars[c.lo];
+    let r1 = polars[c.hi];
     Coeffs {
+        cl: r0.cl + c.t * (r1.cl - r0.cl),
+        cd: r0.cd + c.t * (r1.cd - r0.cd),
+    }
+}
+
+/// Every column of a polar at `alpha` (rad), linearly interpolated (the angle column is
+/// `alpha` wrapped as the lookup wraps it).
+pub fn polar_row(polars: &[PolarRow], start: u32, len: u32, alpha: f32) -> PolarRow {
+    let c = polar_cell(polars, start, len, alpha);
+    let r0 = polars[c.lo];
+    let r1 = polars[c.hi];
+    let t = c.t;
+    PolarRow {
+        alpha: r0.alpha + t * (r1.alpha - r0.alpha),
         cl: r0.cl + t * (r1.cl - r0.cl),
         cd: r0.cd + t * (r1.cd - r0.cd),
+        cm: r0.cm + t * (r1.cm - r0.cm),
+        f_st: r0.f_st + t * (r1.f_st - r0.f_st),
+        cl_fs: r0.cl_fs + t * (r1.cl_fs - r0.cl_fs),
+        cl_inv: r0.cl_inv + t * (r1.cl_inv - r0.cl_inv),
+        pad0: 0.0,
     }
 }
 
@@ -65,7 +107,7 @@ pub fn polar_lookup(polars: &[PolarRow], start: u32, len: u32, alpha_in: f32) ->
 pub fn prandtl(half_b: f32, r: f32, r_tip: f32, r_hub: f32, sphi_abs: f32) -> f32 {
     let ftip = half_b * (r_tip - r) / (r * sphi_abs);
     let fhub = half_b * (r - r_hub) / (r_hub * sphi_abs);
-    let f = (2.0 / PI) * (-ftip).exp().acos() * ((2.0 / PI) * (-fhub).exp().acos());
+    let f = (2.0 / PI) * acos_k((-ftip).exp()) * ((2.0 / PI) * acos_k((-fhub).exp()));
     f.max(1e-6)
 }
 

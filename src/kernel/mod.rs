@@ -2,14 +2,19 @@
 //!
 //! Each file here mirrors a file of `shaders/` of the same name: `types` ↔
 //! `shared/types.wgsl`, `bem` ↔ `shared/bem.wgsl`, `controller` ↔ `shared/controller.wgsl`,
-//! `inflow` ↔ `shared/inflow.wgsl`, `step` ↔ `step.wgsl`. Plain loops, f32, fixed-size work, no allocation: the two sides are
+//! `inflow` ↔ `shared/inflow.wgsl`, `mathf` ↔ `shared/mathf.wgsl`, `tower` ↔ `shared/tower.wgsl`, `unsteady` ↔
+//! `shared/unsteady.wgsl`, `aero` ↔ `shared/aero.wgsl`, `step` ↔ `step.wgsl`. Plain loops, f32, fixed-size work, no allocation: the two sides are
 //! meant to be read side by side and to compute the same function.
 
+pub mod aero;
 pub mod bem;
 pub mod controller;
 pub mod inflow;
+pub mod mathf;
 pub mod step;
+pub mod tower;
 pub mod types;
+pub mod unsteady;
 
 /// WGSL's `clamp(e, lo, hi)`, defined as `min(max(e, lo), hi)`. Unlike `f32::clamp` it never
 /// panics (a NaN bound in a diverging instance must not abort the sweep).

@@ -2,86 +2,23 @@
 //!
 //! Continuous states: rotor azimuth and speed. The controller's commands (generator torque,
 //! collective pitch) are discrete states, updated every `ctrl_every` steps and held between
-//! updates. Output samples are taken at the start of a step, from the first RK4 stage.
+//! updates. The aerodynamic element states (dynamic wake and stall) advance with the same
+//! RK4 stages inside `aero::rotor_loads`. Output samples are taken at the start of a step,
+//! from the first RK4 stage.
 
 #![expect(
-    clippy::needless_range_loop,
     clippy::manual_is_multiple_of,
     reason = "kept comparable to the shader"
 )]
 
-use super::bem::{ElementInflow, solve_element};
+use super::aero::{Buffers, RotorInput, RotorLoads, rotor_loads, tower_drag};
 use super::controller::controller_update;
-use super::inflow::field_wind;
 use super::types::{
-    CaseInput, Dispatch, Element, InstanceState, N_CHANNELS, Params, PolarRow, STATUS_NON_FINITE,
-    STATUS_OK, STATUS_OVERSPEED,
+    AERO_TOWER_DRAG, CTRL_BASELINE, CaseInput, Dispatch, InstanceState, N_CHANNELS, Params,
+    STATUS_NON_FINITE, STATUS_OK, STATUS_OVERSPEED,
 };
 
 use std::f32::consts::PI;
-
-/// Aerodynamic loads on the rotor at one state.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct RotorLoads {
-    /// Rotor thrust along the shaft (N).
-    pub thrust: f32,
-    /// Aerodynamic torque about the shaft (N·m).
-    pub torque: f32,
-    /// Blade-1 root moment from in-plane forces (N·m).
-    pub root_mxc1: f32,
-    /// Blade-1 root moment from out-of-plane forces (N·m).
-    pub root_myc1: f32,
-}
-
-/// Sums the element loads of every blade. Steady inflow (`wind_mode` 0): the axial speed is
-/// the case's wind speed and the tangential speed Ω·r. Field inflow (`wind_mode` 1): each
-/// element samples the field at its position, blade b at azimuth ψ = azimuth + 2πb/B
-/// (0 = up, turning clockwise seen from upwind: y = −r sin ψ, z = z_hub + r cos ψ); the axial
-/// speed is u and the tangential speed Ω·r + v cos ψ + w sin ψ. `x_t` is the field time in
-/// slices from the first slice of `wind`.
-#[allow(clippy::too_many_arguments)]
-pub fn rotor_loads(
-    p: &Params,
-    elements: &[Element],
-    polars: &[PolarRow],
-    wind_speed: f32,
-    wind: &[f32],
-    x_t: f32,
-    omega: f32,
-    azimuth: f32,
-    pitch: f32,
-) -> RotorLoads {
-    let half_b = 0.5 * p.n_blades as f32;
-    let mut loads = RotorLoads::default();
-    for b in 0..p.n_blades as usize {
-        let psi = azimuth + 2.0 * PI * b as f32 / p.n_blades as f32;
-        let sp = psi.sin();
-        let cp = psi.cos();
-        for e in 0..p.n_elements as usize {
-            let el = elements[e];
-            let mut vx = wind_speed;
-            let mut vt = 0.0f32;
-            if p.wind_mode == 1 {
-                let uvw = field_wind(p, wind, -el.r * sp, p.hub_height + el.r * cp, x_t);
-                vx = uvw[0];
-                vt = uvw[1] * cp + uvw[2] * sp;
-            }
-            let inflow = ElementInflow {
-                vx,
-                vy: omega * el.r + vt,
-                theta: el.twist + pitch,
-            };
-            let sol = solve_element(&el, polars, half_b, p.r_tip, p.r_hub, p.rho, &inflow);
-            loads.thrust += sol.f_n * el.dr;
-            loads.torque += sol.f_t * el.r * el.dr;
-            if b == 0 {
-                loads.root_mxc1 += sol.f_t * (el.r - p.r_hub) * el.dr;
-                loads.root_myc1 += sol.f_n * (el.r - p.r_hub) * el.dr;
-            }
-        }
-    }
-    loads
-}
 
 /// Rotor angular acceleration (rad/s²) from aerodynamic torque (N·m) and generator torque on
 /// the high-speed shaft (N·m), through a rigid lossless gearbox.
@@ -108,6 +45,8 @@ pub fn write_sample(
     out[base + 6] = (loads.torque - p.inertia_rotor * accel) * 0.001;
     out[base + 7] = loads.root_mxc1 * 0.001;
     out[base + 8] = loads.root_myc1 * 0.001;
+    out[base + 9] = loads.tower_fx * 0.001;
+    out[base + 10] = loads.tower_my * 0.001;
 }
 
 /// Field time (in slices from the chunk's first slice) at simulation time
@@ -118,18 +57,18 @@ pub fn field_time(p: &Params, d: &Dispatch, step: u32, frac: f32) -> f32 {
 
 /// Advances one instance over the steps of a dispatch; `out` is this instance's slice of the
 /// output buffer (`chunk_samples * N_CHANNELS` values), `wind` its slice of the wind buffer
-/// (empty in steady mode).
-#[allow(clippy::too_many_arguments)]
+/// (empty in steady mode), `aero` its slice of the aerodynamic-state buffer (`aero_stride`
+/// values).
 pub fn step_instance(
-    p: &Params,
-    elements: &[Element],
-    polars: &[PolarRow],
+    m: &Buffers,
     case: &CaseInput,
     wind: &[f32],
+    aero: &mut [f32],
     s: &mut InstanceState,
     d: &Dispatch,
     out: &mut [f32],
 ) {
+    let p = m.p;
     let dt = p.dt;
     for i in 0..d.n_steps {
         let step = d.step0 + i;
@@ -143,10 +82,9 @@ pub fn step_instance(
             }
             continue;
         }
-        if step % p.ctrl_every == 0 {
+        if p.ctrl_mode == CTRL_BASELINE && step % p.ctrl_every == 0 {
             controller_update(p, s);
         }
-        let w = case.wind_speed;
         let az0 = s.azimuth;
         let om0 = s.omega;
         let (x1, x2, x4) = if p.wind_mode == 1 {
@@ -158,49 +96,45 @@ pub fn step_instance(
         } else {
             (0.0, 0.0, 0.0)
         };
-        let l1 = rotor_loads(p, elements, polars, w, wind, x1, om0, az0, s.pitch);
+        let mut inp = RotorInput {
+            wind_speed: case.wind_speed,
+            x_t: x1,
+            omega: om0,
+            azimuth: az0,
+            pitch: s.pitch,
+            hub_vel: [0.0; 3],
+            stage: 0,
+            dt,
+        };
+        let mut l1 = rotor_loads(m, wind, aero, &inp);
         let a1 = rotor_accel(p, l1.torque, s.gen_tq);
         if record {
+            if (p.aero_flags & AERO_TOWER_DRAG) != 0 {
+                let td = tower_drag(m, wind, x1, case.wind_speed);
+                l1.tower_fx = td[0];
+                l1.tower_my = td[1];
+            }
             write_sample(p, s, &l1, a1, out, base);
         }
         let om2 = om0 + 0.5 * dt * a1;
-        let l2 = rotor_loads(
-            p,
-            elements,
-            polars,
-            w,
-            wind,
-            x2,
-            om2,
-            az0 + 0.5 * dt * om0,
-            s.pitch,
-        );
+        inp.x_t = x2;
+        inp.omega = om2;
+        inp.azimuth = az0 + 0.5 * dt * om0;
+        inp.stage = 1;
+        let l2 = rotor_loads(m, wind, aero, &inp);
         let a2 = rotor_accel(p, l2.torque, s.gen_tq);
         let om3 = om0 + 0.5 * dt * a2;
-        let l3 = rotor_loads(
-            p,
-            elements,
-            polars,
-            w,
-            wind,
-            x2,
-            om3,
-            az0 + 0.5 * dt * om2,
-            s.pitch,
-        );
+        inp.omega = om3;
+        inp.azimuth = az0 + 0.5 * dt * om2;
+        inp.stage = 2;
+        let l3 = rotor_loads(m, wind, aero, &inp);
         let a3 = rotor_accel(p, l3.torque, s.gen_tq);
         let om4 = om0 + dt * a3;
-        let l4 = rotor_loads(
-            p,
-            elements,
-            polars,
-            w,
-            wind,
-            x4,
-            om4,
-            az0 + dt * om3,
-            s.pitch,
-        );
+        inp.x_t = x4;
+        inp.omega = om4;
+        inp.azimuth = az0 + dt * om3;
+        inp.stage = 3;
+        let l4 = rotor_loads(m, wind, aero, &inp);
         let a4 = rotor_accel(p, l4.torque, s.gen_tq);
         s.omega = om0 + dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
         let mut az = az0 + dt / 6.0 * (om0 + 2.0 * om2 + 2.0 * om3 + om4);

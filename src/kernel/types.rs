@@ -23,7 +23,38 @@ pub const MAX_BLADES: usize = 3;
 /// Most aerodynamic elements per blade.
 pub const MAX_ELEMENTS: usize = 64;
 /// Number of output channels per sample (see `model::channels`).
-pub const N_CHANNELS: usize = 9;
+pub const N_CHANNELS: usize = 11;
+/// Most tower nodes of the tower aerodynamics (shadow diameter and drag).
+pub const MAX_TOWER_NODES: usize = 32;
+/// Aerodynamic states per blade element: the dynamic-wake filter (intermediate and filtered
+/// induced velocity, axial and tangential: 4) and the dynamic-stall separation function (1).
+pub const AERO_STATES: usize = 5;
+
+/// `Params::aero_flags` bit: potential-flow tower shadow upwind, wake deficit downwind.
+pub const AERO_TOWER_SHADOW: u32 = 1;
+/// `Params::aero_flags` bit: drag loads on the tower nodes.
+pub const AERO_TOWER_DRAG: u32 = 2;
+/// `Params::aero_flags` bit: Pitt-Peters skewed-wake correction of the axial induction.
+pub const AERO_SKEW: u32 = 4;
+/// `Params::aero_flags` bit: Øye's two-time-constant dynamic wake.
+pub const AERO_DYNAMIC_WAKE: u32 = 8;
+/// `Params::aero_flags` bit: Øye's dynamic stall (separation-function lag).
+pub const AERO_DYNAMIC_STALL: u32 = 16;
+/// Every correction on: the defaults of a load calculation.
+pub const AERO_ALL: u32 =
+    AERO_TOWER_SHADOW | AERO_TOWER_DRAG | AERO_SKEW | AERO_DYNAMIC_WAKE | AERO_DYNAMIC_STALL;
+
+/// `Params::shear_law`: uniform wind over the rotor.
+pub const SHEAR_NONE: u32 = 0;
+/// `Params::shear_law`: power law V(z) = V_hub (z / z_hub)^α.
+pub const SHEAR_POWER: u32 = 1;
+/// `Params::shear_law`: logarithmic law V(z) = V_hub ln(z / z0) / ln(z_hub / z0).
+pub const SHEAR_LOG: u32 = 2;
+
+/// `Params::ctrl_mode`: the baseline controller.
+pub const CTRL_BASELINE: u32 = 0;
+/// `Params::ctrl_mode`: pitch and generator torque held at their initial values.
+pub const CTRL_FIXED: u32 = 1;
 
 /// Instance status: integrating normally.
 pub const STATUS_OK: u32 = 0;
@@ -129,6 +160,39 @@ pub struct Params {
     pub wind_dt: f32,
     /// Hub height: the rotor centre the blade elements turn about (m).
     pub hub_height: f32,
+    /// Aerodynamic corrections switched on: `AERO_*` bits (-).
+    pub aero_flags: u32,
+    /// Controller: `CTRL_BASELINE` or `CTRL_FIXED` (-).
+    pub ctrl_mode: u32,
+    /// Steady-wind profile: `SHEAR_NONE`, `SHEAR_POWER` or `SHEAR_LOG` (-).
+    pub shear_law: u32,
+    /// Tower nodes in the tower buffer (-).
+    pub n_tower: u32,
+    /// Power-law shear exponent α (-).
+    pub shear_exp: f32,
+    /// Roughness length z0 of the logarithmic profile (m).
+    pub roughness: f32,
+    /// Horizontal inflow angle: the wind vector turned from +x towards +y (rad).
+    pub flow_h: f32,
+    /// Vertical inflow angle (upflow): the wind vector turned from +x towards +z (rad).
+    pub flow_v: f32,
+    /// Shaft tilt, upwind end up (rad); ElastoDyn's ShftTilt with the sign reversed.
+    pub tilt: f32,
+    /// Precone, blades coned upwind (rad); ElastoDyn's PreCone with the sign reversed.
+    pub precone: f32,
+    /// Distance from the yaw axis to the rotor centre along the shaft, upwind (m).
+    pub overhang: f32,
+    /// Tower-top height: no tower shadow above it (m).
+    pub tower_height: f32,
+    /// Øye dynamic-wake constant k of the first filter (-), 0.6.
+    pub dw_k: f32,
+    /// Øye dynamic-stall time constant in chords travelled: τ = this · c / W (-), 4.
+    pub ds_chords: f32,
+    /// Pitt-Peters skewed-wake factor (-), 15π/32.
+    pub skew_factor: f32,
+    /// Floats per instance in the aerodynamic-state buffer (-): 3 ·
+    /// `n_blades` · `n_elements` · `AERO_STATES` when a state-carrying correction is on, else 0.
+    pub aero_stride: u32,
 }
 
 /// One aerodynamic blade node with its integration weight. WGSL twin: `Element`.
@@ -165,6 +229,28 @@ pub struct PolarRow {
     pub cd: f32,
     /// Pitching-moment coefficient (-).
     pub cm: f32,
+    /// Static separation function f_st of Øye's dynamic-stall model (-), 0..1.
+    pub f_st: f32,
+    /// Lift coefficient of the fully separated flow (-).
+    pub cl_fs: f32,
+    /// Lift coefficient of the inviscid, fully attached flow (-).
+    pub cl_inv: f32,
+    /// Unused.
+    pub pad0: f32,
+}
+
+/// One tower node of the tower aerodynamics. WGSL twin: `TowerNode`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct TowerNode {
+    /// Height above the tower base (m).
+    pub z: f32,
+    /// Outer diameter (m).
+    pub d: f32,
+    /// Drag coefficient (-).
+    pub cd: f32,
+    /// Trapezoidal integration weight along the tower (m).
+    pub dz: f32,
 }
 
 /// Per-instance inputs that do not change during a run. WGSL twin: `CaseInput`.

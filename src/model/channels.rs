@@ -91,6 +91,18 @@ pub const CHANNELS: [Channel; N_CHANNELS] = [
         description: "blade 1 root out-of-plane bending moment from aerodynamic forces, positive downwind",
         family: Family::Blade,
     },
+    Channel {
+        name: "TwrAeroFxt",
+        units: "kN",
+        description: "aerodynamic drag on the tower, along x (downwind); gale's channel (AeroDyn gives it per node)",
+        family: Family::Steel,
+    },
+    Channel {
+        name: "TwrAeroMyt",
+        units: "kN-m",
+        description: "moment of the tower drag about the tower base, about y (positive for downwind drag); gale's channel",
+        family: Family::Steel,
+    },
 ];
 
 /// Index of a channel by name.

@@ -1,9 +1,9 @@
 //! Initial states: the steady operating point of the controlled rotor at a wind speed, so
 //! that the transient before the analysed window is short.
 
+use crate::kernel::aero::{Buffers, RotorInput, STAGE_INIT, STAGE_READ, rotor_loads};
 use crate::kernel::controller::torque_law;
-use crate::kernel::step::rotor_loads;
-use crate::kernel::types::{InstanceState, STATUS_OK};
+use crate::kernel::types::{AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, InstanceState, STATUS_OK};
 
 use super::ModelData;
 
@@ -17,25 +17,65 @@ pub struct InitialOverride {
     pub pitch: Option<f64>,
 }
 
-/// Aerodynamic torque (N·m) at a rotor speed (rad/s) and pitch (rad).
+/// Aerodynamic torque (N·m) at a rotor speed (rad/s) and pitch (rad), azimuth 0.
 fn aero_torque(m: &ModelData, wind: f32, omega: f32, pitch: f32) -> f32 {
-    // The operating point of the mean wind: steady inflow whatever the run uses.
+    // The operating point of the mean wind: steady inflow whatever the run uses, and the
+    // quasi-steady aerodynamics (which the unsteady states equal in steady flow).
+    let steady = crate::kernel::types::Params {
+        wind_mode: 0,
+        aero_flags: m.params.aero_flags & !(AERO_DYNAMIC_WAKE | AERO_DYNAMIC_STALL),
+        aero_stride: 0,
+        ..m.params
+    };
+    let buffers = Buffers {
+        p: &steady,
+        ..m.buffers()
+    };
+    rotor_loads(
+        &buffers,
+        &[],
+        &mut [],
+        &RotorInput {
+            wind_speed: wind,
+            omega,
+            pitch,
+            stage: STAGE_READ,
+            ..RotorInput::default()
+        },
+    )
+    .torque
+}
+
+/// The aerodynamic element states an instance starts from (`aero_stride` values): every
+/// element at its quasi-steady equilibrium at the instance's initial state, in the steady
+/// inflow of the mean wind `wind` (m/s).
+pub fn initial_aero(m: &ModelData, wind: f32, s: &InstanceState) -> Vec<f32> {
+    let mut aero = vec![0.0f32; m.params.aero_stride as usize];
+    if aero.is_empty() {
+        return aero;
+    }
     let steady = crate::kernel::types::Params {
         wind_mode: 0,
         ..m.params
     };
+    let buffers = Buffers {
+        p: &steady,
+        ..m.buffers()
+    };
     rotor_loads(
-        &steady,
-        &m.elements,
-        &m.polars,
-        wind,
+        &buffers,
         &[],
-        0.0,
-        omega,
-        0.0,
-        pitch,
-    )
-    .torque
+        &mut aero,
+        &RotorInput {
+            wind_speed: wind,
+            omega: s.omega,
+            azimuth: s.azimuth,
+            pitch: s.pitch,
+            stage: STAGE_INIT,
+            ..RotorInput::default()
+        },
+    );
+    aero
 }
 
 /// Bisection of `f` on `[lo, hi]` where `f(lo)` and `f(hi)` differ in sign.

@@ -1,17 +1,65 @@
 //! The coupled turbine model: where turbine data, aerodynamics and control meet.
 //!
-//! This slice is a rigid rotor on a rigid shaft: states are azimuth and rotor speed, plus the
-//! controller's discrete states. [`build`] turns a [`Turbine`] and the integrator settings
+//! This slice is a rigid rotor on a rigid shaft: states are azimuth and rotor speed, the
+//! controller's discrete states, and the aerodynamic states of every blade element. [`build`] turns a [`Turbine`] and the integrator settings
 //! into the plain arrays the kernels step ([`ModelData`]); [`initial_state`] finds the state an
 //! instance starts from.
 
 pub mod channels;
 mod initial;
 
-pub use initial::{InitialOverride, initial_state, steady_state};
+pub use initial::{InitialOverride, initial_aero, initial_state, steady_state};
 
-use crate::kernel::types::{Element, Params, PolarRow};
+use crate::kernel::types::{
+    AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_STATES, AERO_TOWER_DRAG, AERO_TOWER_SHADOW,
+    CTRL_BASELINE, Element, Params, PolarRow, SHEAR_LOG, SHEAR_NONE, SHEAR_POWER, TowerNode,
+};
 use crate::turbine::Turbine;
+
+/// Profile of the steady wind over height.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shear {
+    /// Uniform.
+    None,
+    /// Power law with this exponent (-).
+    Power(f64),
+    /// Logarithmic law with this roughness length (m).
+    Log(f64),
+}
+
+/// Which aerodynamic corrections run, and the steady inflow they see.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AeroSettings {
+    /// `AERO_*` bits of the corrections switched on.
+    pub flags: u32,
+    /// Profile of the steady wind (a turbulence field carries its own).
+    pub shear: Shear,
+    /// Horizontal inflow angle, wind turned from +x towards +y (rad).
+    pub flow_h: f64,
+    /// Vertical inflow angle (upflow), wind turned from +x towards +z (rad).
+    pub flow_v: f64,
+}
+
+impl Default for AeroSettings {
+    /// Every correction on; IEC 61400-1's normal wind profile (power law, α = 0.2); no
+    /// inflow inclination.
+    fn default() -> Self {
+        AeroSettings {
+            flags: crate::kernel::types::AERO_ALL,
+            shear: Shear::Power(0.2),
+            flow_h: 0.0,
+            flow_v: 0.0,
+        }
+    }
+}
+
+/// Øye's dynamic-wake constant k (-): Snel and Schepers (1995).
+pub const DYNAMIC_WAKE_K: f64 = 0.6;
+/// Øye's dynamic-stall time constant in chords travelled (-): τ = 4 c / W (Hansen, Gaunaa and
+/// Madsen 2004).
+pub const DYNAMIC_STALL_CHORDS: f64 = 4.0;
+/// Pitt-Peters skewed-wake factor 15π/32 (-), AeroDyn's default `SkewRedistrFactor`.
+pub const SKEW_FACTOR: f64 = 15.0 * std::f64::consts::PI / 32.0;
 
 /// Integrator and output settings of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -26,6 +74,8 @@ pub struct StepSettings {
     pub chunk_samples: u32,
     /// Full-field inflow, if any (steady uniform wind otherwise).
     pub wind: Option<WindLayout>,
+    /// Aerodynamic corrections and steady inflow.
+    pub aero: AeroSettings,
 }
 
 /// The grid of a full wind field as the kernels sample it.
@@ -87,6 +137,20 @@ pub struct ModelData {
     pub elements: Vec<Element>,
     /// All polars, one after another; elements point into it.
     pub polars: Vec<PolarRow>,
+    /// Tower nodes of the tower aerodynamics, base to top (empty without `[tower_aero]`).
+    pub tower: Vec<TowerNode>,
+}
+
+impl ModelData {
+    /// The read-only kernel buffers, as the kernels take them.
+    pub fn buffers(&self) -> crate::kernel::aero::Buffers<'_> {
+        crate::kernel::aero::Buffers {
+            p: &self.params,
+            elements: &self.elements,
+            polars: &self.polars,
+            tower: &self.tower,
+        }
+    }
 }
 
 /// Rotor-speed limit as a multiple of the pitch controller's set point: an instance beyond
@@ -119,14 +183,42 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
     let mut starts = Vec::new();
     for af in &turbine.airfoils {
         starts.push((polars.len() as u32, af.alpha.len() as u32));
+        let stall = crate::aero::stall::stall_columns(&af.alpha, &af.cl);
         for i in 0..af.alpha.len() {
             polars.push(PolarRow {
                 alpha: af.alpha[i] as f32,
                 cl: af.cl[i] as f32,
                 cd: af.cd[i] as f32,
                 cm: af.cm[i] as f32,
+                f_st: stall.f_st[i] as f32,
+                cl_fs: stall.cl_fs[i] as f32,
+                cl_inv: stall.cl_inv[i] as f32,
+                pad0: 0.0,
             });
         }
+    }
+    let tower = tower_nodes(turbine);
+    let mut flags = s.aero.flags;
+    if tower.is_empty() {
+        flags &= !(AERO_TOWER_SHADOW | AERO_TOWER_DRAG);
+    }
+    let stride = if flags & (AERO_DYNAMIC_WAKE | AERO_DYNAMIC_STALL) != 0 {
+        3 * turbine.rotor.blades * turbine.elements.len() as u32 * AERO_STATES as u32
+    } else {
+        0
+    };
+    let (shear_law, shear_exp, roughness) = match s.aero.shear {
+        Shear::None => (SHEAR_NONE, 0.0, 1.0),
+        Shear::Power(a) => (SHEAR_POWER, a, 1.0),
+        Shear::Log(z0) => (SHEAR_LOG, 0.0, z0),
+    };
+    if let Shear::Log(z0) = s.aero.shear
+        && !(z0 > 0.0 && z0 < turbine.rotor.hub_height_m)
+    {
+        return Err(ModelError::Setting {
+            field: "aero.roughness_m",
+            message: format!("expected 0 < z0 < hub height, found {z0} m"),
+        });
     }
     let b = turbine.rotor.blades as f64;
     let r_hub = turbine.rotor.hub_radius_m;
@@ -211,10 +303,48 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         wind_dz: s.wind.map_or(1.0, |w| w.dz) as f32,
         wind_dt: s.wind.map_or(1.0, |w| w.dt) as f32,
         hub_height: turbine.rotor.hub_height_m as f32,
+        aero_flags: flags,
+        ctrl_mode: CTRL_BASELINE,
+        shear_law,
+        n_tower: tower.len() as u32,
+        shear_exp: shear_exp as f32,
+        roughness: roughness as f32,
+        flow_h: s.aero.flow_h as f32,
+        flow_v: s.aero.flow_v as f32,
+        tilt: turbine.rotor.shaft_tilt_deg.to_radians() as f32,
+        precone: turbine.rotor.precone_deg.to_radians() as f32,
+        overhang: turbine.rotor.overhang_m as f32,
+        tower_height: tower.last().map_or(0.0, |t| t.z),
+        dw_k: DYNAMIC_WAKE_K as f32,
+        ds_chords: DYNAMIC_STALL_CHORDS as f32,
+        skew_factor: SKEW_FACTOR as f32,
+        aero_stride: stride,
     };
     Ok(ModelData {
         params,
         elements,
         polars,
+        tower,
     })
+}
+
+/// Tower nodes from `[tower_aero]`, with trapezoidal weights along the height.
+fn tower_nodes(turbine: &Turbine) -> Vec<TowerNode> {
+    let Some(ta) = &turbine.tower_aero else {
+        return Vec::new();
+    };
+    let z = &ta.elevation_m;
+    let n = z.len();
+    (0..n)
+        .map(|i| {
+            let lo = if i > 0 { z[i - 1] } else { z[i] };
+            let hi = if i + 1 < n { z[i + 1] } else { z[i] };
+            TowerNode {
+                z: z[i] as f32,
+                d: ta.diameter_m[i] as f32,
+                cd: ta.drag_coefficient[i] as f32,
+                dz: (0.5 * (hi - lo)) as f32,
+            }
+        })
+        .collect()
 }

@@ -67,6 +67,30 @@ pub struct RotorSpec {
     pub blade_file: String,
     /// Airfoil folder, relative to the turbine file.
     pub airfoil_dir: String,
+    /// Shaft tilt, upwind end up (deg); ElastoDyn's ShftTilt with the sign reversed. Default 0.
+    #[serde(default)]
+    pub shaft_tilt_deg: f64,
+    /// Precone, blades coned upwind (deg); ElastoDyn's PreCone with the sign reversed.
+    /// Default 0.
+    #[serde(default)]
+    pub precone_deg: f64,
+    /// Rotor centre upwind of the yaw axis along the shaft (m); ElastoDyn's −OverHang.
+    /// Default 0.
+    #[serde(default)]
+    pub overhang_m: f64,
+}
+
+/// Tower aerodynamic properties, section `[tower_aero]` (AeroDyn's tower table): the diameter
+/// sets the tower shadow, diameter and drag coefficient the tower drag.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TowerAeroSpec {
+    /// Node heights above the tower base, increasing; the last is the tower top (m).
+    pub elevation_m: Vec<f64>,
+    /// Outer diameter at each node (m).
+    pub diameter_m: Vec<f64>,
+    /// Drag coefficient at each node (-).
+    pub drag_coefficient: Vec<f64>,
 }
 
 /// Drivetrain data, section `[drivetrain]`.
@@ -155,6 +179,8 @@ pub struct Turbine {
     pub tower_top: Option<TowerTopSpec>,
     /// Blade structure (section `[blade_structure]`), if given; positions from the blade root.
     pub blade_structure: Option<BeamProperties>,
+    /// Tower aerodynamics (section `[tower_aero]`), if given.
+    pub tower_aero: Option<TowerAeroSpec>,
 }
 
 impl Turbine {

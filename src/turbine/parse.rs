@@ -68,6 +68,7 @@ struct RawTurbine {
     tower: Option<TowerSpec>,
     tower_top: Option<TowerTopSpec>,
     blade_structure: Option<BladeStructureSpec>,
+    tower_aero: Option<super::TowerAeroSpec>,
 }
 
 fn read(path: &Path) -> Result<String, TurbineError> {
@@ -390,11 +391,27 @@ pub(super) fn assemble(
     if let Some(top) = &raw.tower_top {
         structure::tower_top(turbine, top)?;
     }
+    if let Some(ta) = &raw.tower_aero {
+        check_tower_aero(turbine, ta)?;
+    }
+    for (field, v) in [
+        ("rotor.shaft_tilt_deg", r.shaft_tilt_deg),
+        ("rotor.precone_deg", r.precone_deg),
+    ] {
+        if v.is_nan() || v.abs() > 30.0 {
+            return Err(TurbineError::Value {
+                path: turbine.origin.clone(),
+                field: field.into(),
+                message: format!("expected an angle within ±30 deg, found {v}"),
+            });
+        }
+    }
     Ok(Turbine {
         name: raw.name,
         tower,
         tower_top: raw.tower_top,
         blade_structure,
+        tower_aero: raw.tower_aero,
         rotor: raw.rotor,
         drivetrain: raw.drivetrain,
         environment: raw.environment,
@@ -402,4 +419,57 @@ pub(super) fn assemble(
         elements,
         airfoils,
     })
+}
+
+/// Checks the `[tower_aero]` table: equal lengths, 2..=MAX_TOWER_NODES nodes, increasing
+/// heights from 0 or more, positive diameters, drag coefficients of 0 or more.
+fn check_tower_aero(turbine: &Source, ta: &super::TowerAeroSpec) -> Result<(), TurbineError> {
+    let err = |field: &str, message: String| TurbineError::Value {
+        path: turbine.origin.clone(),
+        field: format!("tower_aero.{field}"),
+        message,
+    };
+    let n = ta.elevation_m.len();
+    if !(2..=crate::kernel::types::MAX_TOWER_NODES).contains(&n) {
+        return Err(err(
+            "elevation_m",
+            format!(
+                "expected 2..={} nodes, found {n}",
+                crate::kernel::types::MAX_TOWER_NODES
+            ),
+        ));
+    }
+    for (field, len) in [
+        ("diameter_m", ta.diameter_m.len()),
+        ("drag_coefficient", ta.drag_coefficient.len()),
+    ] {
+        if len != n {
+            return Err(err(
+                field,
+                format!("expected {n} values, one per elevation_m, found {len}"),
+            ));
+        }
+    }
+    let bad_z = |z: f64| z.is_nan() || z < 0.0;
+    if bad_z(ta.elevation_m[0])
+        || ta
+            .elevation_m
+            .windows(2)
+            .any(|w| w[1].is_nan() || w[1] <= w[0])
+    {
+        return Err(err(
+            "elevation_m",
+            "must start at 0 m or above and increase from node to node".into(),
+        ));
+    }
+    if let Some(d) = ta.diameter_m.iter().find(|d| d.is_nan() || **d <= 0.0) {
+        return Err(err("diameter_m", format!("must be positive, found {d}")));
+    }
+    if let Some(c) = ta.drag_coefficient.iter().find(|c| c.is_nan() || **c < 0.0) {
+        return Err(err(
+            "drag_coefficient",
+            format!("must be 0 or more, found {c}"),
+        ));
+    }
+    Ok(())
 }

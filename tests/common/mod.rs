@@ -15,6 +15,7 @@ pub fn run_cpu(prep: &Prepared, capture: bool) -> RunOutput {
         prep.model.clone(),
         prep.inputs.clone(),
         prep.initial.clone(),
+        prep.initial_aero.clone(),
     );
     run(
         prep,
@@ -43,7 +44,14 @@ pub fn run_gpu(prep: &Prepared, capture: bool) -> Option<RunOutput> {
             return None;
         }
     };
-    let mut s = GpuStepper::new(ctx, &prep.model, &prep.inputs, &prep.initial).expect("GPU set-up");
+    let mut s = GpuStepper::new(
+        ctx,
+        &prep.model,
+        &prep.inputs,
+        &prep.initial,
+        &prep.initial_aero,
+    )
+    .expect("GPU set-up");
     Some(
         run(
             prep,
@@ -72,6 +80,7 @@ pub fn nrel5mw_model() -> gale::model::ModelData {
         decimation: 1,
         chunk_samples: 1,
         wind: None,
+        aero: gale::model::AeroSettings::default(),
     };
     gale::model::build(&gale::turbine::Turbine::nrel5mw(), &s).expect("model")
 }

@@ -1,0 +1,213 @@
+// Aerodynamic loads on the rotor and the tower at one state.
+// CPU twin: src/kernel/aero.rs (same names and order; the geometry is described there).
+// Needs module-scope `elements`, `polars`, `tower`, `wind` and `aero` (read_write).
+
+const STAGE_READ: u32 = 4u;
+const STAGE_INIT: u32 = 5u;
+
+struct RotorInput {
+    wind_speed: f32,
+    x_t: f32,
+    omega: f32,
+    azimuth: f32,
+    pitch: f32,
+    hub_vel: vec3<f32>,
+    stage: u32,
+    dt: f32,
+}
+
+struct RotorLoads {
+    thrust: f32,
+    torque: f32,
+    root_mxc1: f32,
+    root_myc1: f32,
+    tower_fx: f32,
+    tower_my: f32,
+}
+
+fn dot3(a: vec3<f32>, b: vec3<f32>) -> f32 {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+fn shear_factor(p: Params, z: f32) -> f32 {
+    let zc = max(z, 0.01);
+    var s = 1.0;
+    if p.shear_law == SHEAR_POWER {
+        s = exp(p.shear_exp * log(zc / p.hub_height));
+    } else if p.shear_law == SHEAR_LOG {
+        s = max(log(zc / p.roughness) / log(p.hub_height / p.roughness), 0.0);
+    }
+    return s;
+}
+
+fn undisturbed_wind(p: Params, wbase: u32, pos: vec3<f32>, x_t: f32, v0: f32) -> vec3<f32> {
+    var u = vec3<f32>(v0 * shear_factor(p, pos.z), 0.0, 0.0);
+    if p.wind_mode == 1u {
+        u = field_wind(p, wbase, pos.y, pos.z, x_t);
+    }
+    let cv = cos(p.flow_v);
+    let sv = sin(p.flow_v);
+    let ch = cos(p.flow_h);
+    let sh = sin(p.flow_h);
+    let x1 = u.x * cv - u.z * sv;
+    let z1 = u.x * sv + u.z * cv;
+    return vec3<f32>(x1 * ch - u.y * sh, x1 * sh + u.y * ch, z1);
+}
+
+fn state_index(p: Params, abase: u32, part: u32, j: u32, k: u32) -> u32 {
+    let n = p.n_blades * p.n_elements;
+    return abase + (part * n + j) * AERO_STATES + k;
+}
+
+fn stage_update(p: Params, abase: u32, j: u32, stage: u32, dt: f32, k: array<f32, 5>) {
+    for (var i = 0u; i < AERO_STATES; i++) {
+        let y0 = aero[state_index(p, abase, 0u, j, i)];
+        let acc = state_index(p, abase, 2u, j, i);
+        let ys = state_index(p, abase, 1u, j, i);
+        if stage == 0u {
+            aero[acc] = k[i];
+            aero[ys] = y0 + 0.5 * dt * k[i];
+        } else if stage == 1u {
+            aero[acc] += 2.0 * k[i];
+            aero[ys] = y0 + 0.5 * dt * k[i];
+        } else if stage == 2u {
+            aero[acc] += 2.0 * k[i];
+            aero[ys] = y0 + dt * k[i];
+        } else {
+            let y1 = y0 + dt / 6.0 * (aero[acc] + k[i]);
+            aero[state_index(p, abase, 0u, j, i)] = y1;
+            aero[ys] = y1;
+        }
+    }
+}
+
+fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads {
+    let half_b = 0.5 * f32(p.n_blades);
+    let st = sin(p.tilt);
+    let ct = cos(p.tilt);
+    let sb = sin(p.precone);
+    let cb = cos(p.precone);
+    let ex = vec3<f32>(ct, 0.0, -st);
+    let hub = vec3<f32>(-p.overhang * ct, 0.0, p.hub_height);
+    let dw = (p.aero_flags & AERO_DYNAMIC_WAKE) != 0u;
+    let ds = (p.aero_flags & AERO_DYNAMIC_STALL) != 0u;
+    let stage = inp.stage;
+    var part = 1u;
+    if stage == 0u || stage >= STAGE_READ {
+        part = 0u;
+    }
+    var loads = RotorLoads(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    for (var b = 0u; b < p.n_blades; b++) {
+        let psi = inp.azimuth + 2.0 * PI * f32(b) / f32(p.n_blades);
+        let sp = sin(psi);
+        let cp = cos(psi);
+        let d = vec3<f32>(cp * st, -sp, cp * ct);
+        let t = vec3<f32>(-sp * st, -cp, -sp * ct);
+        let eb = vec3<f32>(cb * d.x - sb * ex.x, cb * d.y, cb * d.z - sb * ex.z);
+        let nrm = vec3<f32>(cb * ex.x + sb * d.x, sb * d.y, cb * ex.z + sb * d.z);
+        for (var e = 0u; e < p.n_elements; e++) {
+            let el = elements[e];
+            let pos = vec3<f32>(hub.x + el.r * eb.x, hub.y + el.r * eb.y, hub.z + el.r * eb.z);
+            let rp = el.r * cb;
+            var w = undisturbed_wind(p, wbase, pos, inp.x_t, inp.wind_speed);
+            if (p.aero_flags & AERO_TOWER_SHADOW) != 0u {
+                w = tower_shadow(p, pos, w);
+            }
+            let rel = vec3<f32>(
+                w.x - inp.omega * rp * t.x - inp.hub_vel.x,
+                w.y - inp.omega * rp * t.y - inp.hub_vel.y,
+                w.z - inp.omega * rp * t.z - inp.hub_vel.z,
+            );
+            let vx = dot3(rel, nrm);
+            let vy = -dot3(rel, t);
+            let theta = el.twist + inp.pitch;
+            let inflow = ElementInflow(vx, vy, theta);
+            let sol = solve_element(el, half_b, p.r_tip, p.r_hub, p.rho, inflow);
+            let rr = el.r / p.r_tip;
+            var a = sol.ind.a;
+            if (p.aero_flags & AERO_SKEW) != 0u {
+                a *= skew_factor(p, sol.ind.a, w, ex, d, rr);
+            }
+            let wqs = vec2<f32>(a * vx, sol.ind.ap * vy);
+            let j = b * p.n_elements + e;
+            var y = array<f32, 5>(0.0, 0.0, 0.0, 0.0, 0.0);
+            if p.aero_stride > 0u {
+                for (var k = 0u; k < AERO_STATES; k++) {
+                    y[k] = aero[state_index(p, abase, part, j, k)];
+                }
+            }
+            var ind = wqs;
+            if dw && stage != STAGE_INIT {
+                ind = vec2<f32>(y[2], y[3]);
+            }
+            let u = vx - ind.x;
+            let v = vy + ind.y;
+            let phi = atan2_k(u, v);
+            let w2 = u * u + v * v;
+            let row = polar_row(el.polar_start, el.polar_len, phi - theta);
+            var cl = row.cl;
+            var f = row.f_st;
+            if ds {
+                if stage != STAGE_INIT {
+                    f = y[4];
+                }
+                cl = dynamic_lift(row, f);
+            }
+            if p.aero_stride > 0u && stage != STAGE_READ {
+                var k = array<f32, 5>(0.0, 0.0, 0.0, 0.0, 0.0);
+                if dw {
+                    let tau = wake_time_constants(p, sol.ind.a, rr, inp.wind_speed);
+                    let kw = wake_derivative(p, y, wqs, tau);
+                    k[0] = kw.x;
+                    k[1] = kw.y;
+                    k[2] = kw.z;
+                    k[3] = kw.w;
+                }
+                if ds {
+                    k[4] = stall_derivative(p, f, row.f_st, el.chord, sqrt(w2));
+                }
+                if stage == STAGE_INIT {
+                    let eq = array<f32, 5>(
+                        (1.0 - p.dw_k) * wqs.x,
+                        (1.0 - p.dw_k) * wqs.y,
+                        wqs.x,
+                        wqs.y,
+                        row.f_st,
+                    );
+                    for (var kk = 0u; kk < AERO_STATES; kk++) {
+                        aero[state_index(p, abase, 0u, j, kk)] = eq[kk];
+                        aero[state_index(p, abase, 1u, j, kk)] = eq[kk];
+                        aero[state_index(p, abase, 2u, j, kk)] = 0.0;
+                    }
+                } else {
+                    stage_update(p, abase, j, stage, inp.dt, k);
+                }
+            }
+            let sphi = sin(phi);
+            let cphi = cos(phi);
+            let q = 0.5 * p.rho * w2 * el.chord;
+            let f_n = q * (cl * cphi + row.cd * sphi);
+            let f_t = q * (cl * sphi - row.cd * cphi);
+            loads.thrust += f_n * cb * el.dr;
+            loads.torque += f_t * rp * el.dr;
+            if b == 0u {
+                loads.root_mxc1 += f_t * (el.r - p.r_hub) * el.dr;
+                loads.root_myc1 += f_n * (el.r - p.r_hub) * el.dr;
+            }
+        }
+    }
+    return loads;
+}
+
+fn tower_drag(p: Params, wbase: u32, x_t: f32, v0: f32) -> vec2<f32> {
+    var out = vec2<f32>(0.0, 0.0);
+    for (var i = 0u; i < p.n_tower; i++) {
+        let node = tower[i];
+        let w = undisturbed_wind(p, wbase, vec3<f32>(0.0, 0.0, node.z), x_t, v0);
+        let uh = sqrt(w.x * w.x + w.y * w.y);
+        let f = 0.5 * p.rho * node.cd * node.d * uh * w.x * node.dz;
+        out.x += f;
+        out.y += f * node.z;
+    }
+    return out;
+}

@@ -1,0 +1,138 @@
+//! The `[aero]` section of an ensemble spec: which aerodynamic corrections run, and the
+//! profile and direction of steady wind.
+
+use serde::{Deserialize, Serialize};
+
+use crate::kernel::types::{
+    AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_SKEW, AERO_TOWER_DRAG, AERO_TOWER_SHADOW,
+};
+use crate::model::{AeroSettings, Shear};
+
+/// Section `[aero]`. Every correction defaults to on, as a load calculation runs them.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroSpec {
+    /// Potential-flow tower shadow (upwind rotor) or wake deficit (downwind rotor).
+    #[serde(default = "on")]
+    pub tower_shadow: bool,
+    /// Drag loads on the tower (channels TwrAeroFxt, TwrAeroMyt).
+    #[serde(default = "on")]
+    pub tower_drag: bool,
+    /// Pitt-Peters skewed-wake correction.
+    #[serde(default = "on")]
+    pub skew: bool,
+    /// Øye dynamic wake.
+    #[serde(default = "on")]
+    pub dynamic_wake: bool,
+    /// Øye dynamic stall.
+    #[serde(default = "on")]
+    pub dynamic_stall: bool,
+    /// Profile of steady wind: `power`, `log` or `none`. A turbulence field carries its own
+    /// profile (`turbulence.shear_exponent`).
+    #[serde(default = "power")]
+    pub shear: String,
+    /// Power-law exponent (-).
+    #[serde(default = "exponent")]
+    pub shear_exponent: f64,
+    /// Roughness length of the logarithmic profile (m).
+    #[serde(default = "roughness")]
+    pub roughness_m: f64,
+    /// Horizontal inflow angle: wind turned from +x (downwind) towards +y (deg).
+    #[serde(default)]
+    pub inflow_horizontal_deg: f64,
+    /// Vertical inflow angle (upflow): wind turned from +x towards +z (deg).
+    #[serde(default)]
+    pub inflow_vertical_deg: f64,
+}
+
+fn on() -> bool {
+    true
+}
+fn power() -> String {
+    "power".into()
+}
+fn exponent() -> f64 {
+    0.2
+}
+fn roughness() -> f64 {
+    0.03
+}
+
+impl Default for AeroSpec {
+    fn default() -> Self {
+        AeroSpec {
+            tower_shadow: true,
+            tower_drag: true,
+            skew: true,
+            dynamic_wake: true,
+            dynamic_stall: true,
+            shear: power(),
+            shear_exponent: exponent(),
+            roughness_m: roughness(),
+            inflow_horizontal_deg: 0.0,
+            inflow_vertical_deg: 0.0,
+        }
+    }
+}
+
+impl AeroSpec {
+    /// Checks the values; the error is (key, what was expected).
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        if !["power", "log", "none"].contains(&self.shear.as_str()) {
+            return Err((
+                "aero.shear",
+                format!(
+                    "expected \"power\", \"log\" or \"none\", found \"{}\"",
+                    self.shear
+                ),
+            ));
+        }
+        if !(self.shear_exponent.is_finite() && (-1.0..=1.0).contains(&self.shear_exponent)) {
+            return Err((
+                "aero.shear_exponent",
+                format!("expected -1..1, found {}", self.shear_exponent),
+            ));
+        }
+        if !(self.roughness_m > 0.0 && self.roughness_m < 10.0) {
+            return Err((
+                "aero.roughness_m",
+                format!("expected 0 < z0 < 10 m, found {}", self.roughness_m),
+            ));
+        }
+        for (key, v) in [
+            ("aero.inflow_horizontal_deg", self.inflow_horizontal_deg),
+            ("aero.inflow_vertical_deg", self.inflow_vertical_deg),
+        ] {
+            if !(v.is_finite() && v.abs() <= 45.0) {
+                return Err((key, format!("expected -45..45 deg, found {v}")));
+            }
+        }
+        Ok(())
+    }
+
+    /// The model's settings.
+    pub fn settings(&self) -> AeroSettings {
+        let mut flags = 0;
+        for (on, bit) in [
+            (self.tower_shadow, AERO_TOWER_SHADOW),
+            (self.tower_drag, AERO_TOWER_DRAG),
+            (self.skew, AERO_SKEW),
+            (self.dynamic_wake, AERO_DYNAMIC_WAKE),
+            (self.dynamic_stall, AERO_DYNAMIC_STALL),
+        ] {
+            if on {
+                flags |= bit;
+            }
+        }
+        AeroSettings {
+            flags,
+            shear: match self.shear.as_str() {
+                "log" => Shear::Log(self.roughness_m),
+                "none" => Shear::None,
+                _ => Shear::Power(self.shear_exponent),
+            },
+            flow_h: self.inflow_horizontal_deg.to_radians(),
+            flow_v: self.inflow_vertical_deg.to_radians(),
+        }
+    }
+}

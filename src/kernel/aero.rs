@@ -1,0 +1,296 @@
+//! Aerodynamic loads on the rotor and the tower at one state: CPU twin of
+//! `shaders/shared/aero.wgsl`.
+//!
+//! Geometry (ground frame: x downwind, y lateral, z up, tower axis at x = y = 0): the shaft
+//! points downwind along e_x = (cos τ, 0, -sin τ) for a tilt τ (upwind end up), the rotor
+//! centre is `overhang` upwind of the yaw axis at hub height, and blade b at azimuth
+//! ψ = azimuth + 2πb/B (0 = up, clockwise seen from upwind) points along
+//! e_b = cos β d(ψ) - sin β e_x, coned upwind by β, with d(ψ) = cos ψ e_up - sin ψ e_y in the
+//! rotor plane. An element at span `r` from the rotor centre sits at hub + r e_b and moves at
+//! Ω r cos β along t(ψ) = ∂d/∂ψ plus the rotor centre's own velocity (the tower top's, zero
+//! while the tower is rigid): the relative wind is the wind there less that velocity, and its
+//! components along the element normal n = cos β e_x + sin β d and against t are the BEM's
+//! axial and tangential speeds. Motion of the structure thus feeds back into the inflow
+//! (aerodynamic damping).
+//!
+//! Per element and RK4 stage: undisturbed wind (field or sheared steady profile, turned by the
+//! inflow angles) → tower shadow → quasi-steady BEM → skewed-wake correction → dynamic-wake
+//! filter → angle of attack from the filtered induction → dynamic stall → loads.
+
+use super::bem::{ElementInflow, polar_row, solve_element};
+use super::inflow::field_wind;
+use super::mathf::atan2_k;
+use super::tower::tower_shadow;
+use super::types::{
+    AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_SKEW, AERO_STATES, AERO_TOWER_SHADOW, Element,
+    Params, PolarRow, SHEAR_LOG, SHEAR_POWER, TowerNode,
+};
+use super::unsteady::{
+    dynamic_lift, skew_factor, stall_derivative, wake_derivative, wake_time_constants,
+};
+
+use std::f32::consts::PI;
+
+/// RK4 stages 0..3 read and advance the element states; this one reads the states as they
+/// are and leaves them.
+pub const STAGE_READ: u32 = 4;
+/// Sets every element state to its quasi-steady equilibrium at this state, then evaluates.
+pub const STAGE_INIT: u32 = 5;
+
+/// The read-only buffers every stage reads, as bound on the GPU.
+#[derive(Clone, Copy, Debug)]
+pub struct Buffers<'a> {
+    /// Run-wide parameters.
+    pub p: &'a Params,
+    /// Blade elements, root to tip.
+    pub elements: &'a [Element],
+    /// Polar table.
+    pub polars: &'a [PolarRow],
+    /// Tower nodes, base to top.
+    pub tower: &'a [TowerNode],
+}
+
+/// The state a rotor evaluation is made at.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RotorInput {
+    /// Mean hub-height wind speed of the case (m/s).
+    pub wind_speed: f32,
+    /// Field time in slices from the first slice of the wind buffer (-).
+    pub x_t: f32,
+    /// Rotor speed (rad/s).
+    pub omega: f32,
+    /// Azimuth of blade 1 (rad).
+    pub azimuth: f32,
+    /// Collective pitch (rad).
+    pub pitch: f32,
+    /// Velocity of the rotor centre (m/s), ground frame.
+    pub hub_vel: [f32; 3],
+    /// RK4 stage 0..3, or [`STAGE_READ`] or [`STAGE_INIT`].
+    pub stage: u32,
+    /// Integrator step (s), for the stage updates of the element states.
+    pub dt: f32,
+}
+
+/// Aerodynamic loads at one state.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RotorLoads {
+    /// Rotor thrust along the shaft, positive downwind (N).
+    pub thrust: f32,
+    /// Aerodynamic torque about the shaft (N·m).
+    pub torque: f32,
+    /// Blade-1 root moment from in-plane forces (N·m).
+    pub root_mxc1: f32,
+    /// Blade-1 root moment from out-of-plane forces (N·m).
+    pub root_myc1: f32,
+    /// Tower drag force along x (N).
+    pub tower_fx: f32,
+    /// Moment of the tower drag about the tower base (N·m).
+    pub tower_my: f32,
+}
+
+fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Ratio (-) of the steady wind at height `z` (m) to the hub-height wind.
+pub fn shear_factor(p: &Params, z: f32) -> f32 {
+    let zc = z.max(0.01);
+    let mut s = 1.0f32;
+    if p.shear_law == SHEAR_POWER {
+        s = (p.shear_exp * (zc / p.hub_height).ln()).exp();
+    } else if p.shear_law == SHEAR_LOG {
+        s = ((zc / p.roughness).ln() / (p.hub_height / p.roughness).ln()).max(0.0);
+    }
+    s
+}
+
+/// Wind (m/s) at `pos` (m) before the tower disturbs it: the field (which carries its own mean
+/// profile) or the case's hub-height speed times the shear profile, turned by the vertical and
+/// then the horizontal inflow angle.
+pub fn undisturbed_wind(p: &Params, wind: &[f32], pos: [f32; 3], x_t: f32, v0: f32) -> [f32; 3] {
+    let mut u = [v0 * shear_factor(p, pos[2]), 0.0, 0.0];
+    if p.wind_mode == 1 {
+        u = field_wind(p, wind, pos[1], pos[2], x_t);
+    }
+    let cv = p.flow_v.cos();
+    let sv = p.flow_v.sin();
+    let ch = p.flow_h.cos();
+    let sh = p.flow_h.sin();
+    let x1 = u[0] * cv - u[2] * sv;
+    let z1 = u[0] * sv + u[2] * cv;
+    [x1 * ch - u[1] * sh, x1 * sh + u[1] * ch, z1]
+}
+
+/// Index of state `k` of element `j` in `part` (0: value at the step's start, 1: value at the
+/// current stage, 2: the RK4 sum of derivatives).
+pub fn state_index(p: &Params, part: usize, j: usize, k: usize) -> usize {
+    let n = (p.n_blades * p.n_elements) as usize;
+    (part * n + j) * AERO_STATES + k
+}
+
+/// Sums the element loads of every blade, reading and advancing the element states in `aero`
+/// (this instance's part of the aerodynamic-state buffer) as `inp.stage` says.
+pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput) -> RotorLoads {
+    let p = m.p;
+    let half_b = 0.5 * p.n_blades as f32;
+    let st = p.tilt.sin();
+    let ct = p.tilt.cos();
+    let sb = p.precone.sin();
+    let cb = p.precone.cos();
+    let ex = [ct, 0.0, -st];
+    let hub = [-p.overhang * ct, 0.0, p.hub_height];
+    let dw = (p.aero_flags & AERO_DYNAMIC_WAKE) != 0;
+    let ds = (p.aero_flags & AERO_DYNAMIC_STALL) != 0;
+    let stage = inp.stage;
+    let mut part = 1usize;
+    if stage == 0 || stage >= STAGE_READ {
+        part = 0;
+    }
+    let mut loads = RotorLoads::default();
+    for b in 0..p.n_blades as usize {
+        let psi = inp.azimuth + 2.0 * PI * b as f32 / p.n_blades as f32;
+        let sp = psi.sin();
+        let cp = psi.cos();
+        let d = [cp * st, -sp, cp * ct];
+        let t = [-sp * st, -cp, -sp * ct];
+        let eb = [cb * d[0] - sb * ex[0], cb * d[1], cb * d[2] - sb * ex[2]];
+        let nrm = [cb * ex[0] + sb * d[0], sb * d[1], cb * ex[2] + sb * d[2]];
+        for e in 0..p.n_elements as usize {
+            let el = m.elements[e];
+            let pos = [
+                hub[0] + el.r * eb[0],
+                hub[1] + el.r * eb[1],
+                hub[2] + el.r * eb[2],
+            ];
+            let rp = el.r * cb;
+            let mut w = undisturbed_wind(p, wind, pos, inp.x_t, inp.wind_speed);
+            if (p.aero_flags & AERO_TOWER_SHADOW) != 0 {
+                w = tower_shadow(p, m.tower, pos, w);
+            }
+            let rel = [
+                w[0] - inp.omega * rp * t[0] - inp.hub_vel[0],
+                w[1] - inp.omega * rp * t[1] - inp.hub_vel[1],
+                w[2] - inp.omega * rp * t[2] - inp.hub_vel[2],
+            ];
+            let vx = dot(rel, nrm);
+            let vy = -dot(rel, t);
+            let theta = el.twist + inp.pitch;
+            let inflow = ElementInflow { vx, vy, theta };
+            let sol = solve_element(&el, m.polars, half_b, p.r_tip, p.r_hub, p.rho, &inflow);
+            let rr = el.r / p.r_tip;
+            let mut a = sol.ind.a;
+            if (p.aero_flags & AERO_SKEW) != 0 {
+                a *= skew_factor(p, sol.ind.a, w, ex, d, rr);
+            }
+            let wqs = [a * vx, sol.ind.ap * vy];
+            let j = b * p.n_elements as usize + e;
+            let mut y = [0.0f32; AERO_STATES];
+            if p.aero_stride > 0 {
+                for k in 0..AERO_STATES {
+                    y[k] = aero[state_index(p, part, j, k)];
+                }
+            }
+            let mut ind = wqs;
+            if dw && stage != STAGE_INIT {
+                ind = [y[2], y[3]];
+            }
+            let u = vx - ind[0];
+            let v = vy + ind[1];
+            let phi = atan2_k(u, v);
+            let w2 = u * u + v * v;
+            let row = polar_row(m.polars, el.polar_start, el.polar_len, phi - theta);
+            let mut cl = row.cl;
+            let mut f = row.f_st;
+            if ds {
+                if stage != STAGE_INIT {
+                    f = y[4];
+                }
+                cl = dynamic_lift(&row, f);
+            }
+            if p.aero_stride > 0 && stage != STAGE_READ {
+                let mut k = [0.0f32; AERO_STATES];
+                if dw {
+                    let tau = wake_time_constants(p, sol.ind.a, rr, inp.wind_speed);
+                    let kw = wake_derivative(p, &y, wqs, tau);
+                    k[0] = kw[0];
+                    k[1] = kw[1];
+                    k[2] = kw[2];
+                    k[3] = kw[3];
+                }
+                if ds {
+                    k[4] = stall_derivative(p, f, row.f_st, el.chord, w2.sqrt());
+                }
+                if stage == STAGE_INIT {
+                    let eq = [
+                        (1.0 - p.dw_k) * wqs[0],
+                        (1.0 - p.dw_k) * wqs[1],
+                        wqs[0],
+                        wqs[1],
+                        row.f_st,
+                    ];
+                    for kk in 0..AERO_STATES {
+                        aero[state_index(p, 0, j, kk)] = eq[kk];
+                        aero[state_index(p, 1, j, kk)] = eq[kk];
+                        aero[state_index(p, 2, j, kk)] = 0.0;
+                    }
+                } else {
+                    stage_update(p, aero, j, stage, inp.dt, &k);
+                }
+            }
+            let sphi = phi.sin();
+            let cphi = phi.cos();
+            let q = 0.5 * p.rho * w2 * el.chord;
+            let f_n = q * (cl * cphi + row.cd * sphi);
+            let f_t = q * (cl * sphi - row.cd * cphi);
+            loads.thrust += f_n * cb * el.dr;
+            loads.torque += f_t * rp * el.dr;
+            if b == 0 {
+                loads.root_mxc1 += f_t * (el.r - p.r_hub) * el.dr;
+                loads.root_myc1 += f_n * (el.r - p.r_hub) * el.dr;
+            }
+        }
+    }
+    loads
+}
+
+/// One RK4 stage of element `j`'s states with derivative `k`: the sum of derivatives grows by
+/// the stage's weight, the next stage's value is set, and after the last stage the value at
+/// the step's start becomes the new value.
+pub fn stage_update(p: &Params, aero: &mut [f32], j: usize, stage: u32, dt: f32, k: &[f32; 5]) {
+    for i in 0..AERO_STATES {
+        let y0 = aero[state_index(p, 0, j, i)];
+        let acc = state_index(p, 2, j, i);
+        let ys = state_index(p, 1, j, i);
+        if stage == 0 {
+            aero[acc] = k[i];
+            aero[ys] = y0 + 0.5 * dt * k[i];
+        } else if stage == 1 {
+            aero[acc] += 2.0 * k[i];
+            aero[ys] = y0 + 0.5 * dt * k[i];
+        } else if stage == 2 {
+            aero[acc] += 2.0 * k[i];
+            aero[ys] = y0 + dt * k[i];
+        } else {
+            let y1 = y0 + dt / 6.0 * (aero[acc] + k[i]);
+            aero[state_index(p, 0, j, i)] = y1;
+            aero[ys] = y1;
+        }
+    }
+}
+
+/// Drag of the tower in the undisturbed wind: force along x (N) and its moment about the
+/// tower base (N·m), from ½ ρ C_d D |u_h| u per unit height (u_h the horizontal wind) summed
+/// over the tower nodes with their trapezoidal weights.
+pub fn tower_drag(m: &Buffers, wind: &[f32], x_t: f32, v0: f32) -> [f32; 2] {
+    let p = m.p;
+    let mut out = [0.0f32; 2];
+    for i in 0..p.n_tower as usize {
+        let node = m.tower[i];
+        let w = undisturbed_wind(p, wind, [0.0, 0.0, node.z], x_t, v0);
+        let uh = (w[0] * w[0] + w[1] * w[1]).sqrt();
+        let f = 0.5 * p.rho * node.cd * node.d * uh * w[0] * node.dz;
+        out[0] += f;
+        out[1] += f * node.z;
+    }
+    out
+}
