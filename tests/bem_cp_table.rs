@@ -5,12 +5,16 @@
 //! the same blade and polars, with the turbine's precone and shaft tilt). Values copied below
 //! as (tip-speed ratio, pitch deg, Cp, Ct).
 //!
-//! Differences and tolerances: this slice has no tilt (5°) and no precone (-2.5°), worth
-//! about -1.5 % on Cp and Ct in the reference; over the whole table within TSR 4–12 and pitch
-//! 0–25° where Cp > 0.2, gale's Cp is above the reference by 0.007 on average and by 0.020 at
-//! most (at pitch 0, TSR 7.5, where the peak is), and Ct differs by at most 0.044. Tolerances:
-//! |ΔCp| ≤ 0.025 and |ΔCt| ≤ 0.03 at the points below, where the largest seen are 0.0196
-//! and 0.020.
+//! Differences and tolerances: gale's map now has the reference's geometry (precone 2.5°
+//! upwind, shaft tilt 5°, loads averaged over azimuth). Over the whole table within TSR 4–12
+//! and pitch 0–25° where Cp > 0.2 (147 points, `gale aeromap --compare
+//! Cp_Ct_Cq.NREL5MW.txt --tsr 4:12:0.5 --pitch 0:25:1`): mean |ΔCp| 0.0042, largest +0.0128
+//! (TSR 7.5, pitch 0, at the peak); mean |ΔCt| 0.0067, largest −0.0287 (TSR 12, pitch 0, deep
+//! in the high-induction region where the empirical Buhl correction carries the thrust). Before
+//! precone and tilt entered the map the same comparison gave 0.0059 / 0.0183 on Cp and
+//! 0.0049 / 0.0229 on Ct: the geometry brings Cp closer and takes Ct 0.006 further down at
+//! high TSR. Tolerances, set before and kept: |ΔCp| ≤ 0.025 and |ΔCt| ≤ 0.03 at the points
+//! below, where the largest are now 0.0128 and 0.0287.
 
 mod common;
 

@@ -137,3 +137,41 @@ fn bad_structure_tables_and_keys_are_named() {
         "{err}"
     );
 }
+
+#[test]
+fn bad_tower_aero_tables_and_angles_are_named() {
+    let cases = [
+        (
+            "diameter_m = [6.0, 5.787,",
+            "diameter_m = [5.787,",
+            "tower_aero.diameter_m",
+        ),
+        (
+            "elevation_m = [0.0, 8.5261,",
+            "elevation_m = [0.0, 0.0,",
+            "tower_aero.elevation_m",
+        ),
+        (
+            "drag_coefficient = [1.0,",
+            "drag_coefficient = [-1.0,",
+            "tower_aero.drag_coefficient",
+        ),
+        (
+            "shaft_tilt_deg = 5.0",
+            "shaft_tilt_deg = 50.0",
+            "rotor.shaft_tilt_deg",
+        ),
+    ];
+    for (i, (from, to, key)) in cases.iter().enumerate() {
+        let dir = copy_nrel5mw(&format!("bad-tower-aero-{i}"));
+        let p = dir.join("turbine.toml");
+        let text = std::fs::read_to_string(&p).unwrap();
+        assert!(text.contains(from), "fixture lacks `{from}`");
+        std::fs::write(&p, text.replace(from, to)).unwrap();
+        let err = load_err(&dir);
+        assert!(
+            err.contains("turbine.toml") && err.contains(key),
+            "{key}: {err}"
+        );
+    }
+}

@@ -18,17 +18,20 @@ pub struct RotorCoefficients {
     pub cq: f64,
 }
 
+/// Azimuths over one blade passage that [`rotor_coefficients`] averages (-).
+pub const MAP_AZIMUTHS: u32 = 6;
+
 /// Cp, Ct and Cq of the rigid rotor at tip-speed ratio `tsr` (-), collective pitch `pitch`
-/// (rad) and wind speed `wind` (m/s), from the same BEM the kernels run: uniform wind along
-/// the shaft (no shear, tilt or inflow angles, so that the rotor is axisymmetric and one
-/// azimuth gives the mean), precone as the turbine has it, the quasi-steady induction and the
-/// static polars (the unsteady corrections are at their equilibrium in steady flow), and no
-/// tower: the performance of the rotor alone.
+/// (rad) and wind speed `wind` (m/s), from the same BEM the kernels run: uniform horizontal
+/// wind (no shear or inflow angles), the turbine's shaft tilt and precone, the quasi-steady
+/// induction and the static polars (the unsteady corrections are at their equilibrium in
+/// steady flow), and no tower: the performance of the rotor alone. With tilt the loads vary
+/// over the revolution; they are averaged over [`MAP_AZIMUTHS`] azimuths of one blade passage
+/// (as CCBlade averages azimuthal sectors).
 pub fn rotor_coefficients(m: &ModelData, tsr: f64, pitch: f64, wind: f64) -> RotorCoefficients {
     let steady = crate::kernel::types::Params {
         wind_mode: 0,
         shear_law: SHEAR_NONE,
-        tilt: 0.0,
         flow_h: 0.0,
         flow_v: 0.0,
         aero_flags: 0,
@@ -39,22 +42,29 @@ pub fn rotor_coefficients(m: &ModelData, tsr: f64, pitch: f64, wind: f64) -> Rot
     let r = p.r_tip as f64;
     let omega = tsr * wind / r;
     let buffers = crate::kernel::aero::Buffers { p, ..m.buffers() };
-    let l = rotor_loads(
-        &buffers,
-        &[],
-        &mut [],
-        &RotorInput {
-            wind_speed: wind as f32,
-            omega: omega as f32,
-            pitch: pitch as f32,
-            stage: STAGE_READ,
-            ..RotorInput::default()
-        },
-    );
+    let (mut thrust, mut torque) = (0.0f64, 0.0f64);
+    for k in 0..MAP_AZIMUTHS {
+        let azimuth = 2.0 * std::f64::consts::PI * k as f64 / (MAP_AZIMUTHS * p.n_blades) as f64;
+        let l = rotor_loads(
+            &buffers,
+            &[],
+            &mut [],
+            &RotorInput {
+                wind_speed: wind as f32,
+                omega: omega as f32,
+                azimuth: azimuth as f32,
+                pitch: pitch as f32,
+                stage: STAGE_READ,
+                ..RotorInput::default()
+            },
+        );
+        thrust += l.thrust as f64 / MAP_AZIMUTHS as f64;
+        torque += l.torque as f64 / MAP_AZIMUTHS as f64;
+    }
     let q = 0.5 * p.rho as f64 * std::f64::consts::PI * r * r * wind * wind;
     RotorCoefficients {
-        cp: l.torque as f64 * omega / (q * wind),
-        ct: l.thrust as f64 / q,
-        cq: l.torque as f64 / (q * r),
+        cp: torque * omega / (q * wind),
+        ct: thrust / q,
+        cq: torque / (q * r),
     }
 }

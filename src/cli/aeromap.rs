@@ -29,6 +29,127 @@ pub struct Args {
     /// Output CSV (`tsr,pitch_deg,cp,ct,cq`); standard output if absent.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// A ROSCO rotor-performance file (`Cp_Ct_Cq.*.txt`) to compare with instead of writing
+    /// the map: every table point inside the --tsr and --pitch ranges with Cp above
+    /// --compare-min-cp is evaluated, and the mean and largest differences are printed.
+    #[arg(long)]
+    pub compare: Option<PathBuf>,
+    /// Smallest reference Cp of the points compared (-).
+    #[arg(long, default_value_t = 0.2)]
+    pub compare_min_cp: f64,
+}
+
+/// A ROSCO rotor-performance table: pitch (deg) and TSR vectors, Cp and Ct matrices (rows by
+/// TSR, columns by pitch).
+struct RoscoTable {
+    pitch: Vec<f64>,
+    tsr: Vec<f64>,
+    cp: Vec<Vec<f64>>,
+    ct: Vec<Vec<f64>>,
+}
+
+fn read_rosco(path: &std::path::Path) -> Result<RoscoTable> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let lines: Vec<&str> = text.lines().collect();
+    let numbers = |i: usize| -> Result<Vec<f64>> {
+        lines[i]
+            .split_whitespace()
+            .map(|x| x.parse::<f64>())
+            .collect::<Result<_, _>>()
+            .with_context(|| format!("{} line {}: expected numbers", path.display(), i + 1))
+    };
+    let after = |key: &str| -> Result<usize> {
+        lines
+            .iter()
+            .position(|l| l.starts_with('#') && l.contains(key))
+            .map(|i| i + 1)
+            .with_context(|| format!("{}: no `# {key}` header", path.display()))
+    };
+    let first_data = |from: usize| (from..lines.len()).find(|&i| !lines[i].trim().is_empty());
+    let pitch = numbers(after("Pitch angle vector")?)?;
+    let tsr = numbers(after("TSR vector")?)?;
+    let matrix = |key: &str| -> Result<Vec<Vec<f64>>> {
+        let start = first_data(after(key)?)
+            .with_context(|| format!("{}: `{key}` has no rows", path.display()))?;
+        (start..start + tsr.len())
+            .map(|i| {
+                let row = numbers(i.min(lines.len() - 1))?;
+                anyhow::ensure!(
+                    row.len() == pitch.len(),
+                    "{} line {}: expected {} values (one per pitch), found {}",
+                    path.display(),
+                    i + 1,
+                    pitch.len(),
+                    row.len()
+                );
+                Ok(row)
+            })
+            .collect()
+    };
+    Ok(RoscoTable {
+        cp: matrix("Power coefficient")?,
+        ct: matrix("Thrust coefficient")?,
+        pitch,
+        tsr,
+    })
+}
+
+/// Prints the comparison of the map with a ROSCO table.
+fn compare(args: &Args, model: &gale::model::ModelData, path: &std::path::Path) -> Result<()> {
+    let t = read_rosco(path)?;
+    let tsrs = range(&args.tsr, "--tsr")?;
+    let pitches = range(&args.pitch, "--pitch")?;
+    let (t_lo, t_hi) = (tsrs[0], tsrs[tsrs.len() - 1]);
+    let (p_lo, p_hi) = (pitches[0], pitches[pitches.len() - 1]);
+    let mut n = 0usize;
+    let (mut sum_cp, mut sum_ct) = (0.0f64, 0.0f64);
+    let (mut max_cp, mut max_ct) = ((0.0f64, 0.0, 0.0), (0.0f64, 0.0, 0.0));
+    for (i, &tsr) in t.tsr.iter().enumerate() {
+        for (j, &pitch) in t.pitch.iter().enumerate() {
+            if !(t_lo..=t_hi).contains(&tsr)
+                || !(p_lo..=p_hi).contains(&pitch)
+                || t.cp[i][j] <= args.compare_min_cp
+            {
+                continue;
+            }
+            let c = rotor_coefficients(model, tsr, pitch.to_radians(), args.wind);
+            let (dcp, dct) = (c.cp - t.cp[i][j], c.ct - t.ct[i][j]);
+            n += 1;
+            sum_cp += dcp.abs();
+            sum_ct += dct.abs();
+            if dcp.abs() > max_cp.0.abs() {
+                max_cp = (dcp, tsr, pitch);
+            }
+            if dct.abs() > max_ct.0.abs() {
+                max_ct = (dct, tsr, pitch);
+            }
+        }
+    }
+    anyhow::ensure!(
+        n > 0,
+        "{}: no table point inside the ranges",
+        path.display()
+    );
+    println!(
+        "{n} points (TSR {t_lo}..{t_hi}, pitch {p_lo}..{p_hi} deg, reference Cp > {}):",
+        args.compare_min_cp
+    );
+    println!(
+        "  Cp: mean |gale - reference| {:.4}, largest {:+.4} at TSR {} pitch {} deg",
+        sum_cp / n as f64,
+        max_cp.0,
+        max_cp.1,
+        max_cp.2
+    );
+    println!(
+        "  Ct: mean |gale - reference| {:.4}, largest {:+.4} at TSR {} pitch {} deg",
+        sum_ct / n as f64,
+        max_ct.0,
+        max_ct.1,
+        max_ct.2
+    );
+    Ok(())
 }
 
 fn range(s: &str, what: &str) -> Result<Vec<f64>> {
@@ -70,6 +191,9 @@ pub fn run(args: &Args) -> Result<()> {
             aero: gale::model::AeroSettings::default(),
         },
     )?;
+    if let Some(path) = &args.compare {
+        return compare(args, &model, path);
+    }
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(["tsr", "pitch_deg", "cp", "ct", "cq"])?;
     for &p in &pitches {
