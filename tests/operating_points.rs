@@ -6,16 +6,17 @@
 //! wind speed, RotSpeed (rpm), BldPitch (deg), GenPower (kW), RtAeroFxh (kN, aerodynamic
 //! thrust; the file's RotThrust adds the rotor weight along the tilted shaft, 93.5 kN).
 //!
-//! Why they differ, and the tolerances: this slice has no shaft tilt (5°) and no precone
-//! (-2.5°), which in OpenFAST reduce the wind normal to the rotor by cos 5° and the swept area
-//! by cos² 2.5°; it has no tower influence and no aerodynamic-centre offsets. Its rotor Cp is
-//! therefore 3–4 % above OpenFAST's at pitch 0 (`tests/bem_cp_table.rs`). Below rated the
-//! torque law turns a Cp excess into speed (Ω ∝ Cp^(1/3) on the K·ω² law) and power; at 6 m/s
-//! the rotor is in region 1½, whose steep torque line turns a 0.9 % speed excess into 7 %
-//! torque and power. Tolerances below rated: rotor speed 2.5 %, power 10 %, thrust 8 %.
-//! Above rated, speed and power are regulated (0.5 %) and pitch absorbs the Cp excess:
-//! within 1°. Measured (this test's output): speed +0.4..+2.2 %, power +4.9..+7.8 %, thrust
-//! +0.7..+5.9 %, pitch +0.42..+0.49°.
+//! Why they differ, and the tolerances: gale now has OpenFAST's tilt (5°), precone (2.5°) and
+//! tower shadow, and runs in uniform wind as the r-test steady inflow files do (PLExp = 0); it
+//! has no aerodynamic-centre offsets and its BEM differs in detail (its Cp is up to 0.013
+//! above ROSCO's at pitch 0, `tests/bem_cp_table.rs`). Below rated the torque law turns a Cp
+//! excess into speed (Ω ∝ Cp^(1/3) on the K·ω² law) and power; at 6 m/s the rotor is in region
+//! 1½, whose steep torque line amplifies it further. Tolerances below rated: rotor speed 2.5 %,
+//! power 10 %, thrust 8 %. Above rated, speed and power are regulated (0.5 %) and pitch
+//! absorbs the Cp excess: within 1°. Measured (this test's output): speed +0.24..+1.59 %,
+//! power +3.2..+5.9 %, thrust +1.1..+4.5 %, pitch +0.29..+0.36° (before tilt, precone and the
+//! tower entered: speed +0.4..+2.2 %, power +4.9..+7.8 %, thrust +0.7..+5.9 %, pitch
+//! +0.42..+0.49°).
 
 mod common;
 
@@ -38,6 +39,8 @@ duration_s = 10.0
 transient_s = 60.0
 dt_s = 0.0125
 decimation = 4
+[aero]
+shear = "none"
 "#,
     );
     let out = common::run_cpu(&prep, false);
