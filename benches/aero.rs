@@ -24,6 +24,11 @@ fn model(aero: AeroSettings) -> gale::model::ModelData {
             chunk_samples: 1,
             wind: None,
             aero,
+            structure: gale::model::StructureSettings {
+                tower_modes: 0,
+                drivetrain_torsion: false,
+                gen_locked: false,
+            },
         },
     )
     .expect("model")

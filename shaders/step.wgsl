@@ -2,7 +2,7 @@
 // CPU twin: src/kernel/step.rs (same names, same order of operations).
 // Prepended at load time: shared/types.wgsl, shared/mathf.wgsl, shared/bem.wgsl,
 // shared/controller.wgsl, shared/inflow.wgsl, shared/tower.wgsl, shared/unsteady.wgsl,
-// shared/aero.wgsl.
+// shared/aero.wgsl, shared/dynamics.wgsl.
 
 @group(0) @binding(0) var<storage, read> params: Params;
 @group(0) @binding(1) var<storage, read> elements: array<Element>;
@@ -21,23 +21,29 @@ fn is_finite(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
 }
 
-fn rotor_accel(p: Params, aero_torque: f32, gen_tq: f32) -> f32 {
-    return (aero_torque - p.gear_ratio * gen_tq) / p.inertia_total;
-}
-
-fn write_sample(p: Params, s: InstanceState, loads: RotorLoads, accel: f32, base: u32) {
+fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 12>, base: u32) {
     let rpm = 30.0 / PI;
+    let gen_speed = (s.omega - s.torsion_rate) * p.gear_ratio;
+    let yaw = yaw_bearing_moments(p, ev);
+    let twr = tower_base_moments(p, ev, y);
     outputs[base] = s.omega * rpm;
-    outputs[base + 1u] = s.omega * p.gear_ratio * rpm;
-    outputs[base + 2u] = s.gen_tq * s.omega * p.gear_ratio * p.gen_eff * 0.001;
+    outputs[base + 1u] = gen_speed * rpm;
+    outputs[base + 2u] = s.gen_tq * gen_speed * p.gen_eff * 0.001;
     outputs[base + 3u] = s.gen_tq * 0.001;
     outputs[base + 4u] = s.pitch * (180.0 / PI);
-    outputs[base + 5u] = loads.thrust * 0.001;
-    outputs[base + 6u] = (loads.torque - p.inertia_rotor * accel) * 0.001;
-    outputs[base + 7u] = loads.root_mxc1 * 0.001;
-    outputs[base + 8u] = loads.root_myc1 * 0.001;
-    outputs[base + 9u] = loads.tower_fx * 0.001;
-    outputs[base + 10u] = loads.tower_my * 0.001;
+    outputs[base + 5u] = ev.loads.thrust * 0.001;
+    outputs[base + 6u] = (ev.loads.torque - p.inertia_rotor * ev.dy[1]) * 0.001;
+    outputs[base + 7u] = ev.loads.root_mxc1 * 0.001;
+    outputs[base + 8u] = ev.loads.root_myc1 * 0.001;
+    outputs[base + 9u] = ev.drag.x * 0.001;
+    outputs[base + 10u] = ev.drag.w * 0.001;
+    outputs[base + 11u] = ev.shaft_torque * 0.001;
+    outputs[base + 12u] = twr.x * 0.001;
+    outputs[base + 13u] = twr.y * 0.001;
+    outputs[base + 14u] = yaw.x * 0.001;
+    outputs[base + 15u] = yaw.y * 0.001;
+    outputs[base + 16u] = ev.top_disp.x;
+    outputs[base + 17u] = ev.top_disp.y;
 }
 
 fn field_time(p: Params, d: Dispatch, step: u32, frac: f32) -> f32 {
@@ -73,8 +79,6 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         if p.ctrl_mode == CTRL_BASELINE && gstep % p.ctrl_every == 0u {
             s = controller_update(p, s);
         }
-        let az0 = s.azimuth;
-        let om0 = s.omega;
         var x1 = 0.0;
         var x2 = 0.0;
         var x4 = 0.0;
@@ -83,45 +87,37 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             x2 = field_time(p, d, gstep, 0.5);
             x4 = field_time(p, d, gstep, 1.0);
         }
-        var inp = RotorInput(case_in.wind_speed, x1, om0, az0, s.pitch, vec3<f32>(0.0, 0.0, 0.0), 0u, dt);
-        var l1 = rotor_loads(p, wbase, abase, inp);
-        let a1 = rotor_accel(p, l1.torque, s.gen_tq);
+        let w = case_in.wind_speed;
+        let y0 = pack(s);
+        let e1 = evaluate(p, w, wbase, abase, y0, s.pitch, s.gen_tq, x1, 0u);
         if record {
-            if (p.aero_flags & AERO_TOWER_DRAG) != 0u {
-                let td = tower_drag(p, wbase, x1, case_in.wind_speed);
-                l1.tower_fx = td.x;
-                l1.tower_my = td.y;
-            }
-            write_sample(p, s, l1, a1, base);
+            write_sample(p, s, e1, y0, base);
         }
-        let om2 = om0 + 0.5 * dt * a1;
-        inp.x_t = x2;
-        inp.omega = om2;
-        inp.azimuth = az0 + 0.5 * dt * om0;
-        inp.stage = 1u;
-        let l2 = rotor_loads(p, wbase, abase, inp);
-        let a2 = rotor_accel(p, l2.torque, s.gen_tq);
-        let om3 = om0 + 0.5 * dt * a2;
-        inp.omega = om3;
-        inp.azimuth = az0 + 0.5 * dt * om2;
-        inp.stage = 2u;
-        let l3 = rotor_loads(p, wbase, abase, inp);
-        let a3 = rotor_accel(p, l3.torque, s.gen_tq);
-        let om4 = om0 + dt * a3;
-        inp.x_t = x4;
-        inp.omega = om4;
-        inp.azimuth = az0 + dt * om3;
-        inp.stage = 3u;
-        let l4 = rotor_loads(p, wbase, abase, inp);
-        let a4 = rotor_accel(p, l4.torque, s.gen_tq);
-        s.omega = om0 + dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
-        var az = az0 + dt / 6.0 * (om0 + 2.0 * om2 + 2.0 * om3 + om4);
-        if az >= 2.0 * PI {
-            az -= 2.0 * PI;
+        var ys = array<f32, 12>(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for (var k = 0u; k < N_STATE; k++) {
+            ys[k] = y0[k] + 0.5 * dt * e1.dy[k];
         }
-        s.azimuth = az;
+        let e2 = evaluate(p, w, wbase, abase, ys, s.pitch, s.gen_tq, x2, 1u);
+        for (var k = 0u; k < N_STATE; k++) {
+            ys[k] = y0[k] + 0.5 * dt * e2.dy[k];
+        }
+        let e3 = evaluate(p, w, wbase, abase, ys, s.pitch, s.gen_tq, x2, 2u);
+        for (var k = 0u; k < N_STATE; k++) {
+            ys[k] = y0[k] + dt * e3.dy[k];
+        }
+        let e4 = evaluate(p, w, wbase, abase, ys, s.pitch, s.gen_tq, x4, 3u);
+        var y1 = array<f32, 12>(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        var finite = true;
+        for (var k = 0u; k < N_STATE; k++) {
+            y1[k] = y0[k] + dt / 6.0 * (e1.dy[k] + 2.0 * e2.dy[k] + 2.0 * e3.dy[k] + e4.dy[k]);
+            finite = finite && is_finite(y1[k]);
+        }
+        if y1[0] >= 2.0 * PI {
+            y1[0] -= 2.0 * PI;
+        }
+        s = unpack(y1, s);
         s.steps_done += 1u;
-        if !(is_finite(s.omega) && is_finite(s.pitch) && is_finite(s.gen_tq)) {
+        if !(finite && is_finite(s.pitch) && is_finite(s.gen_tq)) {
             s.status = STATUS_NON_FINITE;
         } else if s.omega > p.overspeed {
             s.status = STATUS_OVERSPEED;

@@ -32,16 +32,22 @@ fn model(aero: AeroSettings, samples: u32) -> ModelData {
             chunk_samples: samples,
             wind: None,
             aero,
+            structure: gale::model::StructureSettings {
+                tower_modes: 0,
+                drivetrain_torsion: false,
+                gen_locked: false,
+            },
         },
     )
     .expect("model")
 }
 
-/// Holds the rotor at its speed and the pitch where it is: no controller, and an inertia no
-/// aerodynamic torque can accelerate within a test (1e30 kg·m²).
+/// Holds the rotor at its speed and the pitch where it is: no controller, and the rotor taken
+/// out of the mass matrix (the model here has a rigid tower and a rigid drivetrain, so the mass
+/// matrix is the rotor's alone and nothing then accelerates it).
 fn hold(m: &mut ModelData) {
     m.params.ctrl_mode = CTRL_FIXED;
-    m.params.inertia_total = 1e30;
+    m.params.n_dof = 0;
 }
 
 /// Steps one instance `n` steps from `step0`, recording every step; returns the samples.
@@ -558,7 +564,8 @@ fn skewed_wake_factor() {
 fn tower_drag_by_hand() {
     let m = model(AeroSettings::default(), 1);
     let v = 10.0f64;
-    let got = tower_drag(&m.buffers(), &[], 0.0, v as f32);
+    let d = tower_drag(&m.buffers(), &[], 0.0, v as f32, &mut [0.0; 4]);
+    let got = [d[0], d[3]];
     let (mut f, mut mo) = (0.0f64, 0.0f64);
     for (i, t) in TOWER.iter().enumerate() {
         let lo = if i > 0 { TOWER[i - 1].0 } else { t.0 };

@@ -11,7 +11,9 @@ struct RotorInput {
     omega: f32,
     azimuth: f32,
     pitch: f32,
+    hub_disp: vec3<f32>,
     hub_vel: vec3<f32>,
+    hub_omega: vec3<f32>,
     stage: u32,
     dt: f32,
 }
@@ -21,12 +23,16 @@ struct RotorLoads {
     torque: f32,
     root_mxc1: f32,
     root_myc1: f32,
-    tower_fx: f32,
-    tower_my: f32,
+    force: vec3<f32>,
+    moment: vec3<f32>,
 }
 
 fn dot3(a: vec3<f32>, b: vec3<f32>) -> f32 {
     return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+fn cross3(a: vec3<f32>, b: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
 
 fn shear_factor(p: Params, z: f32) -> f32 {
@@ -88,7 +94,7 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
     let sb = sin(p.precone);
     let cb = cos(p.precone);
     let ex = vec3<f32>(ct, 0.0, -st);
-    let hub = vec3<f32>(-p.overhang * ct, 0.0, p.hub_height);
+    let hub = vec3<f32>(-p.overhang * ct + inp.hub_disp.x, inp.hub_disp.y, p.hub_height + inp.hub_disp.z);
     let dw = (p.aero_flags & AERO_DYNAMIC_WAKE) != 0u;
     let ds = (p.aero_flags & AERO_DYNAMIC_STALL) != 0u;
     let stage = inp.stage;
@@ -96,7 +102,7 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
     if stage == 0u || stage >= STAGE_READ {
         part = 0u;
     }
-    var loads = RotorLoads(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    var loads = RotorLoads(0.0, 0.0, 0.0, 0.0, vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 0.0, 0.0));
     for (var b = 0u; b < p.n_blades; b++) {
         let psi = inp.azimuth + 2.0 * PI * f32(b) / f32(p.n_blades);
         let sp = sin(psi);
@@ -113,10 +119,12 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
             if (p.aero_flags & AERO_TOWER_SHADOW) != 0u {
                 w = tower_shadow(p, pos, w);
             }
+            let arm = vec3<f32>(el.r * eb.x, el.r * eb.y, el.r * eb.z);
+            let spin = cross3(inp.hub_omega, arm);
             let rel = vec3<f32>(
-                w.x - inp.omega * rp * t.x - inp.hub_vel.x,
-                w.y - inp.omega * rp * t.y - inp.hub_vel.y,
-                w.z - inp.omega * rp * t.z - inp.hub_vel.z,
+                w.x - inp.omega * rp * t.x - inp.hub_vel.x - spin.x,
+                w.y - inp.omega * rp * t.y - inp.hub_vel.y - spin.y,
+                w.z - inp.omega * rp * t.z - inp.hub_vel.z - spin.z,
             );
             let vx = dot3(rel, nrm);
             let vy = -dot3(rel, t);
@@ -190,6 +198,16 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
             let f_t = q * (cl * sphi - row.cd * cphi);
             loads.thrust += f_n * cb * el.dr;
             loads.torque += f_t * rp * el.dr;
+            let fe = vec3<f32>(
+                (f_n * nrm.x + f_t * t.x) * el.dr,
+                (f_n * nrm.y + f_t * t.y) * el.dr,
+                (f_n * nrm.z + f_t * t.z) * el.dr,
+            );
+            let mo = cross3(arm, fe);
+            for (var k = 0u; k < 3u; k++) {
+                loads.force[k] += fe[k];
+                loads.moment[k] += mo[k];
+            }
             if b == 0u {
                 loads.root_mxc1 += f_t * (el.r - p.r_hub) * el.dr;
                 loads.root_myc1 += f_n * (el.r - p.r_hub) * el.dr;
@@ -199,15 +217,27 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
     return loads;
 }
 
-fn tower_drag(p: Params, wbase: u32, x_t: f32, v0: f32) -> vec2<f32> {
-    var out = vec2<f32>(0.0, 0.0);
+struct TowerDrag {
+    loads: vec4<f32>,
+    modal: array<f32, 4>,
+}
+
+fn tower_drag(p: Params, wbase: u32, x_t: f32, v0: f32) -> TowerDrag {
+    var out = TowerDrag(vec4<f32>(0.0, 0.0, 0.0, 0.0), array<f32, 4>(0.0, 0.0, 0.0, 0.0));
     for (var i = 0u; i < p.n_tower; i++) {
         let node = tower[i];
         let w = undisturbed_wind(p, wbase, vec3<f32>(0.0, 0.0, node.z), x_t, v0);
         let uh = sqrt(w.x * w.x + w.y * w.y);
-        let f = 0.5 * p.rho * node.cd * node.d * uh * w.x * node.dz;
-        out.x += f;
-        out.y += f * node.z;
+        let c = 0.5 * p.rho * node.cd * node.d * uh * node.dz;
+        let fx = c * w.x;
+        let fy = c * w.y;
+        out.loads.x += fx;
+        out.loads.y += fy;
+        out.loads.z -= fy * node.z;
+        out.loads.w += fx * node.z;
+        for (var k = 0u; k < p.n_tower_modes; k++) {
+            out.modal[k] += fx * node.phi_x[k] + fy * node.phi_y[k];
+        }
     }
     return out;
 }

@@ -17,7 +17,7 @@ fn torque_law(p: Params, gs: f32, pitch: f32) -> f32 {
 
 fn controller_update(p: Params, s_in: InstanceState) -> InstanceState {
     var s = s_in;
-    let gen_speed = s.omega * p.gear_ratio;
+    let gen_speed = (s.omega - s.torsion_rate) * p.gear_ratio;
     s.speed_filt = (1.0 - p.filt_alpha) * gen_speed + p.filt_alpha * s.speed_filt;
     let gs = s.speed_filt;
 

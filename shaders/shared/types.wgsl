@@ -5,7 +5,12 @@ const MAX_POLAR_ROWS: u32 = 257u;
 const POLAR_SEARCH_STEPS: u32 = 8u;
 const BEM_ITERATIONS: u32 = 20u;
 const BEM_BISECTIONS: u32 = 6u;
-const N_CHANNELS: u32 = 11u;
+const N_CHANNELS: u32 = 18u;
+const MAX_TOWER_MODES: u32 = 4u;
+const MAX_DOF: u32 = 6u;
+
+const DRIVETRAIN_RIGID: u32 = 0u;
+const DRIVETRAIN_TORSION: u32 = 1u;
 const MAX_TOWER_NODES: u32 = 32u;
 const AERO_STATES: u32 = 5u;
 
@@ -92,6 +97,44 @@ struct Params {
     ds_chords: f32,
     skew_factor: f32,
     aero_stride: u32,
+    n_tower_modes: u32,
+    drivetrain: u32,
+    gen_locked: u32,
+    n_dof: u32,
+    dt_stiffness: f32,
+    dt_damping: f32,
+    inertia_gen: f32,
+    gravity: f32,
+    rna_mass: f32,
+    rna_cm_x: f32,
+    rna_cm_z: f32,
+    hub_dx: f32,
+    hub_dz: f32,
+    top_height: f32,
+    pad1: u32,
+    pad2: u32,
+    tower_modes: array<TowerMode, 4>,
+    minv: array<f32, 36>,
+}
+
+// Rust twin: kernel::types::TowerMode
+struct TowerMode {
+    w2: f32,
+    c: f32,
+    ux: f32,
+    uy: f32,
+    uz: f32,
+    rx: f32,
+    ry: f32,
+    rz: f32,
+    base_mx: f32,
+    base_my: f32,
+    top_mx: f32,
+    top_my: f32,
+    gravity: f32,
+    pad0: f32,
+    pad1: f32,
+    pad2: f32,
 }
 
 // Rust twin: kernel::types::Element
@@ -124,6 +167,8 @@ struct TowerNode {
     d: f32,
     cd: f32,
     dz: f32,
+    phi_x: array<f32, 4>,
+    phi_y: array<f32, 4>,
 }
 
 // Rust twin: kernel::types::CaseInput
@@ -144,6 +189,10 @@ struct InstanceState {
     int_err: f32,
     status: u32,
     steps_done: u32,
+    torsion: f32,
+    torsion_rate: f32,
+    q: array<f32, 4>,
+    qd: array<f32, 4>,
 }
 
 // Rust twin: kernel::types::Dispatch

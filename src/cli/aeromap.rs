@@ -189,6 +189,7 @@ pub fn run(args: &Args) -> Result<()> {
             chunk_samples: 1,
             wind: None,
             aero: gale::model::AeroSettings::default(),
+            structure: gale::model::StructureSettings::default(),
         },
     )?;
     if let Some(path) = &args.compare {

@@ -156,6 +156,7 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
         chunk_samples,
         wind: wind.as_ref().map(|w| w.layout),
         aero: spec.aero.settings(),
+        structure: spec.model.settings(),
     };
     let model = model::build(&turbine, &settings).map_err(|source| RunError::Model {
         origin: origin.to_string(),

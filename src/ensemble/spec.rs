@@ -120,19 +120,53 @@ impl Default for TurbulenceSpec {
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelSpec {
-    /// Tower model: `rigid` (the only one the time-domain kernels have so far).
-    #[serde(default = "rigid")]
+    /// Tower model: `modal` (default) or `rigid`.
+    #[serde(default = "modal")]
     pub tower: String,
-    /// Blade model: `rigid`.
+    /// Tower modes of the modal tower (-), 1..=4.
+    #[serde(default = "tower_modes")]
+    pub tower_modes: usize,
+    /// Blade model: `rigid` (the only one the kernels have so far).
     #[serde(default = "rigid")]
     pub blades: String,
+    /// Drivetrain: `torsion` (default: spring and damper between rotor and generator) or
+    /// `rigid`.
+    #[serde(default = "torsion")]
+    pub drivetrain: String,
 }
 
 impl Default for ModelSpec {
     fn default() -> Self {
         ModelSpec {
-            tower: rigid(),
+            tower: modal(),
+            tower_modes: tower_modes(),
             blades: rigid(),
+            drivetrain: torsion(),
+        }
+    }
+}
+
+fn modal() -> String {
+    "modal".into()
+}
+fn torsion() -> String {
+    "torsion".into()
+}
+fn tower_modes() -> usize {
+    4
+}
+
+impl ModelSpec {
+    /// The model's structural settings.
+    pub fn settings(&self) -> crate::model::StructureSettings {
+        crate::model::StructureSettings {
+            tower_modes: if self.tower == "modal" {
+                self.tower_modes
+            } else {
+                0
+            },
+            drivetrain_torsion: self.drivetrain == "torsion",
+            gen_locked: false,
         }
     }
 }
@@ -433,18 +467,35 @@ impl Spec {
                 ));
             }
         }
-        for (key, value) in [
-            ("model.tower", &self.model.tower),
-            ("model.blades", &self.model.blades),
+        for (key, value, allowed) in [
+            ("model.tower", &self.model.tower, &["modal", "rigid"][..]),
+            ("model.blades", &self.model.blades, &["rigid"][..]),
+            (
+                "model.drivetrain",
+                &self.model.drivetrain,
+                &["torsion", "rigid"][..],
+            ),
         ] {
-            if value != "rigid" {
+            if !allowed.contains(&value.as_str()) {
+                let list: Vec<String> = allowed.iter().map(|a| format!("\"{a}\"")).collect();
                 return Err(bad(
                     key,
                     format!(
-                        "\"{value}\" is not available yet: the time-domain kernels have only \"rigid\" (the modal model is issue 7)"
+                        "\"{value}\" is not available: expected {} (flexible blades are not in the kernels yet)",
+                        list.join(" or ")
                     ),
                 ));
             }
+        }
+        if !(1..=crate::kernel::types::MAX_TOWER_MODES).contains(&self.model.tower_modes) {
+            return Err(bad(
+                "model.tower_modes",
+                format!(
+                    "expected 1..={}, found {}",
+                    crate::kernel::types::MAX_TOWER_MODES,
+                    self.model.tower_modes
+                ),
+            ));
         }
         if let Err((key, message)) = self.aero.validate() {
             return Err(bad(key, message));

@@ -41,13 +41,18 @@ pub const AERO: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/shaders/shared/aero.wgsl"
 ));
+/// `shaders/shared/dynamics.wgsl`: twin of `kernel::dynamics`.
+pub const DYNAMICS: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/shaders/shared/dynamics.wgsl"
+));
 /// `shaders/step.wgsl`: twin of `kernel::step`.
 pub const STEP: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/step.wgsl"));
 
 /// The full source of the step stage.
 pub fn step_source() -> String {
     [
-        TYPES, MATHF, BEM, CONTROLLER, INFLOW, TOWER, UNSTEADY, AERO, STEP,
+        TYPES, MATHF, BEM, CONTROLLER, INFLOW, TOWER, UNSTEADY, AERO, DYNAMICS, STEP,
     ]
     .join("\n")
 }

@@ -141,16 +141,15 @@ impl GpuStepper {
                 usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             });
+            let no_tower = [crate::kernel::types::TowerNode {
+                d: 1.0,
+                ..Default::default()
+            }];
             let tower = storage(
                 &ctx,
                 "tower",
                 bytemuck::cast_slice(if model.tower.is_empty() {
-                    &[crate::kernel::types::TowerNode {
-                        z: 0.0,
-                        d: 1.0,
-                        cd: 0.0,
-                        dz: 0.0,
-                    }]
+                    &no_tower[..]
                 } else {
                     model.tower.as_slice()
                 }),

@@ -17,13 +17,17 @@
 //! inflow angles) → tower shadow → quasi-steady BEM → skewed-wake correction → dynamic-wake
 //! filter → angle of attack from the filtered induction → dynamic stall → loads.
 
+#![allow(
+    clippy::needless_range_loop,
+    reason = "index loops kept comparable to the shader"
+)]
 use super::bem::{ElementInflow, polar_row, solve_element};
 use super::inflow::field_wind;
 use super::mathf::atan2_k;
 use super::tower::tower_shadow;
 use super::types::{
     AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_SKEW, AERO_STATES, AERO_TOWER_SHADOW, Element,
-    Params, PolarRow, SHEAR_LOG, SHEAR_POWER, TowerNode,
+    MAX_TOWER_MODES, Params, PolarRow, SHEAR_LOG, SHEAR_POWER, TowerNode,
 };
 use super::unsteady::{
     dynamic_lift, skew_factor, stall_derivative, wake_derivative, wake_time_constants,
@@ -63,8 +67,12 @@ pub struct RotorInput {
     pub azimuth: f32,
     /// Collective pitch (rad).
     pub pitch: f32,
+    /// Displacement of the rotor centre from its undeflected position (m), ground frame.
+    pub hub_disp: [f32; 3],
     /// Velocity of the rotor centre (m/s), ground frame.
     pub hub_vel: [f32; 3],
+    /// Angular velocity of the nacelle (the rotor frame less its spin) (rad/s), ground frame.
+    pub hub_omega: [f32; 3],
     /// RK4 stage 0..3, or [`STAGE_READ`] or [`STAGE_INIT`].
     pub stage: u32,
     /// Integrator step (s), for the stage updates of the element states.
@@ -82,14 +90,25 @@ pub struct RotorLoads {
     pub root_mxc1: f32,
     /// Blade-1 root moment from out-of-plane forces (N·m).
     pub root_myc1: f32,
-    /// Tower drag force along x (N).
-    pub tower_fx: f32,
-    /// Moment of the tower drag about the tower base (N·m).
-    pub tower_my: f32,
+    /// Aerodynamic force on the rotor (N), ground frame.
+    pub force: [f32; 3],
+    /// Aerodynamic moment on the rotor about the rotor centre (N·m), ground frame; its
+    /// component along the shaft is `torque`.
+    pub moment: [f32; 3],
 }
 
-fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
+/// a · b.
+pub fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// a × b.
+pub fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 /// Ratio (-) of the steady wind at height `z` (m) to the hub-height wind.
@@ -138,7 +157,11 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     let sb = p.precone.sin();
     let cb = p.precone.cos();
     let ex = [ct, 0.0, -st];
-    let hub = [-p.overhang * ct, 0.0, p.hub_height];
+    let hub = [
+        -p.overhang * ct + inp.hub_disp[0],
+        inp.hub_disp[1],
+        p.hub_height + inp.hub_disp[2],
+    ];
     let dw = (p.aero_flags & AERO_DYNAMIC_WAKE) != 0;
     let ds = (p.aero_flags & AERO_DYNAMIC_STALL) != 0;
     let stage = inp.stage;
@@ -167,10 +190,12 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             if (p.aero_flags & AERO_TOWER_SHADOW) != 0 {
                 w = tower_shadow(p, m.tower, pos, w);
             }
+            let arm = [el.r * eb[0], el.r * eb[1], el.r * eb[2]];
+            let spin = cross(inp.hub_omega, arm);
             let rel = [
-                w[0] - inp.omega * rp * t[0] - inp.hub_vel[0],
-                w[1] - inp.omega * rp * t[1] - inp.hub_vel[1],
-                w[2] - inp.omega * rp * t[2] - inp.hub_vel[2],
+                w[0] - inp.omega * rp * t[0] - inp.hub_vel[0] - spin[0],
+                w[1] - inp.omega * rp * t[1] - inp.hub_vel[1] - spin[1],
+                w[2] - inp.omega * rp * t[2] - inp.hub_vel[2] - spin[2],
             ];
             let vx = dot(rel, nrm);
             let vy = -dot(rel, t);
@@ -244,6 +269,16 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             let f_t = q * (cl * sphi - row.cd * cphi);
             loads.thrust += f_n * cb * el.dr;
             loads.torque += f_t * rp * el.dr;
+            let fe = [
+                (f_n * nrm[0] + f_t * t[0]) * el.dr,
+                (f_n * nrm[1] + f_t * t[1]) * el.dr,
+                (f_n * nrm[2] + f_t * t[2]) * el.dr,
+            ];
+            let mo = cross(arm, fe);
+            for k in 0..3 {
+                loads.force[k] += fe[k];
+                loads.moment[k] += mo[k];
+            }
             if b == 0 {
                 loads.root_mxc1 += f_t * (el.r - p.r_hub) * el.dr;
                 loads.root_myc1 += f_n * (el.r - p.r_hub) * el.dr;
@@ -278,19 +313,33 @@ pub fn stage_update(p: &Params, aero: &mut [f32], j: usize, stage: u32, dt: f32,
     }
 }
 
-/// Drag of the tower in the undisturbed wind: force along x (N) and its moment about the
-/// tower base (N·m), from ½ ρ C_d D |u_h| u per unit height (u_h the horizontal wind) summed
-/// over the tower nodes with their trapezoidal weights.
-pub fn tower_drag(m: &Buffers, wind: &[f32], x_t: f32, v0: f32) -> [f32; 2] {
+/// Drag of the tower in the undisturbed wind, from ½ ρ C_d D |u_h| u per unit height (u_h the
+/// horizontal wind) at the tower nodes with their trapezoidal weights: force along x and y
+/// (N) and moment about the tower base about x and y (N·m), `[fx, fy, mx, my]`. The
+/// generalized force of each tower mode is added to `modal` (N·m per modal unit).
+pub fn tower_drag(
+    m: &Buffers,
+    wind: &[f32],
+    x_t: f32,
+    v0: f32,
+    modal: &mut [f32; MAX_TOWER_MODES],
+) -> [f32; 4] {
     let p = m.p;
-    let mut out = [0.0f32; 2];
+    let mut out = [0.0f32; 4];
     for i in 0..p.n_tower as usize {
         let node = m.tower[i];
         let w = undisturbed_wind(p, wind, [0.0, 0.0, node.z], x_t, v0);
         let uh = (w[0] * w[0] + w[1] * w[1]).sqrt();
-        let f = 0.5 * p.rho * node.cd * node.d * uh * w[0] * node.dz;
-        out[0] += f;
-        out[1] += f * node.z;
+        let c = 0.5 * p.rho * node.cd * node.d * uh * node.dz;
+        let fx = c * w[0];
+        let fy = c * w[1];
+        out[0] += fx;
+        out[1] += fy;
+        out[2] -= fy * node.z;
+        out[3] += fx * node.z;
+        for k in 0..p.n_tower_modes as usize {
+            modal[k] += fx * node.phi_x[k] + fy * node.phi_y[k];
+        }
     }
     out
 }

@@ -29,7 +29,7 @@ pub fn torque_law(p: &Params, gs: f32, pitch: f32) -> f32 {
 /// One controller update at the current rotor speed: advances the filter and sets the
 /// generator torque and pitch commands held until the next update.
 pub fn controller_update(p: &Params, s: &mut InstanceState) {
-    let gen_speed = s.omega * p.gear_ratio;
+    let gen_speed = (s.omega - s.torsion_rate) * p.gear_ratio;
     s.speed_filt = (1.0 - p.filt_alpha) * gen_speed + p.filt_alpha * s.speed_filt;
     let gs = s.speed_filt;
 

@@ -3,12 +3,14 @@
 //! Each file here mirrors a file of `shaders/` of the same name: `types` ↔
 //! `shared/types.wgsl`, `bem` ↔ `shared/bem.wgsl`, `controller` ↔ `shared/controller.wgsl`,
 //! `inflow` ↔ `shared/inflow.wgsl`, `mathf` ↔ `shared/mathf.wgsl`, `tower` ↔ `shared/tower.wgsl`, `unsteady` ↔
-//! `shared/unsteady.wgsl`, `aero` ↔ `shared/aero.wgsl`, `step` ↔ `step.wgsl`. Plain loops, f32, fixed-size work, no allocation: the two sides are
+//! `shared/unsteady.wgsl`, `aero` ↔ `shared/aero.wgsl`, `dynamics` ↔
+//! `shared/dynamics.wgsl`, `step` ↔ `step.wgsl`. Plain loops, f32, fixed-size work, no allocation: the two sides are
 //! meant to be read side by side and to compute the same function.
 
 pub mod aero;
 pub mod bem;
 pub mod controller;
+pub mod dynamics;
 pub mod inflow;
 pub mod mathf;
 pub mod step;

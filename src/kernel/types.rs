@@ -23,7 +23,7 @@ pub const MAX_BLADES: usize = 3;
 /// Most aerodynamic elements per blade.
 pub const MAX_ELEMENTS: usize = 64;
 /// Number of output channels per sample (see `model::channels`).
-pub const N_CHANNELS: usize = 11;
+pub const N_CHANNELS: usize = 18;
 /// Most tower nodes of the tower aerodynamics (shadow diameter and drag).
 pub const MAX_TOWER_NODES: usize = 32;
 /// Aerodynamic states per blade element: the dynamic-wake filter (intermediate and filtered
@@ -51,6 +51,16 @@ pub const SHEAR_POWER: u32 = 1;
 /// `Params::shear_law`: logarithmic law V(z) = V_hub ln(z / z0) / ln(z_hub / z0).
 pub const SHEAR_LOG: u32 = 2;
 
+/// Most tower modes in the coupled model.
+pub const MAX_TOWER_MODES: usize = 4;
+/// Most degrees of freedom of the coupled mass matrix: tower modes, rotor, generator.
+pub const MAX_DOF: usize = MAX_TOWER_MODES + 2;
+
+/// `Params::drivetrain`: one rigid shaft, rotor and generator turn together.
+pub const DRIVETRAIN_RIGID: u32 = 0;
+/// `Params::drivetrain`: torsion spring and damper between rotor and generator.
+pub const DRIVETRAIN_TORSION: u32 = 1;
+
 /// `Params::ctrl_mode`: the baseline controller.
 pub const CTRL_BASELINE: u32 = 0;
 /// `Params::ctrl_mode`: pitch and generator torque held at their initial values.
@@ -66,7 +76,7 @@ pub const STATUS_OVERSPEED: u32 = 2;
 /// Run-wide parameters: turbine, integrator and controller constants.
 /// WGSL twin: `Params` in `shaders/shared/types.wgsl`.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct Params {
     /// Aerodynamic elements per blade (-).
     pub n_elements: u32,
@@ -193,6 +203,90 @@ pub struct Params {
     /// Floats per instance in the aerodynamic-state buffer (-): 3 ·
     /// `n_blades` · `n_elements` · `AERO_STATES` when a state-carrying correction is on, else 0.
     pub aero_stride: u32,
+    /// Tower modes in the coupled model, 0 for a rigid tower (-).
+    pub n_tower_modes: u32,
+    /// `DRIVETRAIN_RIGID` or `DRIVETRAIN_TORSION` (-).
+    pub drivetrain: u32,
+    /// 1: the generator is held by the brake (parked); 0: free (-).
+    pub gen_locked: u32,
+    /// Degrees of freedom of the coupled mass matrix (-): tower modes + rotor (+ generator).
+    pub n_dof: u32,
+    /// Drivetrain torsional stiffness on the low-speed shaft (N·m/rad).
+    pub dt_stiffness: f32,
+    /// Drivetrain torsional damping on the low-speed shaft (N·m·s/rad).
+    pub dt_damping: f32,
+    /// Generator inertia about the high-speed shaft (kg·m²).
+    pub inertia_gen: f32,
+    /// Gravitational acceleration (m/s²).
+    pub gravity: f32,
+    /// Tower-top (nacelle and rotor) mass (kg).
+    pub rna_mass: f32,
+    /// Its centre of mass from the tower top along x (m).
+    pub rna_cm_x: f32,
+    /// Its centre of mass from the tower top along z (m).
+    pub rna_cm_z: f32,
+    /// Rotor centre from the tower top along x (m): −overhang · cos(tilt).
+    pub hub_dx: f32,
+    /// Rotor centre from the tower top along z (m).
+    pub hub_dz: f32,
+    /// Height of the tower top, the yaw bearing (m).
+    pub top_height: f32,
+    /// Unused.
+    pub pad1: u32,
+    /// Unused.
+    pub pad2: u32,
+    /// The tower modes.
+    pub tower_modes: [TowerMode; MAX_TOWER_MODES],
+    /// Inverse of the coupled mass matrix, row-major `MAX_DOF` × `MAX_DOF`, the first `n_dof`
+    /// rows and columns used (units of the inverse of the DOF's inertia).
+    pub minv: [f32; MAX_DOF * MAX_DOF],
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Zeroable::zeroed()
+    }
+}
+
+/// One tower mode of the coupled model (mass-normalised: modal mass 1, modal coordinate in
+/// √kg·m). WGSL twin: `TowerMode`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct TowerMode {
+    /// ω² (1/s²).
+    pub w2: f32,
+    /// Modal damping 2ζω (1/s).
+    pub c: f32,
+    /// Tower-top translation along x per unit modal coordinate (m per modal unit).
+    pub ux: f32,
+    /// Tower-top translation along y (m per modal unit).
+    pub uy: f32,
+    /// Tower-top translation along z (m per modal unit).
+    pub uz: f32,
+    /// Tower-top rotation about x (rad per modal unit).
+    pub rx: f32,
+    /// Tower-top rotation about y (rad per modal unit).
+    pub ry: f32,
+    /// Tower-top rotation about z (rad per modal unit).
+    pub rz: f32,
+    /// Tower-base moment about x of the inertial loads of the whole structure per unit modal
+    /// acceleration (N·m per modal unit/s²), summed over every FEM node.
+    pub base_mx: f32,
+    /// Tower-base moment about y of the inertial loads (N·m per modal unit/s²).
+    pub base_my: f32,
+    /// Moment about x at the tower top of the tower-top body's inertial loads (N·m per modal
+    /// unit/s²).
+    pub top_mx: f32,
+    /// Moment about y at the tower top of the tower-top body's inertial loads.
+    pub top_my: f32,
+    /// Generalized gravity force of the tower-top body's weight (N·m per modal unit).
+    pub gravity: f32,
+    /// Unused.
+    pub pad0: f32,
+    /// Unused.
+    pub pad1: f32,
+    /// Unused.
+    pub pad2: f32,
 }
 
 /// One aerodynamic blade node with its integration weight. WGSL twin: `Element`.
@@ -251,6 +345,10 @@ pub struct TowerNode {
     pub cd: f32,
     /// Trapezoidal integration weight along the tower (m).
     pub dz: f32,
+    /// Fore-aft (x) displacement of each tower mode at this height (m per modal unit).
+    pub phi_x: [f32; MAX_TOWER_MODES],
+    /// Side-side (y) displacement of each tower mode at this height (m per modal unit).
+    pub phi_y: [f32; MAX_TOWER_MODES],
 }
 
 /// Per-instance inputs that do not change during a run. WGSL twin: `CaseInput`.
@@ -289,6 +387,17 @@ pub struct InstanceState {
     /// Steps this instance has taken (-): lets the host check that a driver ran every step
     /// it was asked for (lavapipe cuts long loops short without an error).
     pub steps_done: u32,
+    /// Drivetrain torsion, rotor minus generator azimuth on the low-speed shaft (rad).
+    pub torsion: f32,
+    /// Torsion rate: rotor speed less generator speed (relative to the nacelle, in
+    /// low-speed-shaft terms) (rad/s). Carried instead of the generator speed so that the
+    /// torsion integrates a small number at full f32 precision, not a difference of two
+    /// speeds of 1.2 rad/s.
+    pub torsion_rate: f32,
+    /// Tower modal coordinates (modal units, √kg·m).
+    pub q: [f32; MAX_TOWER_MODES],
+    /// Tower modal velocities (modal units/s).
+    pub qd: [f32; MAX_TOWER_MODES],
 }
 
 /// What one dispatch does. WGSL twin: `Dispatch` (a uniform).

@@ -103,6 +103,48 @@ pub const CHANNELS: [Channel; N_CHANNELS] = [
         description: "moment of the tower drag about the tower base, about y (positive for downwind drag); gale's channel",
         family: Family::Steel,
     },
+    Channel {
+        name: "LSShftTq",
+        units: "kN-m",
+        description: "low-speed-shaft torque: the drivetrain spring and damper (rigid drivetrain: aerodynamic torque less the rotor's spin inertia)",
+        family: Family::Steel,
+    },
+    Channel {
+        name: "TwrBsMxt",
+        units: "kN-m",
+        description: "tower-base roll (side-side) moment about x, by force summation: aerodynamic, gravity and inertial loads",
+        family: Family::Steel,
+    },
+    Channel {
+        name: "TwrBsMyt",
+        units: "kN-m",
+        description: "tower-base pitch (fore-aft) moment about y, positive for downwind thrust, by force summation",
+        family: Family::Steel,
+    },
+    Channel {
+        name: "YawBrMxp",
+        units: "kN-m",
+        description: "roll moment at the yaw bearing (tower top) about x, by force summation on the nacelle and rotor",
+        family: Family::Steel,
+    },
+    Channel {
+        name: "YawBrMyp",
+        units: "kN-m",
+        description: "pitch moment at the yaw bearing about y, by force summation on the nacelle and rotor",
+        family: Family::Steel,
+    },
+    Channel {
+        name: "TTDspFA",
+        units: "m",
+        description: "tower-top fore-aft displacement, positive downwind",
+        family: Family::Steel,
+    },
+    Channel {
+        name: "TTDspSS",
+        units: "m",
+        description: "tower-top side-side displacement, positive along y",
+        family: Family::Steel,
+    },
 ];
 
 /// Index of a channel by name.

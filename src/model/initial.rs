@@ -1,9 +1,23 @@
 //! Initial states: the steady operating point of the controlled rotor at a wind speed, so
 //! that the transient before the analysed window is short.
 
-use crate::kernel::aero::{Buffers, RotorInput, STAGE_INIT, STAGE_READ, rotor_loads};
+use crate::kernel::aero::{Buffers, RotorInput, STAGE_INIT, STAGE_READ, rotor_loads, tower_drag};
 use crate::kernel::controller::torque_law;
-use crate::kernel::types::{AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, InstanceState, STATUS_OK};
+use crate::kernel::dynamics::modal_load;
+use crate::kernel::types::{
+    AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_TOWER_DRAG, DRIVETRAIN_TORSION, InstanceState,
+    MAX_TOWER_MODES, Params, STATUS_OK,
+};
+
+/// The parameters of the quasi-steady aerodynamics in steady inflow: no element states.
+fn quasi_steady(p: &Params) -> Params {
+    Params {
+        wind_mode: 0,
+        aero_flags: p.aero_flags & !(AERO_DYNAMIC_WAKE | AERO_DYNAMIC_STALL),
+        aero_stride: 0,
+        ..*p
+    }
+}
 
 use super::ModelData;
 
@@ -21,12 +35,7 @@ pub struct InitialOverride {
 fn aero_torque(m: &ModelData, wind: f32, omega: f32, pitch: f32) -> f32 {
     // The operating point of the mean wind: steady inflow whatever the run uses, and the
     // quasi-steady aerodynamics (which the unsteady states equal in steady flow).
-    let steady = crate::kernel::types::Params {
-        wind_mode: 0,
-        aero_flags: m.params.aero_flags & !(AERO_DYNAMIC_WAKE | AERO_DYNAMIC_STALL),
-        aero_stride: 0,
-        ..m.params
-    };
+    let steady = quasi_steady(&m.params);
     let buffers = Buffers {
         p: &steady,
         ..m.buffers()
@@ -119,21 +128,65 @@ pub fn steady_state(m: &ModelData, wind: f32) -> (f32, f32) {
 }
 
 /// The state an instance starts from: the steady operating point, or the user's values,
-/// with the controller's filter, torque and integrator consistent with it.
+/// with the controller's filter, torque and integrator consistent with it, the drivetrain
+/// wound up by the generator torque, and the tower at its static deflection under the mean
+/// aerodynamic loads and the weight of the tower-top body.
 pub fn initial_state(m: &ModelData, wind: f32, over: &InitialOverride) -> InstanceState {
     let p = &m.params;
     let (omega_ss, pitch_ss) = steady_state(m, wind);
     let omega = over.rotor_speed.map_or(omega_ss, |v| v as f32);
     let pitch = over.pitch.map_or(pitch_ss, |v| v as f32);
     let gk = 1.0 / (1.0 + pitch / p.pc_kk);
-    InstanceState {
+    let gen_tq = torque_law(p, omega * p.gear_ratio, pitch);
+    let mut s = InstanceState {
         azimuth: 0.0,
         omega,
         pitch,
-        gen_tq: torque_law(p, omega * p.gear_ratio, pitch),
+        gen_tq,
         speed_filt: omega * p.gear_ratio,
         int_err: pitch / (gk * p.pc_ki),
         status: STATUS_OK,
         steps_done: 0,
+        torsion: 0.0,
+        torsion_rate: 0.0,
+        q: [0.0; MAX_TOWER_MODES],
+        qd: [0.0; MAX_TOWER_MODES],
+    };
+    if p.drivetrain == DRIVETRAIN_TORSION && p.dt_stiffness > 0.0 {
+        s.torsion = p.gear_ratio * gen_tq / p.dt_stiffness;
     }
+    if p.gen_locked != 0 {
+        s.torsion_rate = s.omega;
+        if p.drivetrain != DRIVETRAIN_TORSION {
+            s.omega = 0.0;
+        }
+    }
+    let nt = p.n_tower_modes as usize;
+    if nt > 0 {
+        let steady = quasi_steady(p);
+        let buffers = Buffers {
+            p: &steady,
+            ..m.buffers()
+        };
+        let loads = rotor_loads(
+            &buffers,
+            &[],
+            &mut [],
+            &RotorInput {
+                wind_speed: wind,
+                omega: s.omega,
+                pitch,
+                stage: STAGE_READ,
+                ..RotorInput::default()
+            },
+        );
+        let mut drag = [0.0f32; MAX_TOWER_MODES];
+        if (p.aero_flags & AERO_TOWER_DRAG) != 0 {
+            tower_drag(&buffers, &[], 0.0, wind, &mut drag);
+        }
+        for (i, d) in drag.iter().enumerate().take(nt) {
+            s.q[i] = modal_load(p, &loads, *d, i) / p.tower_modes[i].w2;
+        }
+    }
+    s
 }

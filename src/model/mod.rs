@@ -7,12 +7,15 @@
 
 pub mod channels;
 mod initial;
+pub mod tower;
 
 pub use initial::{InitialOverride, initial_aero, initial_state, steady_state};
+pub use tower::StructureSettings;
 
 use crate::kernel::types::{
     AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_STATES, AERO_TOWER_DRAG, AERO_TOWER_SHADOW,
-    CTRL_BASELINE, Element, Params, PolarRow, SHEAR_LOG, SHEAR_NONE, SHEAR_POWER, TowerNode,
+    CTRL_BASELINE, DRIVETRAIN_RIGID, DRIVETRAIN_TORSION, Element, Params, PolarRow, SHEAR_LOG,
+    SHEAR_NONE, SHEAR_POWER, TowerNode,
 };
 use crate::turbine::Turbine;
 
@@ -76,6 +79,8 @@ pub struct StepSettings {
     pub wind: Option<WindLayout>,
     /// Aerodynamic corrections and steady inflow.
     pub aero: AeroSettings,
+    /// Structural model.
+    pub structure: StructureSettings,
 }
 
 /// The grid of a full wind field as the kernels sample it.
@@ -197,7 +202,39 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
             });
         }
     }
-    let tower = tower_nodes(turbine);
+    let mut tower = tower_nodes(turbine);
+    let tdata = tower::tower_data(turbine, s.structure.tower_modes, &mut tower)?;
+    let dtr = &turbine.drivetrain;
+    if s.structure.drivetrain_torsion && dtr.torsional_stiffness_nm_rad.is_none() {
+        return Err(ModelError::Setting {
+            field: "model.drivetrain",
+            message: "\"torsion\" needs drivetrain.torsional_stiffness_nm_rad in turbine.toml"
+                .into(),
+        });
+    }
+    let tilt = turbine.rotor.shaft_tilt_deg.to_radians();
+    let shaft = [tilt.cos(), 0.0, -tilt.sin()];
+    let roll: Vec<f64> = tdata.modes[..s.structure.tower_modes]
+        .iter()
+        .map(|m| m.rx as f64 * shaft[0] + m.rz as f64 * shaft[2])
+        .collect();
+    let mass = tower::mass_matrix(
+        &roll,
+        turbine.rotor.inertia_kg_m2,
+        dtr.generator_inertia_kg_m2,
+        dtr.gearbox_ratio,
+        &s.structure,
+    );
+    let minv = tower::packed_inverse(&mass)?;
+    let top_height = if tdata.height > 0.0 {
+        tdata.height
+    } else {
+        turbine.rotor.hub_height_m - turbine.rotor.overhang_m * tilt.sin()
+    };
+    let (rna_mass, rna_cm) = turbine
+        .tower_top
+        .as_ref()
+        .map_or((0.0, [0.0; 3]), |t| (t.mass_kg, t.cm_offset_m));
     let mut flags = s.aero.flags;
     if tower.is_empty() {
         flags &= !(AERO_TOWER_SHADOW | AERO_TOWER_DRAG);
@@ -319,6 +356,28 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         ds_chords: DYNAMIC_STALL_CHORDS as f32,
         skew_factor: SKEW_FACTOR as f32,
         aero_stride: stride,
+        n_tower_modes: s.structure.tower_modes as u32,
+        drivetrain: if s.structure.drivetrain_torsion {
+            DRIVETRAIN_TORSION
+        } else {
+            DRIVETRAIN_RIGID
+        },
+        gen_locked: s.structure.gen_locked as u32,
+        n_dof: mass.nrows() as u32,
+        dt_stiffness: dtr.torsional_stiffness_nm_rad.unwrap_or(0.0) as f32,
+        dt_damping: dtr.torsional_damping_nms_rad.unwrap_or(0.0) as f32,
+        inertia_gen: dtr.generator_inertia_kg_m2 as f32,
+        gravity: tower::GRAVITY as f32,
+        rna_mass: rna_mass as f32,
+        rna_cm_x: rna_cm[0] as f32,
+        rna_cm_z: rna_cm[2] as f32,
+        hub_dx: (-turbine.rotor.overhang_m * tilt.cos()) as f32,
+        hub_dz: (turbine.rotor.hub_height_m - top_height) as f32,
+        top_height: top_height as f32,
+        pad1: 0,
+        pad2: 0,
+        tower_modes: tdata.modes,
+        minv,
     };
     Ok(ModelData {
         params,
@@ -344,6 +403,7 @@ fn tower_nodes(turbine: &Turbine) -> Vec<TowerNode> {
                 d: ta.diameter_m[i] as f32,
                 cd: ta.drag_coefficient[i] as f32,
                 dz: (0.5 * (hi - lo)) as f32,
+                ..TowerNode::default()
             }
         })
         .collect()

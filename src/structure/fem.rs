@@ -58,7 +58,7 @@ pub struct NodeMass {
 
 impl NodeMass {
     /// The 6×6 nodal mass matrix: kinetic energy ½ m |v − d×ω|² + ½ ωᵀ J_c ω.
-    fn matrix(&self) -> [[f64; 6]; 6] {
+    pub fn matrix(&self) -> [[f64; 6]; 6] {
         let d = self.offset;
         let dx = Matrix3::new(0.0, -d[2], d[1], d[2], 0.0, -d[0], -d[1], d[0], 0.0);
         let jc = Matrix3::from_diagonal(&self.inertia.into());

@@ -13,6 +13,10 @@ pub enum TopMass {
     PointMass,
     /// Nothing: the bare tower.
     None,
+    /// The rigid body less the rotor's polar inertia about the shaft, taken as the x axis (the
+    /// coupled model spins the rotor and generator on their own degrees of freedom, so their
+    /// inertia about the shaft must not also roll rigidly with the nacelle).
+    NacelleWithSpinningRotor,
 }
 
 /// Default number of tower elements (ElastoDyn's TwrNodes for the NREL 5-MW is 20).
@@ -39,17 +43,30 @@ pub fn tower_fem(
     let top_node = mesh.nodes.len() - 1;
     let masses = match top {
         TopMass::None => vec![],
-        TopMass::RigidBody | TopMass::PointMass => {
+        TopMass::RigidBody | TopMass::PointMass | TopMass::NacelleWithSpinningRotor => {
             let t = turbine
                 .tower_top
                 .as_ref()
                 .ok_or_else(|| missing("tower_top"))?;
-            let rigid = top == TopMass::RigidBody;
+            let rigid = top != TopMass::PointMass;
+            let mut inertia = if rigid { t.inertia_kg_m2 } else { [0.0; 3] };
+            if top == TopMass::NacelleWithSpinningRotor {
+                inertia[0] -= turbine.rotor.inertia_kg_m2;
+                if inertia[0] <= 0.0 {
+                    return Err(StructureError::Properties {
+                        what: "tower_top".into(),
+                        message: format!(
+                            "inertia_kg_m2[0] = {} kg·m² must exceed the rotor inertia {} kg·m² (it includes the rotor's polar inertia)",
+                            t.inertia_kg_m2[0], turbine.rotor.inertia_kg_m2
+                        ),
+                    });
+                }
+            }
             vec![NodeMass {
                 node: top_node,
                 mass: t.mass_kg,
                 offset: if rigid { t.cm_offset_m } else { [0.0; 3] },
-                inertia: if rigid { t.inertia_kg_m2 } else { [0.0; 3] },
+                inertia,
             }]
         }
     };

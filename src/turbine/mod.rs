@@ -105,6 +105,13 @@ pub struct DrivetrainSpec {
     pub generator_inertia_kg_m2: f64,
     /// Generator efficiency, electrical over mechanical power (-).
     pub generator_efficiency: f64,
+    /// Torsional stiffness of the drivetrain on the low-speed shaft (N·m/rad); ElastoDyn's
+    /// DTTorSpr. Absent: only a rigid drivetrain can be modelled.
+    #[serde(default)]
+    pub torsional_stiffness_nm_rad: Option<f64>,
+    /// Torsional damping of the drivetrain on the low-speed shaft (N·m·s/rad); DTTorDmp.
+    #[serde(default)]
+    pub torsional_damping_nms_rad: Option<f64>,
 }
 
 /// Ambient conditions, section `[environment]`.

@@ -81,6 +81,7 @@ pub fn nrel5mw_model() -> gale::model::ModelData {
         chunk_samples: 1,
         wind: None,
         aero: gale::model::AeroSettings::default(),
+        structure: gale::model::StructureSettings::default(),
     };
     gale::model::build(&gale::turbine::Turbine::nrel5mw(), &s).expect("model")
 }

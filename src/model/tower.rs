@@ -1,0 +1,218 @@
+//! The structural data of the coupled model: tower modes with the nacelle and rotor on top,
+//! their inertial-load coefficients, and the inverse of the coupled mass matrix.
+
+#![allow(
+    clippy::needless_range_loop,
+    reason = "index loops kept comparable to the shader"
+)]
+use nalgebra::DMatrix;
+
+use super::ModelError;
+use crate::kernel::types::{MAX_DOF, MAX_TOWER_MODES, TowerMode, TowerNode};
+use crate::structure::turbine::{TOWER_ELEMENTS, TopMass, tower_fem};
+use crate::structure::{BeamFem, Component, ModalData, NODE_DOF, NodeMass, RX, RY, RZ, UX, UY, UZ};
+use crate::turbine::Turbine;
+
+/// Standard gravity (m/s²).
+pub const GRAVITY: f64 = 9.80665;
+
+/// How the structure is modelled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StructureSettings {
+    /// Tower modes, 0 for a rigid tower (at most `MAX_TOWER_MODES`).
+    pub tower_modes: usize,
+    /// Torsion spring and damper between rotor and generator (else one rigid shaft).
+    pub drivetrain_torsion: bool,
+    /// The generator held by its brake (a parked turbine).
+    pub gen_locked: bool,
+}
+
+impl Default for StructureSettings {
+    /// Four tower modes (first and second fore-aft and side-side), torsional drivetrain, free
+    /// generator.
+    fn default() -> Self {
+        StructureSettings {
+            tower_modes: 4,
+            drivetrain_torsion: true,
+            gen_locked: false,
+        }
+    }
+}
+
+/// The tower part of the kernel data.
+#[derive(Clone, Debug)]
+pub struct TowerData {
+    /// The modes, `MAX_TOWER_MODES` entries, unused ones zero.
+    pub modes: [TowerMode; MAX_TOWER_MODES],
+    /// Modal data of the tower (for reports and tests).
+    pub modal: Option<ModalData>,
+    /// Tower height (m).
+    pub height: f64,
+}
+
+/// Tower modes of `turbine`: the FEM tower carrying the `[tower_top]` body less the rotor's spin
+/// inertia, reduced to `n` modes; `nodes` (the tower aerodynamic nodes) receive each mode's
+/// displacement at their heights.
+pub fn tower_data(
+    turbine: &Turbine,
+    n: usize,
+    nodes: &mut [TowerNode],
+) -> Result<TowerData, ModelError> {
+    let mut modes = [TowerMode::default(); MAX_TOWER_MODES];
+    let height = turbine.tower.as_ref().map_or(0.0, |t| t.length());
+    if n == 0 {
+        return Ok(TowerData {
+            modes,
+            modal: None,
+            height,
+        });
+    }
+    let err = |message: String| ModelError::Setting {
+        field: "model.tower",
+        message,
+    };
+    if n > MAX_TOWER_MODES {
+        return Err(err(format!(
+            "at most {MAX_TOWER_MODES} tower modes, asked for {n}"
+        )));
+    }
+    let top = turbine.tower_top.as_ref().ok_or_else(|| {
+        err("a modal tower needs the [tower] and [tower_top] sections of turbine.toml".into())
+    })?;
+    let fem = tower_fem(turbine, TopMass::NacelleWithSpinningRotor, TOWER_ELEMENTS)
+        .map_err(|e| err(e.to_string()))?;
+    let modal = ModalData::reduce(&fem, Component::Tower, n).map_err(|e| err(e.to_string()))?;
+    let top_node = fem.mesh.nodes.len() - 1;
+    let mut body_inertia = top.inertia_kg_m2;
+    body_inertia[0] -= turbine.rotor.inertia_kg_m2;
+    let body = NodeMass {
+        node: top_node,
+        mass: top.mass_kg,
+        offset: top.cm_offset_m,
+        inertia: body_inertia,
+    }
+    .matrix();
+    for (i, mode) in modes.iter_mut().take(n).enumerate() {
+        let phi: Vec<f64> = modal.phi.iter().map(|row| row[i]).collect();
+        let at = |node: usize, dof: usize| phi[node * NODE_DOF + dof];
+        let loads = inertial_loads(&fem, &phi);
+        let (mut bmx, mut bmy) = (0.0, 0.0);
+        for (node, z) in fem.mesh.nodes.iter().enumerate() {
+            let l = &loads[node * NODE_DOF..(node + 1) * NODE_DOF];
+            bmx += -z * l[UY] + l[RX];
+            bmy += z * l[UX] + l[RY];
+        }
+        let shape: Vec<f64> = (0..NODE_DOF).map(|d| at(top_node, d)).collect();
+        let body_load = |row: usize| (0..6).map(|c| body[row][c] * shape[c]).sum::<f64>();
+        // Vertical displacement of the body's centre of mass per unit modal coordinate:
+        // u_z + (θ × r_cm)_z.
+        let c = top.cm_offset_m;
+        let dz_cm = shape[UZ] + shape[RX] * c[1] - shape[RY] * c[0];
+        *mode = TowerMode {
+            w2: modal.stiffness[i][i] as f32,
+            c: modal.damping[i][i] as f32,
+            ux: shape[UX] as f32,
+            uy: shape[UY] as f32,
+            uz: shape[UZ] as f32,
+            rx: shape[RX] as f32,
+            ry: shape[RY] as f32,
+            rz: shape[RZ] as f32,
+            base_mx: bmx as f32,
+            base_my: bmy as f32,
+            top_mx: body_load(RX) as f32,
+            top_my: body_load(RY) as f32,
+            gravity: (-top.mass_kg * GRAVITY * dz_cm) as f32,
+            ..TowerMode::default()
+        };
+        for node in nodes.iter_mut() {
+            let z = node.z as f64;
+            node.phi_x[i] = interpolate(&fem.mesh.nodes, &phi, UX, z) as f32;
+            node.phi_y[i] = interpolate(&fem.mesh.nodes, &phi, UY, z) as f32;
+        }
+    }
+    Ok(TowerData {
+        modes,
+        modal: Some(modal),
+        height,
+    })
+}
+
+/// Nodal inertial loads M φ of a mode shape `phi` (global DOF, 6 per node): the free-DOF
+/// consistent mass (with the tower-top body) times the shape; the clamped root carries none.
+fn inertial_loads(fem: &BeamFem, phi: &[f64]) -> Vec<f64> {
+    let free: Vec<f64> = fem.free.iter().map(|&g| phi[g]).collect();
+    let mut out = vec![0.0; phi.len()];
+    for (r, &g) in fem.free.iter().enumerate() {
+        out[g] = (0..free.len()).map(|c| fem.m[(r, c)] * free[c]).sum();
+    }
+    out
+}
+
+/// DOF `dof` of `phi` at height `z` (m), linear between FEM nodes.
+fn interpolate(nodes: &[f64], phi: &[f64], dof: usize, z: f64) -> f64 {
+    let n = nodes.len();
+    let k = nodes.partition_point(|x| *x <= z).clamp(1, n - 1);
+    let (a, b) = (nodes[k - 1], nodes[k]);
+    let t = ((z - a) / (b - a)).clamp(0.0, 1.0);
+    phi[(k - 1) * NODE_DOF + dof] * (1.0 - t) + phi[k * NODE_DOF + dof] * t
+}
+
+/// The coupled mass matrix over (tower modes, rotor, generator) for the settings: identity for
+/// the mass-normalised tower modes, plus the spin of rotor (J_r) and generator (J_g through
+/// ratio N) about the shaft, which the nacelle's roll rθ̇ about the shaft adds to.
+/// `roll[i]`: the roll about the shaft per unit coordinate of tower mode i (rad).
+pub fn mass_matrix(
+    roll: &[f64],
+    j_rotor: f64,
+    j_gen: f64,
+    ratio: f64,
+    s: &StructureSettings,
+) -> DMatrix<f64> {
+    let nt = roll.len();
+    let rotor = !s.gen_locked || s.drivetrain_torsion;
+    let generator = s.drivetrain_torsion && !s.gen_locked;
+    let n = nt + rotor as usize + generator as usize;
+    let mut m = DMatrix::zeros(n, n);
+    for i in 0..nt {
+        m[(i, i)] = 1.0;
+        for j in 0..nt {
+            m[(i, j)] += (j_rotor + j_gen) * roll[i] * roll[j];
+        }
+    }
+    if rotor {
+        let (jr, jt) = if s.drivetrain_torsion {
+            (j_rotor, j_rotor)
+        } else {
+            (j_rotor + ratio * ratio * j_gen, j_rotor + ratio * j_gen)
+        };
+        m[(nt, nt)] = jr;
+        for i in 0..nt {
+            m[(i, nt)] = jt * roll[i];
+            m[(nt, i)] = jt * roll[i];
+        }
+    }
+    if generator {
+        let g = nt + 1;
+        m[(g, g)] = ratio * ratio * j_gen;
+        for i in 0..nt {
+            m[(i, g)] = ratio * j_gen * roll[i];
+            m[(g, i)] = ratio * j_gen * roll[i];
+        }
+    }
+    m
+}
+
+/// `MAX_DOF` × `MAX_DOF` row-major f32 copy of the inverse of `m`.
+pub fn packed_inverse(m: &DMatrix<f64>) -> Result<[f32; MAX_DOF * MAX_DOF], ModelError> {
+    let inv = m.clone().try_inverse().ok_or_else(|| ModelError::Setting {
+        field: "model",
+        message: "the coupled mass matrix is singular".into(),
+    })?;
+    let mut out = [0.0f32; MAX_DOF * MAX_DOF];
+    for r in 0..m.nrows() {
+        for c in 0..m.ncols() {
+            out[r * MAX_DOF + c] = inv[(r, c)] as f32;
+        }
+    }
+    Ok(out)
+}
