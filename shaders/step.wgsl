@@ -21,7 +21,7 @@ fn is_finite(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
 }
 
-fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 12>, base: u32) {
+fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 16>, base: u32) {
     let rpm = 30.0 / PI;
     let gen_speed = (s.omega - s.torsion_rate) * p.gear_ratio;
     let yaw = yaw_bearing_moments(p, ev);
@@ -93,7 +93,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         if record {
             write_sample(p, s, e1, y0, base);
         }
-        var ys = array<f32, 12>(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        var ys = array<f32, 16>();
         for (var k = 0u; k < N_STATE; k++) {
             ys[k] = y0[k] + 0.5 * dt * e1.dy[k];
         }
@@ -106,7 +106,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             ys[k] = y0[k] + dt * e3.dy[k];
         }
         let e4 = evaluate(p, w, wbase, abase, ys, s.pitch, s.gen_tq, x4, 3u);
-        var y1 = array<f32, 12>(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        var y1 = array<f32, 16>();
         var finite = true;
         for (var k = 0u; k < N_STATE; k++) {
             y1[k] = y0[k] + dt / 6.0 * (e1.dy[k] + 2.0 * e2.dy[k] + 2.0 * e3.dy[k] + e4.dy[k]);

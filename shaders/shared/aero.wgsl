@@ -103,6 +103,9 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
         part = 0u;
     }
     var loads = RotorLoads(0.0, 0.0, 0.0, 0.0, vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 0.0, 0.0));
+    if (p.aero_flags & AERO_NONE) != 0u {
+        return loads;
+    }
     for (var b = 0u; b < p.n_blades; b++) {
         let psi = inp.azimuth + 2.0 * PI * f32(b) / f32(p.n_blades);
         let sp = sin(psi);
@@ -219,11 +222,11 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
 
 struct TowerDrag {
     loads: vec4<f32>,
-    modal: array<f32, 4>,
+    modal: array<f32, 6>,
 }
 
 fn tower_drag(p: Params, wbase: u32, x_t: f32, v0: f32) -> TowerDrag {
-    var out = TowerDrag(vec4<f32>(0.0, 0.0, 0.0, 0.0), array<f32, 4>(0.0, 0.0, 0.0, 0.0));
+    var out = TowerDrag(vec4<f32>(0.0, 0.0, 0.0, 0.0), array<f32, 6>());
     for (var i = 0u; i < p.n_tower; i++) {
         let node = tower[i];
         let w = undisturbed_wind(p, wbase, vec3<f32>(0.0, 0.0, node.z), x_t, v0);

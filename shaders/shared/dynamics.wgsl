@@ -1,20 +1,24 @@
 // Equations of motion of the coupled turbine at one state.
 // CPU twin: src/kernel/dynamics.rs (same names and order; the model is described there).
 
-const N_STATE: u32 = 12u;
+const N_STATE: u32 = 16u;
 
 struct Evaluation {
-    dy: array<f32, 12>,
+    dy: array<f32, 16>,
     loads: RotorLoads,
     drag: vec4<f32>,
-    acc: array<f32, 6>,
+    acc: array<f32, 8>,
     top_disp: vec3<f32>,
     shaft_torque: f32,
     spin_moment: f32,
 }
 
-fn pack(s: InstanceState) -> array<f32, 12> {
-    var y = array<f32, 12>(s.azimuth, s.omega, s.torsion, s.torsion_rate, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+fn pack(s: InstanceState) -> array<f32, 16> {
+    var y = array<f32, 16>();
+    y[0] = s.azimuth;
+    y[1] = s.omega;
+    y[2] = s.torsion;
+    y[3] = s.torsion_rate;
     for (var i = 0u; i < MAX_TOWER_MODES; i++) {
         y[4u + i] = s.q[i];
         y[4u + MAX_TOWER_MODES + i] = s.qd[i];
@@ -22,7 +26,7 @@ fn pack(s: InstanceState) -> array<f32, 12> {
     return y;
 }
 
-fn unpack(y: array<f32, 12>, s_in: InstanceState) -> InstanceState {
+fn unpack(y: array<f32, 16>, s_in: InstanceState) -> InstanceState {
     var s = s_in;
     s.azimuth = y[0];
     s.omega = y[1];
@@ -57,7 +61,7 @@ fn modal_load(p: Params, loads: RotorLoads, drag: f32, i: u32) -> f32 {
     return dot3(loads.force, hub_shape) + dot3(loads.moment, rot(p, i)) + drag + p.tower_modes[i].gravity;
 }
 
-fn evaluate(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 12>, pitch: f32, gen_tq: f32, x_t: f32, stage: u32) -> Evaluation {
+fn evaluate(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 16>, pitch: f32, gen_tq: f32, x_t: f32, stage: u32) -> Evaluation {
     let nt = p.n_tower_modes;
     let rh = vec3<f32>(p.hub_dx, 0.0, p.hub_dz);
     let e = shaft_axis(p);
@@ -92,7 +96,7 @@ fn evaluate(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 12
         p.dt,
     );
     let loads = rotor_loads(p, wbase, abase, inp);
-    var td = TowerDrag(vec4<f32>(0.0, 0.0, 0.0, 0.0), array<f32, 4>(0.0, 0.0, 0.0, 0.0));
+    var td = TowerDrag(vec4<f32>(0.0, 0.0, 0.0, 0.0), array<f32, 6>());
     if (p.aero_flags & AERO_TOWER_DRAG) != 0u {
         td = tower_drag(p, wbase, x_t, wind_speed);
     }
@@ -100,7 +104,7 @@ fn evaluate(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 12
     let q_aero = dot3(loads.moment, e);
     let tors_rate = y[3];
     var shaft = p.dt_stiffness * y[2] + p.dt_damping * tors_rate;
-    var f = array<f32, 6>(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    var f = array<f32, 8>();
     for (var i = 0u; i < nt; i++) {
         let md = p.tower_modes[i];
         f[i] = modal_load(p, loads, td.modal[i], i)
@@ -119,7 +123,7 @@ fn evaluate(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 12
             f[nt] = q_aero - p.gear_ratio * gen_tq;
         }
     }
-    var acc = array<f32, 6>(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    var acc = array<f32, 8>();
     for (var r = 0u; r < n_dof; r++) {
         var sum = 0.0;
         for (var c = 0u; c < n_dof; c++) {
@@ -127,7 +131,7 @@ fn evaluate(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 12
         }
         acc[r] = sum;
     }
-    var dy = array<f32, 12>(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    var dy = array<f32, 16>();
     dy[0] = y[1];
     if rotor_free {
         dy[1] = acc[nt];
@@ -170,7 +174,7 @@ fn yaw_bearing_moments(p: Params, ev: Evaluation) -> vec2<f32> {
     return vec2<f32>(mx, my);
 }
 
-fn tower_base_moments(p: Params, ev: Evaluation, y: array<f32, 12>) -> vec2<f32> {
+fn tower_base_moments(p: Params, ev: Evaluation, y: array<f32, 16>) -> vec2<f32> {
     let e = shaft_axis(p);
     var th = vec3<f32>(0.0, 0.0, 0.0);
     for (var i = 0u; i < p.n_tower_modes; i++) {

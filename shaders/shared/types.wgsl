@@ -6,8 +6,8 @@ const POLAR_SEARCH_STEPS: u32 = 8u;
 const BEM_ITERATIONS: u32 = 20u;
 const BEM_BISECTIONS: u32 = 6u;
 const N_CHANNELS: u32 = 18u;
-const MAX_TOWER_MODES: u32 = 4u;
-const MAX_DOF: u32 = 6u;
+const MAX_TOWER_MODES: u32 = 6u;
+const MAX_DOF: u32 = 8u;
 
 const DRIVETRAIN_RIGID: u32 = 0u;
 const DRIVETRAIN_TORSION: u32 = 1u;
@@ -19,6 +19,7 @@ const AERO_TOWER_DRAG: u32 = 2u;
 const AERO_SKEW: u32 = 4u;
 const AERO_DYNAMIC_WAKE: u32 = 8u;
 const AERO_DYNAMIC_STALL: u32 = 16u;
+const AERO_NONE: u32 = 32u;
 
 const SHEAR_NONE: u32 = 0u;
 const SHEAR_POWER: u32 = 1u;
@@ -113,8 +114,8 @@ struct Params {
     top_height: f32,
     pad1: u32,
     pad2: u32,
-    tower_modes: array<TowerMode, 4>,
-    minv: array<f32, 36>,
+    tower_modes: array<TowerMode, 6>,
+    minv: array<f32, 64>,
 }
 
 // Rust twin: kernel::types::TowerMode
@@ -167,8 +168,8 @@ struct TowerNode {
     d: f32,
     cd: f32,
     dz: f32,
-    phi_x: array<f32, 4>,
-    phi_y: array<f32, 4>,
+    phi_x: array<f32, 6>,
+    phi_y: array<f32, 6>,
 }
 
 // Rust twin: kernel::types::CaseInput
@@ -191,8 +192,8 @@ struct InstanceState {
     steps_done: u32,
     torsion: f32,
     torsion_rate: f32,
-    q: array<f32, 4>,
-    qd: array<f32, 4>,
+    q: array<f32, 6>,
+    qd: array<f32, 6>,
 }
 
 // Rust twin: kernel::types::Dispatch

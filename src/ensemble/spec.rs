@@ -123,7 +123,8 @@ pub struct ModelSpec {
     /// Tower model: `modal` (default) or `rigid`.
     #[serde(default = "modal")]
     pub tower: String,
-    /// Tower modes of the modal tower (-), 1..=4.
+    /// Tower modes of the modal tower (-), 1..=6; the default 5 reaches the second fore-aft
+    /// mode of the NREL 5-MW (its third mode is the tower's torsion).
     #[serde(default = "tower_modes")]
     pub tower_modes: usize,
     /// Blade model: `rigid` (the only one the kernels have so far).
@@ -153,7 +154,7 @@ fn torsion() -> String {
     "torsion".into()
 }
 fn tower_modes() -> usize {
-    4
+    5
 }
 
 impl ModelSpec {

@@ -26,8 +26,8 @@ use super::inflow::field_wind;
 use super::mathf::atan2_k;
 use super::tower::tower_shadow;
 use super::types::{
-    AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_SKEW, AERO_STATES, AERO_TOWER_SHADOW, Element,
-    MAX_TOWER_MODES, Params, PolarRow, SHEAR_LOG, SHEAR_POWER, TowerNode,
+    AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_NONE, AERO_SKEW, AERO_STATES, AERO_TOWER_SHADOW,
+    Element, MAX_TOWER_MODES, Params, PolarRow, SHEAR_LOG, SHEAR_POWER, TowerNode,
 };
 use super::unsteady::{
     dynamic_lift, skew_factor, stall_derivative, wake_derivative, wake_time_constants,
@@ -170,6 +170,9 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
         part = 0;
     }
     let mut loads = RotorLoads::default();
+    if (p.aero_flags & AERO_NONE) != 0 {
+        return loads;
+    }
     for b in 0..p.n_blades as usize {
         let psi = inp.azimuth + 2.0 * PI * b as f32 / p.n_blades as f32;
         let sp = psi.sin();

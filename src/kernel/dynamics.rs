@@ -28,7 +28,7 @@ use super::types::{
     AERO_TOWER_DRAG, DRIVETRAIN_TORSION, InstanceState, MAX_DOF, MAX_TOWER_MODES, Params,
 };
 
-/// Continuous states: azimuth, rotor speed, torsion, torsion rate, q (4), q̇ (4).
+/// Continuous states: azimuth, rotor speed, torsion, torsion rate, q (6), q̇ (6).
 pub const N_STATE: usize = 4 + 2 * MAX_TOWER_MODES;
 
 /// The continuous states of an instance as one vector.

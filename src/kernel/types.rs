@@ -40,6 +40,8 @@ pub const AERO_SKEW: u32 = 4;
 pub const AERO_DYNAMIC_WAKE: u32 = 8;
 /// `Params::aero_flags` bit: Øye's dynamic stall (separation-function lag).
 pub const AERO_DYNAMIC_STALL: u32 = 16;
+/// `Params::aero_flags` bit: no aerodynamic loads at all (structural checks in still air).
+pub const AERO_NONE: u32 = 32;
 /// Every correction on: the defaults of a load calculation.
 pub const AERO_ALL: u32 =
     AERO_TOWER_SHADOW | AERO_TOWER_DRAG | AERO_SKEW | AERO_DYNAMIC_WAKE | AERO_DYNAMIC_STALL;
@@ -52,7 +54,7 @@ pub const SHEAR_POWER: u32 = 1;
 pub const SHEAR_LOG: u32 = 2;
 
 /// Most tower modes in the coupled model.
-pub const MAX_TOWER_MODES: usize = 4;
+pub const MAX_TOWER_MODES: usize = 6;
 /// Most degrees of freedom of the coupled mass matrix: tower modes, rotor, generator.
 pub const MAX_DOF: usize = MAX_TOWER_MODES + 2;
 

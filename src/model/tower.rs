@@ -28,11 +28,11 @@ pub struct StructureSettings {
 }
 
 impl Default for StructureSettings {
-    /// Four tower modes (first and second fore-aft and side-side), torsional drivetrain, free
-    /// generator.
+    /// Five tower modes (for the NREL 5-MW: first side-side and fore-aft, first torsion,
+    /// second side-side and fore-aft), torsional drivetrain, free generator.
     fn default() -> Self {
         StructureSettings {
-            tower_modes: 4,
+            tower_modes: 5,
             drivetrain_torsion: true,
             gen_locked: false,
         }

@@ -1,0 +1,356 @@
+//! The coupled turbine (modal tower with nacelle and rotor on top, torsional drivetrain)
+//! against independent expectations: the parked turbine's natural frequencies (NREL/TP-500-38060
+//! Table 9-1 and the model's own eigenvalues), energy conservation at RK4's order, and the
+//! static balance of the tower-base moment.
+
+use gale::kernel::dynamics::{N_STATE, pack};
+use gale::kernel::step::step_instance;
+use gale::kernel::types::{
+    AERO_NONE, CTRL_FIXED, CaseInput, Dispatch, InstanceState, MAX_DOF, MAX_TOWER_MODES, N_CHANNELS,
+};
+use gale::model::tower::{StructureSettings, tower_data};
+use gale::model::{AeroSettings, ModelData, Shear, StepSettings, build};
+use gale::turbine::Turbine;
+use nalgebra::{DMatrix, DVector};
+
+fn model(dt: f64, structure: StructureSettings, flags: u32, samples: u32) -> ModelData {
+    build(
+        &Turbine::nrel5mw(),
+        &StepSettings {
+            dt,
+            controller_dt: dt,
+            decimation: 1,
+            chunk_samples: samples,
+            wind: None,
+            aero: AeroSettings {
+                flags,
+                shear: Shear::None,
+                flow_h: 0.0,
+                flow_v: 0.0,
+            },
+            structure,
+        },
+    )
+    .expect("model")
+}
+
+/// Still air, no controller, generator torque zero, no weight (the model has no gravity
+/// softening, so weight would only shift the equilibrium that the free decay is about).
+fn structural(m: &mut ModelData) {
+    m.params.ctrl_mode = CTRL_FIXED;
+    m.params.gravity = 0.0;
+    for md in m.params.tower_modes.iter_mut() {
+        md.gravity = 0.0;
+    }
+}
+
+fn run(m: &ModelData, s: &mut InstanceState, steps: u32) -> Vec<f32> {
+    let mut out = vec![0.0f32; steps as usize * N_CHANNELS];
+    let d = Dispatch {
+        n_steps: steps,
+        record: 1,
+        n_instances: 1,
+        ..Dispatch::default()
+    };
+    let case = CaseInput::default();
+    step_instance(&m.buffers(), &case, &[], &mut [], s, &d, &mut out);
+    out
+}
+
+fn channel(out: &[f32], name: &str) -> Vec<f64> {
+    let c = gale::model::channels::index_of(name).expect("channel");
+    out.iter()
+        .skip(c)
+        .step_by(N_CHANNELS)
+        .map(|v| *v as f64)
+        .collect()
+}
+
+/// Mass matrix the kernel integrates (the inverse of its `minv`) and the stiffness matrix,
+/// over (tower modes, rotor) for a locked generator.
+fn matrices(m: &ModelData) -> (DMatrix<f64>, DMatrix<f64>) {
+    let p = &m.params;
+    let n = p.n_dof as usize;
+    let nt = p.n_tower_modes as usize;
+    let minv = DMatrix::from_fn(n, n, |r, c| p.minv[r * MAX_DOF + c] as f64);
+    let mass = minv.try_inverse().expect("invertible");
+    let mut k = DMatrix::zeros(n, n);
+    for i in 0..nt {
+        k[(i, i)] = p.tower_modes[i].w2 as f64;
+    }
+    if n > nt {
+        k[(nt, nt)] = p.dt_stiffness as f64;
+    }
+    (mass, k)
+}
+
+/// Natural frequencies (Hz) and mode vectors of M ẍ + K x = 0, from the symmetric problem
+/// L⁻¹ K L⁻ᵀ with M = L Lᵀ.
+fn eigen(mass: &DMatrix<f64>, k: &DMatrix<f64>) -> Vec<(f64, DVector<f64>)> {
+    let l = mass.clone().cholesky().expect("M positive definite").l();
+    let li = l.clone().try_inverse().unwrap();
+    let a = &li * k * li.transpose();
+    let e = a.symmetric_eigen();
+    let mut out: Vec<(f64, DVector<f64>)> = (0..k.nrows())
+        .map(|i| {
+            let f = e.eigenvalues[i].max(0.0).sqrt() / (2.0 * std::f64::consts::PI);
+            (f, li.transpose() * e.eigenvectors.column(i))
+        })
+        .collect();
+    out.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
+    out
+}
+
+/// Frequency (Hz) of a decaying oscillation from its zero crossings (linear interpolation).
+fn crossing_frequency(x: &[f64], dt: f64) -> f64 {
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    let t: Vec<f64> = x
+        .windows(2)
+        .enumerate()
+        .filter(|(_, w)| (w[0] - mean) * (w[1] - mean) < 0.0)
+        .map(|(i, w)| (i as f64 + (w[0] - mean) / (w[0] - w[1])) * dt)
+        .collect();
+    assert!(t.len() > 8, "too few crossings");
+    (t.len() - 1) as f64 / (2.0 * (t[t.len() - 1] - t[0]))
+}
+
+/// Parked, generator locked, no aerodynamics: free decay from each of the coupled model's
+/// eigenvectors oscillates at that eigenvalue's frequency (the kernel integrates the model it
+/// was built from), and the frequencies compare with the full-system natural frequencies of
+/// NREL/TP-500-38060 Table 9-1: tower fore-aft 1 0.324 Hz, side-side 1 0.312 Hz, drivetrain
+/// torsion 0.620 Hz, tower fore-aft 2 2.900 Hz, side-side 2 2.940 Hz. The first tower pair and
+/// the second side-side mode are within 3 %. The drivetrain and the second fore-aft mode are
+/// not comparable yet and are checked against the model's own eigenvalues only: in the
+/// reference they couple with the flexible blades (the collective edge mode lowers the
+/// drivetrain mode to 0.620 Hz; the second fore-aft mode pitches the tower top, and rigid
+/// blades put the rotor's whole pitch inertia there, 2.24 Hz against 2.90 Hz), and gale's
+/// blades are rigid so far.
+#[test]
+fn parked_frequencies() {
+    let dt = 0.01;
+    let settings = StructureSettings {
+        tower_modes: 5,
+        drivetrain_torsion: true,
+        gen_locked: true,
+    };
+    let mut m = model(dt, settings, AERO_NONE, 6000);
+    structural(&mut m);
+    // Natural frequencies are undamped ones; with damping off the eigenvectors are exact normal
+    // modes (the drivetrain damper alone couples them otherwise).
+    m.params.dt_damping = 0.0;
+    for md in m.params.tower_modes.iter_mut() {
+        md.c = 0.0;
+    }
+    let data = tower_data(&Turbine::nrel5mw(), 5, &mut []).unwrap();
+    let kinds = data.modal.as_ref().unwrap().kinds.clone();
+    let (mass, k) = matrices(&m);
+    let modes = eigen(&mass, &k);
+    let nt = 5;
+    let mut table = Vec::new();
+    for (f, v) in &modes {
+        // The DOF that dominates the mode (by its share of kinetic energy).
+        let energy: Vec<f64> = (0..v.len()).map(|i| v[i] * (&mass * v)[i]).collect();
+        let dom = (0..v.len())
+            .max_by(|a, b| energy[*a].abs().partial_cmp(&energy[*b].abs()).unwrap())
+            .unwrap();
+        let label = if dom < nt {
+            kinds[dom].clone()
+        } else {
+            "drivetrain".to_string()
+        };
+        // Free decay from this eigenvector.
+        let mut s = InstanceState::default();
+        let scale = 0.5 / v.amax();
+        for i in 0..nt {
+            s.q[i] = (v[i] * scale) as f32;
+        }
+        s.torsion = (v[nt] * scale) as f32;
+        let out = run(&m, &mut s, 6000);
+        let signal = match label.as_str() {
+            "drivetrain" => channel(&out, "LSShftTq"),
+            l if l.starts_with("side-side") => channel(&out, "TTDspSS"),
+            l if l.starts_with("fore-aft") => channel(&out, "TTDspFA"),
+            _ => channel(&out, "YawBrMxp"),
+        };
+        let measured = crossing_frequency(&signal, dt);
+        eprintln!("{label:12} eigenvalue {f:.4} Hz, free decay {measured:.4} Hz");
+        assert!(
+            (measured - f).abs() < 2e-3 * f,
+            "{label}: free decay {measured} Hz vs eigenvalue {f} Hz"
+        );
+        table.push((label, *f));
+    }
+    let find = |name: &str| table.iter().find(|(l, _)| l == name).map(|t| t.1).unwrap();
+    for (name, reference, tol) in [
+        ("fore-aft 1", 0.324, 0.03),
+        ("side-side 1", 0.312, 0.03),
+        ("side-side 2", 2.940, 0.03),
+    ] {
+        let f = find(name);
+        eprintln!(
+            "{name}: {f:.4} Hz vs Table 9-1 {reference} Hz ({:+.1} %)",
+            100.0 * (f / reference - 1.0)
+        );
+        assert!(
+            (f / reference - 1.0).abs() < tol,
+            "{name}: {f} vs {reference}"
+        );
+    }
+    let fd = find("drivetrain");
+    // Rigid blades: the rotor's inertia on the shaft spring, J_r = 38,677,041 kg·m²,
+    // K = 867,637,000 N·m/rad: √(K/J_r)/2π = 0.754 Hz before coupling with the nacelle's roll.
+    let alone = (867_637_000.0f64 / 38_677_040.6).sqrt() / (2.0 * std::f64::consts::PI);
+    eprintln!(
+        "drivetrain: {fd:.4} Hz (rotor on the shaft spring alone {alone:.4} Hz; Table 9-1 0.620 Hz with flexible blades)"
+    );
+    assert!(fd > 0.9 * alone && fd < 1.3 * alone);
+}
+
+/// Energy is conserved (damping, aerodynamics, gravity and generator torque off, generator
+/// free) to the accuracy RK4 promises: for a linear system RK4's energy error over a fixed time
+/// falls as dt⁵ (the amplification factor is 1 − (ωh)⁶/144 per step), and the state error as dt⁴
+/// (checked against a run at dt/8).
+#[test]
+fn energy_conserved_at_rk4_order() {
+    let t_end = 10.0;
+    let run_at = |dt: f64| {
+        let mut m = model(dt, StructureSettings::default(), AERO_NONE, 1);
+        structural(&mut m);
+        m.params.dt_damping = 0.0;
+        for md in m.params.tower_modes.iter_mut() {
+            md.c = 0.0;
+        }
+        // Tower-top displacements of some tens of centimetres in every mode, the shaft wound
+        // up by 2 mrad, rotor and generator at rest: the oscillation energy, not a rotor spin
+        // that would dwarf it.
+        let mut s = InstanceState::default();
+        let q0 = [300.0f32, -200.0, 50.0, 40.0, -30.0, 0.0];
+        for (i, q) in q0.iter().enumerate().take(MAX_TOWER_MODES) {
+            s.q[i] = *q;
+            s.qd[i] = -0.5 * q;
+        }
+        s.torsion = 2e-3;
+        s.torsion_rate = 1e-2;
+        let energy = |s: &InstanceState| {
+            let (mass, _) = matrices(&m);
+            let p = &m.params;
+            let nt = p.n_tower_modes as usize;
+            let mut v = DVector::zeros(p.n_dof as usize);
+            for i in 0..nt {
+                v[i] = s.qd[i] as f64;
+            }
+            v[nt] = s.omega as f64;
+            v[nt + 1] = (s.omega - s.torsion_rate) as f64;
+            let mut e = 0.5 * (v.transpose() * &mass * &v)[(0, 0)];
+            for i in 0..nt {
+                e += 0.5 * p.tower_modes[i].w2 as f64 * (s.q[i] as f64).powi(2);
+            }
+            e + 0.5 * p.dt_stiffness as f64 * (s.torsion as f64).powi(2)
+        };
+        let e0 = energy(&s);
+        let steps = (t_end / dt).round() as u32;
+        let d = Dispatch {
+            n_steps: steps,
+            record: 0,
+            n_instances: 1,
+            ..Dispatch::default()
+        };
+        step_instance(
+            &m.buffers(),
+            &CaseInput::default(),
+            &[],
+            &mut [],
+            &mut s,
+            &d,
+            &mut [],
+        );
+        ((energy(&s) - e0).abs() / e0, pack(&s))
+    };
+    let dts = [0.04, 0.02, 0.01];
+    let runs: Vec<(f64, [f32; N_STATE])> = dts.iter().map(|dt| run_at(*dt)).collect();
+    let (_, fine) = run_at(0.01 / 8.0);
+    let state_err = |y: &[f32; N_STATE]| {
+        (4..N_STATE)
+            .map(|k| (y[k] as f64 - fine[k] as f64).abs())
+            .fold(0.0, f64::max)
+    };
+    for (dt, (e, y)) in dts.iter().zip(&runs) {
+        eprintln!(
+            "dt {dt}: relative energy error {e:.3e}, largest modal state error {:.3e}",
+            state_err(y)
+        );
+    }
+    for w in 0..2 {
+        let order_e = (runs[w].0 / runs[w + 1].0).log2();
+        let order_x = (state_err(&runs[w].1) / state_err(&runs[w + 1].1)).log2();
+        eprintln!(
+            "dt {} -> {}: energy order {order_e:.2}, state order {order_x:.2}",
+            dts[w],
+            dts[w + 1]
+        );
+        assert!(order_e > 4.5, "energy error order {order_e}");
+        assert!(order_x > 3.5, "state error order {order_x}");
+    }
+}
+
+/// Operating at 11 m/s in steady uniform wind, after the transient: the tower-base fore-aft
+/// moment balances the rotor's thrust at the hub height less the overhang's lever, the weight
+/// of the nacelle and rotor at its centre-of-mass offset (x = −0.414 m) and the tower drag
+/// (hand sum from the channels' means), and the tower top has moved downwind by the static
+/// deflection of the first fore-aft mode under that thrust.
+#[test]
+fn tower_base_moment_balances_the_mean_loads() {
+    let mut m = model(
+        0.0125,
+        StructureSettings::default(),
+        gale::kernel::types::AERO_ALL,
+        1600,
+    );
+    let v = 11.0f32;
+    let mut s = gale::model::initial_state(&m, v, &Default::default());
+    let mut aero = gale::model::initial_aero(&m, v, &s);
+    let case = CaseInput {
+        wind_speed: v,
+        ..CaseInput::default()
+    };
+    m.params.chunk_samples = 1600;
+    let mut out = vec![0.0f32; 1600 * N_CHANNELS];
+    let mut d = Dispatch {
+        n_steps: 1600,
+        record: 1,
+        n_instances: 1,
+        ..Dispatch::default()
+    };
+    step_instance(&m.buffers(), &case, &[], &mut aero, &mut s, &d, &mut out);
+    d.step0 = 1600;
+    step_instance(&m.buffers(), &case, &[], &mut aero, &mut s, &d, &mut out);
+    let mean = |name: &str| {
+        let x = channel(&out, name);
+        x.iter().sum::<f64>() / x.len() as f64
+    };
+    let thrust = mean("RotThrust") * 1e3;
+    let my = mean("TwrBsMyt") * 1e3;
+    let drag_my = mean("TwrAeroMyt") * 1e3;
+    let p = &m.params;
+    let tilt = p.tilt as f64;
+    // Thrust along the tilted shaft at the hub: its x part at the hub height, its z part
+    // (thrust · sin tilt, downwards) at the overhang's lever x_hub = −overhang · cos tilt.
+    let hub_z = p.hub_height as f64;
+    let hub_x = -(p.overhang as f64) * tilt.cos();
+    let weight = 349_389.8 * 9.80665;
+    let hand = thrust * tilt.cos() * hub_z
+        + thrust * tilt.sin() * hub_x
+        + weight * (-0.414 + mean("TTDspFA"))
+        + drag_my;
+    eprintln!(
+        "11 m/s: TwrBsMyt {:.0} kN-m, hand {:.0} kN-m (thrust {:.1} kN, TTDspFA {:.3} m)",
+        my * 1e-3,
+        hand * 1e-3,
+        thrust * 1e-3,
+        mean("TTDspFA")
+    );
+    // The hand sum leaves out the rotor's aerodynamic tilting moment (shear-free, so small)
+    // and the tilt of the tower top; 1 % covers them.
+    assert!((my - hand).abs() < 0.01 * hand.abs(), "{my} vs {hand}");
+    assert!(mean("TTDspFA") > 0.1 && mean("TTDspFA") < 1.0);
+}
