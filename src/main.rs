@@ -34,6 +34,10 @@ enum Command {
     Wind(cli::wind::Args),
     /// Steady rotor-performance map: Cp, Ct and Cq over tip-speed ratio and pitch.
     Aeromap(cli::aeromap::Args),
+    /// One case's time series, every channel (steady, turbulent or a TurbSim field).
+    Simulate(cli::simulate::SimulateArgs),
+    /// Operating curve in steady uniform wind: channel means per wind speed.
+    Steady(cli::simulate::SteadyArgs),
 }
 
 fn main() -> Result<()> {
@@ -46,5 +50,7 @@ fn main() -> Result<()> {
         Command::Fatigue(args) => cli::fatigue::run(&args),
         Command::Wind(args) => cli::wind::run(&args),
         Command::Aeromap(args) => cli::aeromap::run(&args),
+        Command::Simulate(args) => cli::simulate::simulate(&args),
+        Command::Steady(args) => cli::simulate::steady(&args),
     }
 }

@@ -564,7 +564,13 @@ fn skewed_wake_factor() {
 fn tower_drag_by_hand() {
     let m = model(AeroSettings::default(), 1);
     let v = 10.0f64;
-    let d = tower_drag(&m.buffers(), &[], 0.0, v as f32, &mut [0.0; 4]);
+    let d = tower_drag(
+        &m.buffers(),
+        &[],
+        0.0,
+        v as f32,
+        &mut [0.0; gale::kernel::types::MAX_TOWER_MODES],
+    );
     let got = [d[0], d[3]];
     let (mut f, mut mo) = (0.0f64, 0.0f64);
     for (i, t) in TOWER.iter().enumerate() {

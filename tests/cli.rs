@@ -137,3 +137,91 @@ fn bad_spec_names_file_and_key() {
         "{err}"
     );
 }
+
+/// `gale simulate` writes one case's series, every channel, readable as CSV and as OpenFAST
+/// text; `gale steady` writes one row of channel means per wind speed; bad arguments are
+/// refused naming the option.
+#[test]
+fn simulate_and_steady_commands() {
+    let dir = std::env::temp_dir().join(format!("gale-cli-sim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("sim.csv");
+    let out = gale(&[
+        "simulate",
+        "--wind",
+        "12",
+        "--time",
+        "3",
+        "--backend",
+        "cpu",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header[0], "Time");
+    assert!(header.contains(&"TwrBsMyt") && header.contains(&"TTDspFA"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    // 3 s at 80 Hz stepping, every 4th step written: 60 samples of every channel.
+    assert_eq!(rows.len(), 60);
+    assert!(rows.iter().all(|r| r.len() == header.len()));
+    let outf = dir.join("sim.out");
+    let out = gale(&[
+        "simulate",
+        "--wind",
+        "8",
+        "--turbulence",
+        "3",
+        "--time",
+        "2",
+        "--backend",
+        "cpu",
+        "--out",
+        outf.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let series =
+        gale::io::timeseries::TimeSeries::read(&outf).expect("OpenFAST text output reads back");
+    assert!(series.names.iter().any(|n| n == "LSShftTq"));
+    let steady = dir.join("steady.csv");
+    let out = gale(&[
+        "steady",
+        "--wind",
+        "10:12:2",
+        "--settle",
+        "5",
+        "--average",
+        "2",
+        "--backend",
+        "cpu",
+        "--out",
+        steady.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&steady).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines[0].starts_with("wind_speed,RotSpeed,"));
+    assert!(lines[1].starts_with("(m/s),(rpm),"));
+    assert_eq!(lines.len(), 4);
+    assert!(lines[2].starts_with("10,") && lines[3].starts_with("12,"));
+    let bad = gale(&["steady", "--wind", "ten", "--backend", "cpu"]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--wind"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

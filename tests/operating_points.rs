@@ -41,6 +41,9 @@ dt_s = 0.0125
 decimation = 4
 [aero]
 shear = "none"
+[model]
+tower = "rigid"
+drivetrain = "rigid"
 "#,
     );
     let out = common::run_cpu(&prep, false);
@@ -89,4 +92,48 @@ shear = "none"
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The flexible turbine (modal tower, torsional drivetrain; blades still rigid) in steady
+/// uniform wind, through `gale steady`'s spec. Reference: the flexible NREL 5-MW steady states
+/// quoted in issue 7 from OpenFAST steady-state tables: about 8.97 rpm, 0° and 1.66 MW at
+/// 8 m/s; 12.1 rpm, 23.0° and 5 MW at 25 m/s. Tolerances as for the rigid comparison above
+/// (speed 2.5 % below rated and 0.5 % above, power 10 % below rated and 0.5 % above, pitch 1°):
+/// the same BEM and controller carry the same differences.
+#[test]
+fn flexible_operating_curve_matches_published_steady_states() {
+    let prep = common::prepared(
+        r#"
+name = "steady"
+wind_speeds = [8.0, 25.0]
+duration_s = 20.0
+transient_s = 90.0
+dt_s = 0.0125
+decimation = 4
+[aero]
+shear = "none"
+"#,
+    );
+    let out = common::run_cpu(&prep, false);
+    let ch = |name: &str| gale::model::channels::index_of(name).expect("channel");
+    let reference = [(8.0, 8.97, 0.0, 1660.0), (25.0, 12.1, 23.0, 5000.0)];
+    for (r, &(ws, rpm, pitch, power)) in out.results.iter().zip(reference.iter()) {
+        let mean = |name: &str| r.channels[ch(name)].stats.mean();
+        let (tol_speed, tol_power) = if ws > 11.4 {
+            (0.005, 0.005)
+        } else {
+            (0.025, 0.10)
+        };
+        let (s, p, k) = (mean("RotSpeed"), mean("GenPwr"), mean("BldPitch1"));
+        eprintln!(
+            "{ws} m/s: {s:.3} rpm ({:+.2} %), {p:.1} kW ({:+.2} %), pitch {k:.2} deg ({:+.2}), TTDspFA {:.3} m",
+            100.0 * (s / rpm - 1.0),
+            100.0 * (p / power - 1.0),
+            k - pitch,
+            mean("TTDspFA")
+        );
+        assert!((s / rpm - 1.0).abs() < tol_speed, "{ws} m/s speed {s}");
+        assert!((p / power - 1.0).abs() < tol_power, "{ws} m/s power {p}");
+        assert!((k - pitch).abs() < 1.0, "{ws} m/s pitch {k}");
+    }
 }

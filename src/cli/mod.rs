@@ -5,4 +5,5 @@ pub mod convergence;
 pub mod fatigue;
 pub mod modes;
 pub mod run;
+pub mod simulate;
 pub mod wind;

@@ -1,0 +1,223 @@
+//! `gale simulate`: one case's time series, every channel, and `gale steady`: the operating
+//! curve of the turbine in steady uniform wind (channel means per wind speed). Both build an
+//! ensemble spec from their arguments and run it like `gale run`.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+
+use gale::backend::{BackendChoice, make_stepper};
+use gale::ensemble::{RunOptions, RunOutput, Spec, prepare, run};
+use gale::io::timeseries;
+use gale::io::write_atomic;
+use gale::model::channels::CHANNELS;
+
+/// Arguments of `gale simulate`.
+#[derive(Debug, clap::Args)]
+pub struct SimulateArgs {
+    /// Mean hub-height wind speed (m/s).
+    #[arg(long)]
+    pub wind: f64,
+    /// Run in an IEC turbulent field with this seed (class `--class`); steady wind without.
+    #[arg(long)]
+    pub turbulence: Option<u64>,
+    /// IEC turbulence class of `--turbulence`: A+, A, B or C.
+    #[arg(long, default_value = "B")]
+    pub class: String,
+    /// Run in this TurbSim `.bts` field instead.
+    #[arg(long, conflicts_with = "turbulence")]
+    pub bts: Option<PathBuf>,
+    /// Simulated time written (s).
+    #[arg(long, default_value_t = 60.0)]
+    pub time: f64,
+    /// Simulated first and not written (s).
+    #[arg(long, default_value_t = 0.0)]
+    pub transient: f64,
+    /// Turbine: `nrel5mw` or the path of a turbine.toml.
+    #[arg(long, default_value = "nrel5mw")]
+    pub turbine: String,
+    /// RK4 step (s).
+    #[arg(long, default_value_t = 0.0125)]
+    pub dt: f64,
+    /// Integrator steps between written samples (-).
+    #[arg(long, default_value_t = 4)]
+    pub decimation: u32,
+    /// Where to run.
+    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
+    pub backend: BackendChoice,
+    /// Output: CSV (`Time` then every channel), or OpenFAST text output if it ends in `.out`.
+    #[arg(long, default_value = "simulate.csv")]
+    pub out: PathBuf,
+}
+
+/// Arguments of `gale steady`.
+#[derive(Debug, clap::Args)]
+pub struct SteadyArgs {
+    /// Wind speeds, start:stop:step (stop included) or a single speed (m/s).
+    #[arg(long, default_value = "4:25:1")]
+    pub wind: String,
+    /// Simulated time to settle before averaging (s).
+    #[arg(long, default_value_t = 90.0)]
+    pub settle: f64,
+    /// Averaging window (s).
+    #[arg(long, default_value_t = 20.0)]
+    pub average: f64,
+    /// Turbine: `nrel5mw` or the path of a turbine.toml.
+    #[arg(long, default_value = "nrel5mw")]
+    pub turbine: String,
+    /// Where to run.
+    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
+    pub backend: BackendChoice,
+    /// Output CSV: `wind_speed` then the mean of every channel; standard output if absent.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+fn toml_str(s: &str) -> String {
+    format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
+}
+
+fn execute(spec: &Spec, backend: BackendChoice, capture: bool) -> Result<RunOutput> {
+    let prep = prepare(spec, "<command line>")?;
+    let mut note = |m: &str| eprintln!("gale: {m}");
+    let mut stepper = make_stepper(backend, &prep, &mut note)?;
+    let total = prep.cases.len();
+    let mut last = std::time::Instant::now();
+    let out = run(
+        &prep,
+        stepper.as_mut(),
+        RunOptions {
+            capture,
+            ..RunOptions::default()
+        },
+        &mut |p| {
+            if last.elapsed().as_secs_f64() > 2.0 {
+                last = std::time::Instant::now();
+                eprintln!(
+                    "gale: {:.0} % ({} cases)",
+                    100.0 * p.steps_done as f64 / p.steps_total.max(1) as f64,
+                    total
+                );
+            }
+        },
+    )?;
+    for r in &out.results {
+        if r.status.as_str() != "ok" {
+            eprintln!("gale: case {} {}", r.case.id, r.status.as_str());
+        }
+    }
+    Ok(out)
+}
+
+/// Runs `gale simulate`.
+pub fn simulate(args: &SimulateArgs) -> Result<()> {
+    if !(args.time > 0.0 && args.transient >= 0.0) {
+        bail!("--time must be positive and --transient 0 or more");
+    }
+    let mut text = format!(
+        "name = \"simulate\"\nturbine = {}\nwind_speeds = [{}]\nduration_s = {}\ntransient_s = {}\ndt_s = {}\ndecimation = {}\n",
+        toml_str(&args.turbine),
+        args.wind,
+        args.time,
+        args.transient,
+        args.dt,
+        args.decimation
+    );
+    if let Some(seed) = args.turbulence {
+        text += &format!(
+            "sweep_seed = {seed}\nturbulence_class = {}\n",
+            toml_str(&args.class)
+        );
+    }
+    if let Some(bts) = &args.bts {
+        let path = std::fs::canonicalize(bts)
+            .with_context(|| format!("--bts {}: cannot read the file", bts.display()))?;
+        text += &format!(
+            "[turbulence]\nbts = {}\n",
+            toml_str(&path.display().to_string())
+        );
+    }
+    let spec = Spec::parse(&text, "<gale simulate>")?;
+    let out = execute(&spec, args.backend, true)?;
+    let samples = &out.timeseries.as_ref().context("no time series captured")?[0];
+    let n = CHANNELS.len();
+    let dt = spec.dt_s * spec.decimation as f64;
+    let t0 = spec.transient_steps() as f64 * spec.dt_s;
+    let rows: Vec<Vec<f64>> = samples
+        .chunks(n)
+        .map(|r| r.iter().map(|v| *v as f64).collect())
+        .collect();
+    let time: Vec<f64> = (0..rows.len()).map(|k| t0 + (k + 1) as f64 * dt).collect();
+    let names: Vec<&str> = CHANNELS.iter().map(|c| c.name).collect();
+    let units: Vec<&str> = CHANNELS.iter().map(|c| c.units).collect();
+    let bytes = if args.out.extension().is_some_and(|e| e == "out") {
+        let desc = format!("gale simulate, {} m/s", args.wind);
+        timeseries::to_out(&desc, &names, &units, &time, &rows)
+    } else {
+        timeseries::to_csv(&names, &time, &rows)?
+    };
+    write_atomic(&args.out, &bytes).with_context(|| format!("writing {}", args.out.display()))?;
+    eprintln!(
+        "gale: wrote {} ({} samples of {} channels, {:.1} simulated s per wall-clock s on {})",
+        args.out.display(),
+        rows.len(),
+        n,
+        out.sim_s / out.wall_s.max(1e-9),
+        out.device
+    );
+    Ok(())
+}
+
+/// Runs `gale steady`.
+pub fn steady(args: &SteadyArgs) -> Result<()> {
+    if !(args.settle >= 0.0 && args.average > 0.0) {
+        bail!("--settle must be 0 or more and --average positive");
+    }
+    let winds = if args.wind.contains(':') {
+        format!("\"{}\"", args.wind)
+    } else {
+        let v: f64 = args.wind.parse().with_context(|| {
+            format!(
+                "--wind: expected a:b:step or a speed, found `{}`",
+                args.wind
+            )
+        })?;
+        format!("[{v}]")
+    };
+    let text = format!(
+        "name = \"steady\"\nturbine = {}\nwind_speeds = {winds}\nduration_s = {}\ntransient_s = {}\ndt_s = 0.0125\ndecimation = 4\n[aero]\nshear = \"none\"\n",
+        toml_str(&args.turbine),
+        args.average,
+        args.settle
+    );
+    let spec = Spec::parse(&text, "<gale steady>")?;
+    let out = execute(&spec, args.backend, false)?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["wind_speed".to_string()];
+    header.extend(CHANNELS.iter().map(|c| c.name.to_string()));
+    w.write_record(&header)?;
+    let mut units = vec!["(m/s)".to_string()];
+    units.extend(CHANNELS.iter().map(|c| format!("({})", c.units)));
+    w.write_record(&units)?;
+    for r in &out.results {
+        let mut row = vec![format!("{}", r.case.wind_speed)];
+        row.extend(r.channels.iter().map(|c| format!("{:.6}", c.stats.mean())));
+        w.write_record(&row)?;
+    }
+    let bytes = w.into_inner()?;
+    match &args.out {
+        Some(p) => {
+            write_atomic(p, &bytes).with_context(|| format!("writing {}", p.display()))?;
+            eprintln!(
+                "gale: wrote {} ({} wind speeds)",
+                p.display(),
+                out.results.len()
+            );
+        }
+        None => {
+            use std::io::Write;
+            std::io::stdout().write_all(&bytes)?;
+        }
+    }
+    Ok(())
+}
