@@ -33,8 +33,12 @@ fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 16>, 
     outputs[base + 4u] = s.pitch * (180.0 / PI);
     outputs[base + 5u] = ev.loads.thrust * 0.001;
     outputs[base + 6u] = (ev.loads.torque - p.inertia_rotor * ev.dy[1]) * 0.001;
-    outputs[base + 7u] = ev.loads.root_mxc1 * 0.001;
-    outputs[base + 8u] = ev.loads.root_myc1 * 0.001;
+    var root = array<vec2<f32>, 3>();
+    for (var b = 0u; b < p.n_blades; b++) {
+        root[b] = blade_root_moments(p, ev, y, b);
+    }
+    outputs[base + 7u] = root[0].x * 0.001;
+    outputs[base + 8u] = root[0].y * 0.001;
     outputs[base + 9u] = ev.drag.x * 0.001;
     outputs[base + 10u] = ev.drag.w * 0.001;
     outputs[base + 11u] = ev.shaft_torque * 0.001;
@@ -44,6 +48,14 @@ fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 16>, 
     outputs[base + 15u] = yaw.y * 0.001;
     outputs[base + 16u] = ev.top_disp.x;
     outputs[base + 17u] = ev.top_disp.y;
+    outputs[base + 18u] = root[1].x * 0.001;
+    outputs[base + 19u] = root[2].x * 0.001;
+    outputs[base + 20u] = root[1].y * 0.001;
+    outputs[base + 21u] = root[2].y * 0.001;
+    let cp = cos(s.pitch);
+    let sp = sin(s.pitch);
+    outputs[base + 22u] = (root[0].x * cp + root[0].y * sp) * 0.001;
+    outputs[base + 23u] = (-root[0].x * sp + root[0].y * cp) * 0.001;
 }
 
 fn field_time(p: Params, d: Dispatch, step: u32, frac: f32) -> f32 {

@@ -354,3 +354,59 @@ fn tower_base_moment_balances_the_mean_loads() {
     assert!((my - hand).abs() < 0.01 * hand.abs(), "{my} vs {hand}");
     assert!(mean("TTDspFA") > 0.1 && mean("TTDspFA") < 1.0);
 }
+
+/// A slowly turning rigid blade (0.1 rad/s, no aerodynamics, rotor speed held) sees its weight
+/// as a once-per-revolution in-plane root moment of amplitude g · S1 · cos(tilt), S1 the
+/// blade's first mass moment about the root. Reference: NREL/TP-500-38060 Table 2-1, blade
+/// first mass moment of inertia 363,231 kg·m (mass 17,740 kg, centre of mass 20.475 m from the
+/// root); shaft tilt 5°. The model's own mass integral must agree with the table to 1 %, and the
+/// kernel's moment amplitude with g · S1 · cos τ of the table to 1 %.
+#[test]
+fn gravity_gives_the_blade_weight_moment_once_per_revolution() {
+    let settings = StructureSettings {
+        tower_modes: 0,
+        drivetrain_torsion: false,
+        gen_locked: false,
+    };
+    let dt = 0.05;
+    let omega = 0.1f32;
+    let steps = (2.0 * std::f64::consts::PI / (omega as f64 * dt)).ceil() as u32;
+    let mut m = model(dt, settings, AERO_NONE, steps);
+    m.params.ctrl_mode = CTRL_FIXED;
+    m.params.n_dof = 0;
+    let s1_table = 363_231.0f64;
+    let p = &m.params;
+    eprintln!(
+        "blade mass {:.1} kg, first mass moment {:.0} kg-m (table 17,740 kg, 363,231 kg-m)",
+        p.blade_mass, p.blade_s1
+    );
+    assert!((p.blade_s1 as f64 / s1_table - 1.0).abs() < 0.01);
+    let mut s = InstanceState {
+        omega,
+        ..InstanceState::default()
+    };
+    let out = run(&m, &mut s, steps);
+    let mx = channel(&out, "RootMxc1");
+    let (lo, hi) = mx
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+    let amp = 0.5 * (hi - lo) * 1e3;
+    let want = 9.80665 * s1_table * 5f64.to_radians().cos();
+    let mean = 0.5 * (hi + lo) * 1e3;
+    eprintln!(
+        "RootMxc1 1P amplitude {amp:.0} N-m, g S1 cos(tilt) {want:.0} N-m, mean {mean:.0} N-m"
+    );
+    assert!((amp / want - 1.0).abs() < 0.01, "{amp} vs {want}");
+    // Centripetal loads at 0.1 rad/s are negligible in plane: the cycle is centred on zero.
+    assert!(mean.abs() < 1e-3 * want);
+    // Blades 2 and 3 see the same moment 120° and 240° later.
+    let mx2 = channel(&out, "RootMxc2");
+    let k = (2.0 * std::f64::consts::PI / 3.0 / (omega as f64 * dt)).round() as usize;
+    let lag = (0..mx.len() - k)
+        .map(|i| (mx2[i] - mx[i + k]).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        lag < 0.02 * amp * 1e-3,
+        "blade 2 lags blade 1 by a third of a turn: {lag}"
+    );
+}

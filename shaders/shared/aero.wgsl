@@ -21,8 +21,8 @@ struct RotorInput {
 struct RotorLoads {
     thrust: f32,
     torque: f32,
-    root_mxc1: f32,
-    root_myc1: f32,
+    root_mxc: array<f32, 3>,
+    root_myc: array<f32, 3>,
     force: vec3<f32>,
     moment: vec3<f32>,
 }
@@ -60,6 +60,30 @@ fn undisturbed_wind(p: Params, wbase: u32, pos: vec3<f32>, x_t: f32, v0: f32) ->
     return vec3<f32>(x1 * ch - u.y * sh, x1 * sh + u.y * ch, z1);
 }
 
+struct BladeFrame {
+    d: vec3<f32>,
+    t: vec3<f32>,
+    eb: vec3<f32>,
+    nrm: vec3<f32>,
+}
+
+fn blade_frame(p: Params, psi: f32) -> BladeFrame {
+    let st = sin(p.tilt);
+    let ct = cos(p.tilt);
+    let sb = sin(p.precone);
+    let cb = cos(p.precone);
+    let ex = vec3<f32>(ct, 0.0, -st);
+    let sp = sin(psi);
+    let cp = cos(psi);
+    let d = vec3<f32>(cp * st, -sp, cp * ct);
+    return BladeFrame(
+        d,
+        vec3<f32>(-sp * st, -cp, -sp * ct),
+        vec3<f32>(cb * d.x - sb * ex.x, cb * d.y, cb * d.z - sb * ex.z),
+        vec3<f32>(cb * ex.x + sb * d.x, sb * d.y, cb * ex.z + sb * d.z),
+    );
+}
+
 fn state_index(p: Params, abase: u32, part: u32, j: u32, k: u32) -> u32 {
     let n = p.n_blades * p.n_elements;
     return abase + (part * n + j) * AERO_STATES + k;
@@ -91,7 +115,6 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
     let half_b = 0.5 * f32(p.n_blades);
     let st = sin(p.tilt);
     let ct = cos(p.tilt);
-    let sb = sin(p.precone);
     let cb = cos(p.precone);
     let ex = vec3<f32>(ct, 0.0, -st);
     let hub = vec3<f32>(-p.overhang * ct + inp.hub_disp.x, inp.hub_disp.y, p.hub_height + inp.hub_disp.z);
@@ -102,18 +125,17 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
     if stage == 0u || stage >= STAGE_READ {
         part = 0u;
     }
-    var loads = RotorLoads(0.0, 0.0, 0.0, 0.0, vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 0.0, 0.0));
+    var loads = RotorLoads(0.0, 0.0, array<f32, 3>(), array<f32, 3>(), vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 0.0, 0.0));
     if (p.aero_flags & AERO_NONE) != 0u {
         return loads;
     }
     for (var b = 0u; b < p.n_blades; b++) {
         let psi = inp.azimuth + 2.0 * PI * f32(b) / f32(p.n_blades);
-        let sp = sin(psi);
-        let cp = cos(psi);
-        let d = vec3<f32>(cp * st, -sp, cp * ct);
-        let t = vec3<f32>(-sp * st, -cp, -sp * ct);
-        let eb = vec3<f32>(cb * d.x - sb * ex.x, cb * d.y, cb * d.z - sb * ex.z);
-        let nrm = vec3<f32>(cb * ex.x + sb * d.x, sb * d.y, cb * ex.z + sb * d.z);
+        let fr = blade_frame(p, psi);
+        let d = fr.d;
+        let t = fr.t;
+        let eb = fr.eb;
+        let nrm = fr.nrm;
         for (var e = 0u; e < p.n_elements; e++) {
             let el = elements[e];
             let pos = vec3<f32>(hub.x + el.r * eb.x, hub.y + el.r * eb.y, hub.z + el.r * eb.z);
@@ -211,10 +233,8 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
                 loads.force[k] += fe[k];
                 loads.moment[k] += mo[k];
             }
-            if b == 0u {
-                loads.root_mxc1 += f_t * (el.r - p.r_hub) * el.dr;
-                loads.root_myc1 += f_n * (el.r - p.r_hub) * el.dr;
-            }
+            loads.root_mxc[b] += f_t * (el.r - p.r_hub) * el.dr;
+            loads.root_myc[b] += f_n * (el.r - p.r_hub) * el.dr;
         }
     }
     return loads;

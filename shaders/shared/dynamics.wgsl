@@ -11,6 +11,8 @@ struct Evaluation {
     top_disp: vec3<f32>,
     shaft_torque: f32,
     spin_moment: f32,
+    hub_acc: vec3<f32>,
+    nacelle_acc: vec3<f32>,
 }
 
 fn pack(s: InstanceState) -> array<f32, 16> {
@@ -158,7 +160,40 @@ fn evaluate(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 16
     if !torsion {
         shaft = q_aero - p.inertia_rotor * (dy[1] + roll_acc);
     }
-    return Evaluation(dy, loads, td.loads, acc, u, shaft, spin);
+    var hub_acc = vec3<f32>(0.0, 0.0, 0.0);
+    var nacelle_acc = vec3<f32>(0.0, 0.0, 0.0);
+    for (var i = 0u; i < nt; i++) {
+        let r = rot(p, i);
+        let g = cross3(r, rh);
+        let a = trans(p, i);
+        for (var k = 0u; k < 3u; k++) {
+            hub_acc[k] += acc[i] * (a[k] + g[k]);
+            nacelle_acc[k] += acc[i] * r[k];
+        }
+    }
+    return Evaluation(dy, loads, td.loads, acc, u, shaft, spin, hub_acc, nacelle_acc);
+}
+
+fn blade_root_moments(p: Params, ev: Evaluation, y: array<f32, 16>, b: u32) -> vec2<f32> {
+    let psi = y[0] + 2.0 * PI * f32(b) / f32(p.n_blades);
+    let fr = blade_frame(p, psi);
+    let e = shaft_axis(p);
+    let om = y[1];
+    let alpha = vec3<f32>(
+        ev.nacelle_acc.x + ev.dy[1] * e.x,
+        ev.nacelle_acc.y + ev.dy[1] * e.y,
+        ev.nacelle_acc.z + ev.dy[1] * e.z,
+    );
+    let ae = cross3(alpha, fr.eb);
+    let cb = cos(p.precone);
+    var f = vec3<f32>(0.0, 0.0, 0.0);
+    for (var k = 0u; k < 3u; k++) {
+        f[k] = -(p.blade_s1 * ev.hub_acc[k] + p.blade_srs * ae[k]
+            - om * om * p.blade_srs * cb * fr.d[k]);
+    }
+    f.z -= p.blade_s1 * p.gravity;
+    let m = cross3(fr.eb, f);
+    return vec2<f32>(ev.loads.root_mxc[b] + dot3(m, fr.nrm), ev.loads.root_myc[b] - dot3(m, fr.t));
 }
 
 fn yaw_bearing_moments(p: Params, ev: Evaluation) -> vec2<f32> {

@@ -5,7 +5,7 @@ const MAX_POLAR_ROWS: u32 = 257u;
 const POLAR_SEARCH_STEPS: u32 = 8u;
 const BEM_ITERATIONS: u32 = 20u;
 const BEM_BISECTIONS: u32 = 6u;
-const N_CHANNELS: u32 = 18u;
+const N_CHANNELS: u32 = 24u;
 const MAX_TOWER_MODES: u32 = 6u;
 const MAX_DOF: u32 = 8u;
 
@@ -112,8 +112,10 @@ struct Params {
     hub_dx: f32,
     hub_dz: f32,
     top_height: f32,
+    blade_mass: f32,
+    blade_s1: f32,
+    blade_srs: f32,
     pad1: u32,
-    pad2: u32,
     tower_modes: array<TowerMode, 6>,
     minv: array<f32, 64>,
 }

@@ -27,7 +27,7 @@ use super::mathf::atan2_k;
 use super::tower::tower_shadow;
 use super::types::{
     AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_NONE, AERO_SKEW, AERO_STATES, AERO_TOWER_SHADOW,
-    Element, MAX_TOWER_MODES, Params, PolarRow, SHEAR_LOG, SHEAR_POWER, TowerNode,
+    Element, MAX_BLADES, MAX_TOWER_MODES, Params, PolarRow, SHEAR_LOG, SHEAR_POWER, TowerNode,
 };
 use super::unsteady::{
     dynamic_lift, skew_factor, stall_derivative, wake_derivative, wake_time_constants,
@@ -86,10 +86,12 @@ pub struct RotorLoads {
     pub thrust: f32,
     /// Aerodynamic torque about the shaft (N·m).
     pub torque: f32,
-    /// Blade-1 root moment from in-plane forces (N·m).
-    pub root_mxc1: f32,
-    /// Blade-1 root moment from out-of-plane forces (N·m).
-    pub root_myc1: f32,
+    /// Root moment of each blade from its in-plane aerodynamic forces, about the element normal
+    /// n, positive driving the rotor (N·m).
+    pub root_mxc: [f32; MAX_BLADES],
+    /// Root moment of each blade from its out-of-plane aerodynamic forces, about −t, positive
+    /// downwind (N·m).
+    pub root_myc: [f32; MAX_BLADES],
     /// Aerodynamic force on the rotor (N), ground frame.
     pub force: [f32; 3],
     /// Aerodynamic moment on the rotor about the rotor centre (N·m), ground frame; its
@@ -140,6 +142,37 @@ pub fn undisturbed_wind(p: &Params, wind: &[f32], pos: [f32; 3], x_t: f32, v0: f
     [x1 * ch - u[1] * sh, x1 * sh + u[1] * ch, z1]
 }
 
+/// The directions of a blade at azimuth `psi` (rad), ground frame (unit vectors).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct BladeFrame {
+    /// In the rotor plane, from the shaft towards the blade.
+    pub d: [f32; 3],
+    /// In the rotor plane, the direction the blade moves.
+    pub t: [f32; 3],
+    /// Along the coned blade, root to tip.
+    pub eb: [f32; 3],
+    /// Normal to the coned blade and to t, downwind.
+    pub nrm: [f32; 3],
+}
+
+/// The blade directions at azimuth `psi` (rad) for the turbine's tilt and precone.
+pub fn blade_frame(p: &Params, psi: f32) -> BladeFrame {
+    let st = p.tilt.sin();
+    let ct = p.tilt.cos();
+    let sb = p.precone.sin();
+    let cb = p.precone.cos();
+    let ex = [ct, 0.0, -st];
+    let sp = psi.sin();
+    let cp = psi.cos();
+    let d = [cp * st, -sp, cp * ct];
+    BladeFrame {
+        d,
+        t: [-sp * st, -cp, -sp * ct],
+        eb: [cb * d[0] - sb * ex[0], cb * d[1], cb * d[2] - sb * ex[2]],
+        nrm: [cb * ex[0] + sb * d[0], sb * d[1], cb * ex[2] + sb * d[2]],
+    }
+}
+
 /// Index of state `k` of element `j` in `part` (0: value at the step's start, 1: value at the
 /// current stage, 2: the RK4 sum of derivatives).
 pub fn state_index(p: &Params, part: usize, j: usize, k: usize) -> usize {
@@ -154,7 +187,6 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     let half_b = 0.5 * p.n_blades as f32;
     let st = p.tilt.sin();
     let ct = p.tilt.cos();
-    let sb = p.precone.sin();
     let cb = p.precone.cos();
     let ex = [ct, 0.0, -st];
     let hub = [
@@ -175,12 +207,8 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     }
     for b in 0..p.n_blades as usize {
         let psi = inp.azimuth + 2.0 * PI * b as f32 / p.n_blades as f32;
-        let sp = psi.sin();
-        let cp = psi.cos();
-        let d = [cp * st, -sp, cp * ct];
-        let t = [-sp * st, -cp, -sp * ct];
-        let eb = [cb * d[0] - sb * ex[0], cb * d[1], cb * d[2] - sb * ex[2]];
-        let nrm = [cb * ex[0] + sb * d[0], sb * d[1], cb * ex[2] + sb * d[2]];
+        let fr = blade_frame(p, psi);
+        let (d, t, eb, nrm) = (fr.d, fr.t, fr.eb, fr.nrm);
         for e in 0..p.n_elements as usize {
             let el = m.elements[e];
             let pos = [
@@ -282,10 +310,8 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
                 loads.force[k] += fe[k];
                 loads.moment[k] += mo[k];
             }
-            if b == 0 {
-                loads.root_mxc1 += f_t * (el.r - p.r_hub) * el.dr;
-                loads.root_myc1 += f_n * (el.r - p.r_hub) * el.dr;
-            }
+            loads.root_mxc[b] += f_t * (el.r - p.r_hub) * el.dr;
+            loads.root_myc[b] += f_n * (el.r - p.r_hub) * el.dr;
         }
     }
     loads

@@ -23,7 +23,9 @@
     clippy::needless_range_loop,
     reason = "index loops kept comparable to the shader"
 )]
-use super::aero::{Buffers, RotorInput, RotorLoads, cross, dot, rotor_loads, tower_drag};
+use super::aero::{
+    Buffers, RotorInput, RotorLoads, blade_frame, cross, dot, rotor_loads, tower_drag,
+};
 use super::types::{
     AERO_TOWER_DRAG, DRIVETRAIN_TORSION, InstanceState, MAX_DOF, MAX_TOWER_MODES, Params,
 };
@@ -75,6 +77,10 @@ pub struct Evaluation {
     /// Angular acceleration of rotor and generator spin about the shaft, weighted by their
     /// inertias: J_r (ψ̈_r + θ̈ₑ) + J_g (N ψ̈_g + θ̈ₑ) (N·m).
     pub spin_moment: f32,
+    /// Acceleration of the rotor centre (m/s²).
+    pub hub_acc: [f32; 3],
+    /// Angular acceleration of the nacelle (rad/s²).
+    pub nacelle_acc: [f32; 3],
 }
 
 /// Unit vector of the shaft, downwind.
@@ -220,6 +226,17 @@ pub fn evaluate(
     if !torsion {
         shaft = q_aero - p.inertia_rotor * (dy[1] + roll_acc);
     }
+    let mut hub_acc = [0.0f32; 3];
+    let mut nacelle_acc = [0.0f32; 3];
+    for i in 0..nt {
+        let r = rot(p, i);
+        let g = cross(r, rh);
+        let a = trans(p, i);
+        for k in 0..3 {
+            hub_acc[k] += acc[i] * (a[k] + g[k]);
+            nacelle_acc[k] += acc[i] * r[k];
+        }
+    }
     Evaluation {
         dy,
         loads,
@@ -228,7 +245,41 @@ pub fn evaluate(
         top_disp: u,
         shaft_torque: shaft,
         spin_moment: spin,
+        hub_acc,
+        nacelle_acc,
     }
+}
+
+/// Root moments `[in-plane, out-of-plane]` of blade `b` (N·m) by force summation over the
+/// rigid blade: its aerodynamic moments plus the moments of its weight and of its inertial
+/// loads in the rigid-body motion of rotor and nacelle, −∫ s e_b × m (a_hub + α × r e_b −
+/// Ω² r cos β d) ds with α the nacelle's angular acceleration plus the rotor's Ω̇ e, s from the
+/// root and r = hub radius + s. With the blade's mass integrals S1 = ∫ m s ds and
+/// Srs = ∫ m s r ds. In-plane: about the element normal n; out-of-plane: about −t.
+pub fn blade_root_moments(p: &Params, ev: &Evaluation, y: &[f32; N_STATE], b: usize) -> [f32; 2] {
+    let psi = y[0] + 2.0 * std::f32::consts::PI * b as f32 / p.n_blades as f32;
+    let fr = blade_frame(p, psi);
+    let e = shaft_axis(p);
+    let om = y[1];
+    let alpha = [
+        ev.nacelle_acc[0] + ev.dy[1] * e[0],
+        ev.nacelle_acc[1] + ev.dy[1] * e[1],
+        ev.nacelle_acc[2] + ev.dy[1] * e[2],
+    ];
+    let ae = cross(alpha, fr.eb);
+    let cb = p.precone.cos();
+    let mut f = [0.0f32; 3];
+    for k in 0..3 {
+        // Per unit span moment arm: the load density ∫ m (…) folded into S1 and Srs.
+        f[k] = -(p.blade_s1 * ev.hub_acc[k] + p.blade_srs * ae[k]
+            - om * om * p.blade_srs * cb * fr.d[k]);
+    }
+    f[2] -= p.blade_s1 * p.gravity;
+    let m = cross(fr.eb, f);
+    [
+        ev.loads.root_mxc[b] + dot(m, fr.nrm),
+        ev.loads.root_myc[b] - dot(m, fr.t),
+    ]
 }
 
 /// Moments at the yaw bearing `[mx, my]` (N·m, about the tower-top axes x and y): the

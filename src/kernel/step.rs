@@ -15,11 +15,12 @@
 use super::aero::Buffers;
 use super::controller::controller_update;
 use super::dynamics::{
-    Evaluation, N_STATE, evaluate, pack, tower_base_moments, unpack, yaw_bearing_moments,
+    Evaluation, N_STATE, blade_root_moments, evaluate, pack, tower_base_moments, unpack,
+    yaw_bearing_moments,
 };
 use super::types::{
-    CTRL_BASELINE, CaseInput, Dispatch, InstanceState, N_CHANNELS, Params, STATUS_NON_FINITE,
-    STATUS_OK, STATUS_OVERSPEED,
+    CTRL_BASELINE, CaseInput, Dispatch, InstanceState, MAX_BLADES, N_CHANNELS, Params,
+    STATUS_NON_FINITE, STATUS_OK, STATUS_OVERSPEED,
 };
 
 use std::f32::consts::PI;
@@ -44,8 +45,12 @@ pub fn write_sample(
     out[base + 4] = s.pitch * (180.0 / PI);
     out[base + 5] = ev.loads.thrust * 0.001;
     out[base + 6] = (ev.loads.torque - p.inertia_rotor * ev.dy[1]) * 0.001;
-    out[base + 7] = ev.loads.root_mxc1 * 0.001;
-    out[base + 8] = ev.loads.root_myc1 * 0.001;
+    let mut root = [[0.0f32; 2]; MAX_BLADES];
+    for (b, r) in root.iter_mut().enumerate().take(p.n_blades as usize) {
+        *r = blade_root_moments(p, ev, y, b);
+    }
+    out[base + 7] = root[0][0] * 0.001;
+    out[base + 8] = root[0][1] * 0.001;
     out[base + 9] = ev.drag[0] * 0.001;
     out[base + 10] = ev.drag[3] * 0.001;
     out[base + 11] = ev.shaft_torque * 0.001;
@@ -55,6 +60,14 @@ pub fn write_sample(
     out[base + 15] = yaw[1] * 0.001;
     out[base + 16] = ev.top_disp[0];
     out[base + 17] = ev.top_disp[1];
+    out[base + 18] = root[1][0] * 0.001;
+    out[base + 19] = root[2][0] * 0.001;
+    out[base + 20] = root[1][1] * 0.001;
+    out[base + 21] = root[2][1] * 0.001;
+    let cp = s.pitch.cos();
+    let sp = s.pitch.sin();
+    out[base + 22] = (root[0][0] * cp + root[0][1] * sp) * 0.001;
+    out[base + 23] = (-root[0][0] * sp + root[0][1] * cp) * 0.001;
 }
 
 /// Field time (in slices from the chunk's first slice) at simulation time

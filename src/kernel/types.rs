@@ -23,7 +23,7 @@ pub const MAX_BLADES: usize = 3;
 /// Most aerodynamic elements per blade.
 pub const MAX_ELEMENTS: usize = 64;
 /// Number of output channels per sample (see `model::channels`).
-pub const N_CHANNELS: usize = 18;
+pub const N_CHANNELS: usize = 24;
 /// Most tower nodes of the tower aerodynamics (shadow diameter and drag).
 pub const MAX_TOWER_NODES: usize = 32;
 /// Aerodynamic states per blade element: the dynamic-wake filter (intermediate and filtered
@@ -233,10 +233,14 @@ pub struct Params {
     pub hub_dz: f32,
     /// Height of the tower top, the yaw bearing (m).
     pub top_height: f32,
+    /// Mass of one blade (kg).
+    pub blade_mass: f32,
+    /// First moment of one blade's mass about its root along the span, ∫ m s ds (kg·m).
+    pub blade_s1: f32,
+    /// ∫ m s r ds over one blade, s from the root and r = hub radius + s (kg·m²).
+    pub blade_srs: f32,
     /// Unused.
     pub pad1: u32,
-    /// Unused.
-    pub pad2: u32,
     /// The tower modes.
     pub tower_modes: [TowerMode; MAX_TOWER_MODES],
     /// Inverse of the coupled mass matrix, row-major `MAX_DOF` × `MAX_DOF`, the first `n_dof`

@@ -82,13 +82,13 @@ pub const CHANNELS: [Channel; N_CHANNELS] = [
     Channel {
         name: "RootMxc1",
         units: "kN-m",
-        description: "blade 1 root in-plane bending moment from aerodynamic forces, positive driving the rotor",
+        description: "blade 1 root in-plane moment (about the blade's normal n) by force summation: aerodynamic, gravity and inertial loads of the rigid blade; aerodynamic part positive driving the rotor",
         family: Family::Blade,
     },
     Channel {
         name: "RootMyc1",
         units: "kN-m",
-        description: "blade 1 root out-of-plane bending moment from aerodynamic forces, positive downwind",
+        description: "blade 1 root out-of-plane moment (about −t) by force summation; aerodynamic part positive downwind",
         family: Family::Blade,
     },
     Channel {
@@ -144,6 +144,42 @@ pub const CHANNELS: [Channel; N_CHANNELS] = [
         units: "m",
         description: "tower-top side-side displacement, positive along y",
         family: Family::Steel,
+    },
+    Channel {
+        name: "RootMxc2",
+        units: "kN-m",
+        description: "blade 2 root in-plane moment, as RootMxc1",
+        family: Family::Blade,
+    },
+    Channel {
+        name: "RootMxc3",
+        units: "kN-m",
+        description: "blade 3 root in-plane moment, as RootMxc1",
+        family: Family::Blade,
+    },
+    Channel {
+        name: "RootMyc2",
+        units: "kN-m",
+        description: "blade 2 root out-of-plane moment, as RootMyc1",
+        family: Family::Blade,
+    },
+    Channel {
+        name: "RootMyc3",
+        units: "kN-m",
+        description: "blade 3 root out-of-plane moment, as RootMyc1",
+        family: Family::Blade,
+    },
+    Channel {
+        name: "RootMxb1",
+        units: "kN-m",
+        description: "blade 1 root edgewise moment: RootMxc1 cos(pitch) + RootMyc1 sin(pitch)",
+        family: Family::Blade,
+    },
+    Channel {
+        name: "RootMyb1",
+        units: "kN-m",
+        description: "blade 1 root flapwise moment: -RootMxc1 sin(pitch) + RootMyc1 cos(pitch)",
+        family: Family::Blade,
     },
 ];
 

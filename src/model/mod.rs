@@ -226,6 +226,7 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         &s.structure,
     );
     let minv = tower::packed_inverse(&mass)?;
+    let blade = blade_mass_integrals(turbine);
     let top_height = if tdata.height > 0.0 {
         tdata.height
     } else {
@@ -374,8 +375,10 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         hub_dx: (-turbine.rotor.overhang_m * tilt.cos()) as f32,
         hub_dz: (turbine.rotor.hub_height_m - top_height) as f32,
         top_height: top_height as f32,
+        blade_mass: blade.0 as f32,
+        blade_s1: blade.1 as f32,
+        blade_srs: blade.2 as f32,
         pad1: 0,
-        pad2: 0,
         tower_modes: tdata.modes,
         minv,
     };
@@ -385,6 +388,28 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         polars,
         tower,
     })
+}
+
+/// Mass integrals of one blade (`[blade_structure]`; zero without it): mass ∫ m ds (kg),
+/// ∫ m s ds (kg·m) and ∫ m s r ds (kg·m²), s from the root and r = hub radius + s, by the
+/// trapezoidal rule on 4,000 intervals of the linearly interpolated mass per length.
+fn blade_mass_integrals(turbine: &Turbine) -> (f64, f64, f64) {
+    let Some(props) = &turbine.blade_structure else {
+        return (0.0, 0.0, 0.0);
+    };
+    let len = props.length();
+    let n = 4000;
+    let r_hub = turbine.rotor.hub_radius_m;
+    let (mut m, mut s1, mut srs) = (0.0, 0.0, 0.0);
+    for k in 0..=n {
+        let s = len * k as f64 / n as f64;
+        let w = if k == 0 || k == n { 0.5 } else { 1.0 } * len / n as f64;
+        let mu = props.at(s).mass;
+        m += w * mu;
+        s1 += w * mu * s;
+        srs += w * mu * s * (r_hub + s);
+    }
+    (m, s1, srs)
 }
 
 /// Tower nodes from `[tower_aero]`, with trapezoidal weights along the height.

@@ -29,9 +29,14 @@ pub fn run_cpu(prep: &Prepared, capture: bool) -> RunOutput {
     .expect("CPU run")
 }
 
+/// One GPU run at a time within a test binary: two lavapipe devices on two cores, each with its
+/// own thread pool, beside rayon, slowed the parity tests from 15 s to 115 s.
+static GPU_LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// Runs a prepared ensemble on the GPU; `None` (with a loud message) where there is no
 /// adapter, unless GALE_REQUIRE_GPU is set, in which case a missing adapter fails the test.
 pub fn run_gpu(prep: &Prepared, capture: bool) -> Option<RunOutput> {
+    let _one_at_a_time = GPU_LOCK.lock().unwrap_or_else(|e| e.into_inner());
     let ctx = match GpuContext::new() {
         Ok(c) => c,
         Err(e) => {
