@@ -1,7 +1,8 @@
 //! The coupled turbine model: where turbine data, aerodynamics and control meet.
 //!
-//! This slice is a rigid rotor on a rigid shaft: states are azimuth and rotor speed, the
-//! controller's discrete states, and the aerodynamic states of every blade element. [`build`] turns a [`Turbine`] and the integrator settings
+//! The turbine as the kernels step it: rigid blades on a modal tower with a torsional
+//! drivetrain (`tower`), the controller's discrete states, and the aerodynamic states of every
+//! blade element. [`build`] turns a [`Turbine`] and the integrator settings
 //! into the plain arrays the kernels step ([`ModelData`]); [`initial_state`] finds the state an
 //! instance starts from.
 
