@@ -13,15 +13,17 @@
 //! `tan`) differ from Rust's libm by a few ulp (measured on lavapipe: relative 1e-7..4e-7). The
 //! closed loop amplifies such differences: the BEM residual, the rotor equilibrium and the PI
 //! pitch controller, whose integrator and rate limit turn a 1e-7 speed difference into a pitch
-//! difference that persists. Measured on lavapipe (llvmpipe, Mesa 22.3.6) with every
-//! aerodynamic correction on (tower shadow and drag, skewed wake, dynamic wake and stall, shear,
-//! tilt and precone): largest difference 7.2e-6 of the channel scale in the steady ensemble
-//! (BldPitch1 at 12 m/s, where the controller crosses from region 2½ to 3) and 1.9e-6 in the
-//! turbulent one (RotThrust at 16 m/s). Before the twins, GPU `acos` in the Prandtl factor alone
-//! put 1.5e-4 into RootMxc1; a tower shadow cut off sharply at the tower top put 5.7e-4 into one
-//! sample (the shadow now fades out above the top). The bound is 2e-5 of each channel's scale
-//! (its largest magnitude in the case): nearly three times the measured 7.2e-6, and far below
-//! any physical effect.
+//! difference that persists. Measured on lavapipe (llvmpipe, Mesa 22.3.6) with the default
+//! model (five tower modes, torsional drivetrain, rigid blades with their weight and inertia)
+//! and every aerodynamic correction on (tower shadow and drag, skewed wake, dynamic wake and
+//! stall, shear, tilt and precone): largest difference 6.8e-6 of the channel scale in the
+//! steady ensemble and 4.7e-6 in the turbulent one, both in YawBrMyp (the yaw-bearing moment,
+//! a small difference of large aerodynamic, weight and inertial moments). Before the twins, GPU
+//! `acos` in the Prandtl factor alone put 1.5e-4 into RootMxc1; a tower shadow cut off sharply
+//! at the tower top put 5.7e-4 into one sample (the shadow now fades out above the top);
+//! integrating the generator speed instead of the torsion rate put 2e-5 into LSShftTq. The bound
+//! is 2e-5 of each channel's scale (its largest magnitude in the case): three times the measured
+//! 6.8e-6, and far below any physical effect.
 
 #![allow(
     clippy::needless_range_loop,

@@ -2,11 +2,11 @@
 //! `shaders/shared/mathf.wgsl`.
 //!
 //! GPU built-ins of `atan2` and `acos` are approximations whose accuracy the APIs leave wide
-//! (Vulkan allows 4096 ulp for `atan`); on lavapipe (Mesa 22.3.6) `atan2` was measured 3e-6 rad
-//! and `acos` 1.6e-4 rad from the exact values (`tests/kernel_math.rs` pins the twins). Built
-//! from `+ − × ÷` and `sqrt`, which are correctly rounded on both sides, the twins compute the
-//! same values on every device, to within 3e-7 rad of the exact function (about one f32 ulp
-//! of π).
+//! (Vulkan allows 4096 ulp for `atan`); on lavapipe (Mesa 22.3.6) `atan2` was measured 3.1e-6 rad
+//! and `acos` 1.6e-4 rad from the exact values (`cargo test --test gpu_math -- --nocapture`).
+//! Built from `+ − × ÷` and `sqrt`, which are correctly rounded on both sides, the twins compute
+//! the same values on every device (on lavapipe bit for bit, `tests/gpu_math.rs`), within 3e-7
+//! rad of the exact function, about one f32 ulp of π (`tests/kernel_math.rs`).
 
 use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
