@@ -38,6 +38,8 @@ enum Command {
     Simulate(cli::simulate::SimulateArgs),
     /// Operating curve in steady uniform wind: channel means per wind speed.
     Steady(cli::simulate::SteadyArgs),
+    /// Throughput of the stepper: instance-steps and simulated seconds per wall-clock second.
+    Bench(cli::bench::Args),
 }
 
 fn main() -> Result<()> {
@@ -52,5 +54,6 @@ fn main() -> Result<()> {
         Command::Aeromap(args) => cli::aeromap::run(&args),
         Command::Simulate(args) => cli::simulate::simulate(&args),
         Command::Steady(args) => cli::simulate::steady(&args),
+        Command::Bench(args) => cli::bench::run_bench(&args),
     }
 }

@@ -225,3 +225,36 @@ fn simulate_and_steady_commands() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--wind"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `gale bench` reports its throughput as one JSON object with the documented keys, and the
+/// counts add up: instance-steps per second times wall time is instances times steps.
+#[test]
+fn bench_reports_throughput() {
+    let out = gale(&[
+        "bench",
+        "--backend",
+        "cpu",
+        "--instances",
+        "4",
+        "--steps",
+        "40",
+        "--format",
+        "json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(v["backend"], "cpu");
+    assert_eq!(v["instances"], 4);
+    assert_eq!(v["steps"], 40);
+    let rate = v["instance_steps_per_s"].as_f64().unwrap();
+    let wall = v["wall_s"].as_f64().unwrap();
+    assert!((rate * wall - 160.0).abs() < 1e-6 * 160.0);
+    let sim = v["sim_s_per_wall_s"].as_f64().unwrap();
+    assert!((sim - rate * 0.0125).abs() < 1e-9 * sim.max(1.0));
+    let bad = gale(&["bench", "--instances", "0"]);
+    assert!(!bad.status.success());
+}

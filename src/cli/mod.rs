@@ -1,6 +1,7 @@
 //! Subcommands of the `gale` binary; each turns arguments into library calls and files.
 
 pub mod aeromap;
+pub mod bench;
 pub mod convergence;
 pub mod fatigue;
 pub mod modes;

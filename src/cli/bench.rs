@@ -1,0 +1,107 @@
+//! `gale bench`: throughput of the lockstep stepper on one backend, for an ensemble of a given
+//! size, in instance-steps and simulated seconds per wall-clock second.
+
+use anyhow::{Result, bail};
+
+use gale::backend::{BackendChoice, make_stepper};
+use gale::ensemble::{RunOptions, Spec, prepare, run};
+
+/// Output format of `gale bench`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// Aligned text.
+    Table,
+    /// One JSON object.
+    Json,
+}
+
+/// Arguments of `gale bench`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Where to run.
+    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
+    pub backend: BackendChoice,
+    /// Instances stepped together (wind speeds spread over 5–24 m/s) (-).
+    #[arg(long, default_value_t = 64)]
+    pub instances: usize,
+    /// RK4 steps per instance (-), at dt 0.0125 s.
+    #[arg(long, default_value_t = 800)]
+    pub steps: u64,
+    /// Every instance in its own class-B turbulent field (generated during the run, and
+    /// counted in the time) instead of steady wind.
+    #[arg(long)]
+    pub turbulent: bool,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+}
+
+/// Runs `gale bench`.
+pub fn run_bench(args: &Args) -> Result<()> {
+    if args.instances == 0 || args.instances > 1_000_000 || args.steps == 0 {
+        bail!("--instances must be 1..=1000000 and --steps at least 1");
+    }
+    let dt = 0.0125;
+    let speeds: Vec<String> = (0..args.instances)
+        .map(|i| {
+            let f = if args.instances > 1 {
+                i as f64 / (args.instances - 1) as f64
+            } else {
+                0.5
+            };
+            format!("{:.6}", 5.0 + 19.0 * f)
+        })
+        .collect();
+    let mut text = format!(
+        "name = \"bench\"\nwind_speeds = [{}]\nduration_s = {}\ntransient_s = 0.0\ndt_s = {dt}\ndecimation = 4\n",
+        speeds.join(", "),
+        args.steps as f64 * dt
+    );
+    if args.turbulent {
+        text += "turbulence_class = \"B\"\n";
+    }
+    let spec = Spec::parse(&text, "<gale bench>")?;
+    let prep = prepare(&spec, "<gale bench>")?;
+    let mut note = |m: &str| eprintln!("gale: {m}");
+    let mut stepper = make_stepper(args.backend, &prep, &mut note)?;
+    let out = run(&prep, stepper.as_mut(), RunOptions::default(), &mut |_| {})?;
+    let instance_steps = out.steps as f64 * prep.cases.len() as f64;
+    let p = &prep.model.params;
+    let element_stages = instance_steps * 4.0 * (p.n_blades * p.n_elements) as f64;
+    let v = serde_json::json!({
+        "backend": out.backend,
+        "device": out.device,
+        "instances": prep.cases.len(),
+        "steps": out.steps,
+        "dt_s": dt,
+        "turbulent": args.turbulent,
+        "wall_s": out.wall_s,
+        "instance_steps_per_s": instance_steps / out.wall_s,
+        "sim_s_per_wall_s": out.sim_s / out.wall_s,
+        "blade_element_stages_per_s": element_stages / out.wall_s,
+        "flops_per_instance_step": serde_json::Value::Null,
+        "bytes_per_instance_step": serde_json::Value::Null,
+    });
+    match args.format {
+        Format::Json => println!("{v}"),
+        Format::Table => {
+            println!("backend            {} ({})", out.backend, out.device);
+            println!(
+                "ensemble           {} instances x {} steps of {dt} s, {}",
+                prep.cases.len(),
+                out.steps,
+                if args.turbulent {
+                    "turbulent (class B)"
+                } else {
+                    "steady wind"
+                }
+            );
+            println!("wall time          {:.3} s", out.wall_s);
+            println!("instance-steps/s   {:.0}", instance_steps / out.wall_s);
+            println!("simulated s/s      {:.1}", out.sim_s / out.wall_s);
+            println!("element-stages/s   {:.3e}", element_stages / out.wall_s);
+            println!("flops, bytes       not counted yet");
+        }
+    }
+    Ok(())
+}
