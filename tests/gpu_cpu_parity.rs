@@ -112,6 +112,29 @@ fn gpu_matches_cpu_on_every_channel() {
     compare(SPEC, "steady");
 }
 
+/// More instances than one workgroup of 64 holds (132: three workgroups, the last part
+/// empty), so that the instance-to-invocation mapping and the per-instance buffer offsets are
+/// exercised beyond the first workgroup.
+const MANY: &str = r#"
+name = "parity-many"
+wind_speeds = "3:24.5:0.5"
+seeds = 3
+duration_s = 2.0
+transient_s = 0.0
+dt_s = 0.0125
+decimation = 2
+[initial]
+rotor_speed_rpm = 10.0
+pitch_deg = 3.0
+"#;
+
+#[test]
+fn gpu_matches_cpu_beyond_one_workgroup() {
+    let prep = common::prepared(MANY);
+    assert!(prep.cases.len() > 2 * 64, "{} cases", prep.cases.len());
+    compare(MANY, "many");
+}
+
 #[test]
 fn gpu_matches_cpu_in_turbulence() {
     compare(TURBULENT, "turbulent");
