@@ -80,3 +80,32 @@ fn the_compared_signals_vary() {
         s.max() - s.min()
     );
 }
+
+/// The chunk size (output samples per dispatch and readback) and the instances run beside a
+/// case change nothing: chunks of 100, 7 and 1 samples, and each case run alone, give the same
+/// bits.
+#[test]
+fn chunk_size_and_company_do_not_change_results() {
+    let prep = common::prepared(SPEC);
+    let reference = bits(&common::run_cpu(&prep, true));
+    for chunk in [7u32, 1] {
+        let mut p = prep.clone();
+        p.model.params.chunk_samples = chunk;
+        assert!(
+            bits(&common::run_cpu(&p, true)) == reference,
+            "chunks of {chunk} samples differ"
+        );
+    }
+    let all = common::run_cpu(&prep, true);
+    for i in [0usize, 3, 5] {
+        let alone = common::run_cpu(&prep.subset(&[i]), true);
+        let a = &all.timeseries.as_ref().unwrap()[i];
+        let b = &alone.timeseries.as_ref().unwrap()[0];
+        assert!(
+            a.iter()
+                .map(|x| x.to_bits())
+                .eq(b.iter().map(|x| x.to_bits())),
+            "case {i} alone differs from case {i} among six"
+        );
+    }
+}
