@@ -45,7 +45,6 @@ struct Params {
     rho: f32,
     r_tip: f32,
     r_hub: f32,
-    inertia_total: f32,
     inertia_rotor: f32,
     gear_ratio: f32,
     gen_eff: f32,

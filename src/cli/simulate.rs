@@ -141,13 +141,7 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
     let out = execute(&spec, args.backend, true)?;
     let samples = &out.timeseries.as_ref().context("no time series captured")?[0];
     let n = CHANNELS.len();
-    let dt = spec.dt_s * spec.decimation as f64;
-    let t0 = spec.transient_steps() as f64 * spec.dt_s;
-    let rows: Vec<Vec<f64>> = samples
-        .chunks(n)
-        .map(|r| r.iter().map(|v| *v as f64).collect())
-        .collect();
-    let time: Vec<f64> = (0..rows.len()).map(|k| t0 + (k + 1) as f64 * dt).collect();
+    let (time, rows) = gale::ensemble::sweep::sample_table(&spec, samples);
     let names: Vec<&str> = CHANNELS.iter().map(|c| c.name).collect();
     let units: Vec<&str> = CHANNELS.iter().map(|c| c.units).collect();
     let bytes = if args.out.extension().is_some_and(|e| e == "out") {

@@ -400,15 +400,21 @@ fn turbulence_note(spec: &Spec) -> String {
     }
 }
 
-fn write_timeseries(dir: &Path, spec: &Spec, id: &str, samples: &[f32]) -> Result<(), SweepError> {
-    let n = CHANNELS.len();
+/// A case's captured samples (`[sample][channel]`, flat) as time stamps (s) and rows of every
+/// channel, the form the time-series writers take.
+pub fn sample_table(spec: &Spec, samples: &[f32]) -> (Vec<f64>, Vec<Vec<f64>>) {
     let dt = spec.dt_s * spec.decimation as f64;
     let t0 = spec.transient_steps() as f64 * spec.dt_s;
     let rows: Vec<Vec<f64>> = samples
-        .chunks(n)
+        .chunks(CHANNELS.len())
         .map(|r| r.iter().map(|v| *v as f64).collect())
         .collect();
-    let time: Vec<f64> = (0..rows.len()).map(|k| t0 + (k + 1) as f64 * dt).collect();
+    let time = (0..rows.len()).map(|k| t0 + (k + 1) as f64 * dt).collect();
+    (time, rows)
+}
+
+fn write_timeseries(dir: &Path, spec: &Spec, id: &str, samples: &[f32]) -> Result<(), SweepError> {
+    let (time, rows) = sample_table(spec, samples);
     let names: Vec<&str> = CHANNELS.iter().map(|c| c.name).collect();
     let units: Vec<&str> = CHANNELS.iter().map(|c| c.units).collect();
     let ts_dir = dir.join("timeseries");

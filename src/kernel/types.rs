@@ -98,8 +98,6 @@ pub struct Params {
     pub r_tip: f32,
     /// Hub radius (m).
     pub r_hub: f32,
-    /// Rotor plus generator inertia about the low-speed shaft (kg·m²).
-    pub inertia_total: f32,
     /// Rotor inertia alone (kg·m²), for the low-speed-shaft torque.
     pub inertia_rotor: f32,
     /// Gearbox ratio (-).

@@ -303,7 +303,6 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         rho: turbine.environment.air_density_kg_m3 as f32,
         r_tip: turbine.rotor.tip_radius_m as f32,
         r_hub: r_hub as f32,
-        inertia_total: turbine.drivetrain_inertia() as f32,
         inertia_rotor: turbine.rotor.inertia_kg_m2 as f32,
         gear_ratio: n as f32,
         gen_eff: turbine.drivetrain.generator_efficiency as f32,
