@@ -28,6 +28,8 @@ fn model(aero: AeroSettings) -> gale::model::ModelData {
                 tower_modes: 0,
                 drivetrain_torsion: false,
                 gen_locked: false,
+                blade_modes: 0,
+                tower_torsion: true,
             },
         },
     )

@@ -21,7 +21,7 @@ fn is_finite(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
 }
 
-fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 16>, base: u32) {
+fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 34>, base: u32) {
     let rpm = 30.0 / PI;
     let gen_speed = (s.omega - s.torsion_rate) * p.gear_ratio;
     let yaw = yaw_bearing_moments(p, ev);
@@ -32,7 +32,8 @@ fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 16>, 
     outputs[base + 3u] = s.gen_tq * 0.001;
     outputs[base + 4u] = s.pitch * (180.0 / PI);
     outputs[base + 5u] = ev.loads.thrust * 0.001;
-    outputs[base + 6u] = (ev.loads.torque - p.inertia_rotor * ev.dy[1]) * 0.001;
+    let flex_torque = dot3(ev.flex_moment, shaft_axis(p));
+    outputs[base + 6u] = (ev.loads.torque + flex_torque - p.inertia_rotor * ev.dy[1]) * 0.001;
     var root = array<vec2<f32>, 3>();
     for (var b = 0u; b < p.n_blades; b++) {
         root[b] = blade_root_moments(p, ev, y, b);
@@ -56,6 +57,9 @@ fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 16>, 
     let sp = sin(s.pitch);
     outputs[base + 22u] = (root[0].x * cp + root[0].y * sp) * 0.001;
     outputs[base + 23u] = (-root[0].x * sp + root[0].y * cp) * 0.001;
+    let tip = tip_deflection(p, ev, y, 0u);
+    outputs[base + 24u] = tip.x;
+    outputs[base + 25u] = tip.y;
 }
 
 fn field_time(p: Params, d: Dispatch, step: u32, frac: f32) -> f32 {
@@ -105,7 +109,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         if record {
             write_sample(p, s, e1, y0, base);
         }
-        var ys = array<f32, 16>();
+        var ys = array<f32, 34>();
         for (var k = 0u; k < N_STATE; k++) {
             ys[k] = y0[k] + 0.5 * dt * e1.dy[k];
         }
@@ -118,7 +122,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             ys[k] = y0[k] + dt * e3.dy[k];
         }
         let e4 = evaluate(p, w, wbase, abase, ys, s.pitch, s.gen_tq, x4, 3u);
-        var y1 = array<f32, 16>();
+        var y1 = array<f32, 34>();
         var finite = true;
         for (var k = 0u; k < N_STATE; k++) {
             y1[k] = y0[k] + dt / 6.0 * (e1.dy[k] + 2.0 * e2.dy[k] + 2.0 * e3.dy[k] + e4.dy[k]);

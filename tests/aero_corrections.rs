@@ -36,6 +36,8 @@ fn model(aero: AeroSettings, samples: u32) -> ModelData {
                 tower_modes: 0,
                 drivetrain_torsion: false,
                 gen_locked: false,
+                blade_modes: 0,
+                tower_torsion: true,
             },
         },
     )

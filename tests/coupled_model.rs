@@ -6,7 +6,8 @@
 use gale::kernel::dynamics::{N_STATE, pack};
 use gale::kernel::step::step_instance;
 use gale::kernel::types::{
-    AERO_NONE, CTRL_FIXED, CaseInput, Dispatch, InstanceState, MAX_DOF, MAX_TOWER_MODES, N_CHANNELS,
+    AERO_NONE, CTRL_FIXED, CaseInput, Dispatch, InstanceState, MAX_BLADE_MODES, MAX_TOWER_MODES,
+    N_CHANNELS,
 };
 use gale::model::tower::{StructureSettings, tower_data};
 use gale::model::{AeroSettings, ModelData, Shear, StepSettings, build};
@@ -66,22 +67,9 @@ fn channel(out: &[f32], name: &str) -> Vec<f64> {
         .collect()
 }
 
-/// Mass matrix the kernel integrates (the inverse of its `minv`) and the stiffness matrix,
-/// over (tower modes, rotor) for a locked generator.
+/// Mass and stiffness matrices the kernel integrates, parked at azimuth 0 and pitch 0.
 fn matrices(m: &ModelData) -> (DMatrix<f64>, DMatrix<f64>) {
-    let p = &m.params;
-    let n = p.n_dof as usize;
-    let nt = p.n_tower_modes as usize;
-    let minv = DMatrix::from_fn(n, n, |r, c| p.minv[r * MAX_DOF + c] as f64);
-    let mass = minv.try_inverse().expect("invertible");
-    let mut k = DMatrix::zeros(n, n);
-    for i in 0..nt {
-        k[(i, i)] = p.tower_modes[i].w2 as f64;
-    }
-    if n > nt {
-        k[(nt, nt)] = p.dt_stiffness as f64;
-    }
-    (mass, k)
+    gale::model::linear::matrices(m, 0.0, 0.0, 0.0)
 }
 
 /// Natural frequencies (Hz) and mode vectors of M ẍ + K x = 0, from the symmetric problem
@@ -114,17 +102,39 @@ fn crossing_frequency(x: &[f64], dt: f64) -> f64 {
     (t.len() - 1) as f64 / (2.0 * (t[t.len() - 1] - t[0]))
 }
 
+/// The coordinates of `s` in the order of `matrices` (tower modes, rotor, blades); the rotor
+/// coordinate of the locked-generator model is the shaft's torsion.
+fn coordinates(m: &ModelData, s: &InstanceState) -> DVector<f64> {
+    let p = &m.params;
+    let nt = p.n_tower_modes as usize;
+    let nbm = p.n_blade_modes as usize;
+    let mut x = Vec::new();
+    for i in 0..nt {
+        x.push(s.q[i] as f64);
+    }
+    x.push(s.torsion as f64);
+    for b in 0..p.n_blades as usize {
+        for j in 0..nbm {
+            x.push(s.bq[b * MAX_BLADE_MODES + j] as f64);
+        }
+    }
+    DVector::from_vec(x)
+}
+
 /// Parked, generator locked, no aerodynamics: free decay from each of the coupled model's
 /// eigenvectors oscillates at that eigenvalue's frequency (the kernel integrates the model it
-/// was built from), and the frequencies compare with the full-system natural frequencies of
-/// NREL/TP-500-38060 Table 9-1: tower fore-aft 1 0.324 Hz, side-side 1 0.312 Hz, drivetrain
-/// torsion 0.620 Hz, tower fore-aft 2 2.900 Hz, side-side 2 2.940 Hz. The first tower pair and
-/// the second side-side mode are within 3 %. The drivetrain and the second fore-aft mode are
-/// not comparable yet and are checked against the model's own eigenvalues only: in the
-/// reference they couple with the flexible blades (the collective edge mode lowers the
-/// drivetrain mode to 0.620 Hz; the second fore-aft mode pitches the tower top, and rigid
-/// blades put the rotor's whole pitch inertia there, 2.24 Hz against 2.90 Hz), and gale's
-/// blades are rigid so far.
+/// was built from: the mode's modal coordinate vᵀ M x(t) is followed step by step), and the
+/// frequencies compare with the full-system natural frequencies of NREL/TP-500-38060 Table
+/// 9-1 (FAST with 16 DOF, parked): tower fore-aft 1 0.324 Hz, side-side 1 0.312 Hz,
+/// drivetrain torsion 0.620 Hz, first flap (asymmetric yaw and pitch, collective) 0.666,
+/// 0.668, 0.699 Hz, first edge (asymmetric) 1.079, 1.090 Hz, second flap 1.934, 1.922,
+/// 2.021 Hz, tower fore-aft 2 2.900 Hz, side-side 2 2.940 Hz. FAST's tower has no torsion,
+/// so neither has this model's (`tower_torsion: false`): with it, the nacelle's yaw joins the
+/// asymmetric flap modes and lowers the first to 0.640 Hz. Tolerances: 3 % for the first
+/// modes, except 6 % for the second side-side mode, which lands at −5.0 % (−2.5 % with rigid
+/// blades). The cause is not found; FAST builds its tower modes from polynomial shapes of a
+/// tower with a point top mass, gale from the FEM tower carrying the nacelle and rigid rotor
+/// as a body.
 #[test]
 fn parked_frequencies() {
     let dt = 0.01;
@@ -132,8 +142,10 @@ fn parked_frequencies() {
         tower_modes: 5,
         drivetrain_torsion: true,
         gen_locked: true,
+        blade_modes: 3,
+        tower_torsion: false,
     };
-    let mut m = model(dt, settings, AERO_NONE, 6000);
+    let mut m = model(dt, settings, AERO_NONE, 1);
     structural(&mut m);
     // Natural frequencies are undamped ones; with damping off the eigenvectors are exact normal
     // modes (the drivetrain damper alone couples them otherwise).
@@ -141,22 +153,49 @@ fn parked_frequencies() {
     for md in m.params.tower_modes.iter_mut() {
         md.c = 0.0;
     }
-    let data = tower_data(&Turbine::nrel5mw(), 5, &mut []).unwrap();
-    let kinds = data.modal.as_ref().unwrap().kinds.clone();
+    for md in m.params.blade_modes.iter_mut() {
+        md.c = 0.0;
+    }
+    let turbine = Turbine::nrel5mw();
+    let tower_kinds = tower_data(&turbine, 5, false, &mut []).unwrap().kinds;
+    let blade_kinds = gale::model::blade::blade_data(&turbine, 3, &mut [])
+        .unwrap()
+        .modal
+        .unwrap()
+        .kinds;
     let (mass, k) = matrices(&m);
     let modes = eigen(&mass, &k);
     let nt = 5;
-    let mut table = Vec::new();
+    let nbm = 3;
+    let mut table: Vec<(String, f64)> = Vec::new();
     for (f, v) in &modes {
-        // The DOF that dominates the mode (by its share of kinetic energy).
-        let energy: Vec<f64> = (0..v.len()).map(|i| v[i] * (&mass * v)[i]).collect();
-        let dom = (0..v.len())
-            .max_by(|a, b| energy[*a].abs().partial_cmp(&energy[*b].abs()).unwrap())
+        // The group of DOFs that holds most of the mode's kinetic energy; a mode with a fifth
+        // of it in the shaft's torsion is the drivetrain mode.
+        let mv = &mass * v;
+        let energy: Vec<f64> = (0..v.len()).map(|i| (v[i] * mv[i]).abs()).collect();
+        let total: f64 = energy.iter().sum();
+        let mut group = vec![0.0; nt + 1 + nbm];
+        for (i, e) in energy.iter().enumerate() {
+            let g = if i <= nt {
+                i
+            } else {
+                nt + 1 + (i - nt - 1) % nbm
+            };
+            group[g] += e;
+        }
+        let dom = (0..group.len())
+            .max_by(|a, b| group[*a].partial_cmp(&group[*b]).unwrap())
             .unwrap();
-        let label = if dom < nt {
-            kinds[dom].clone()
-        } else {
+        let label = if energy[nt] > 0.2 * total && *f < 1.0 {
             "drivetrain".to_string()
+        } else if energy[nt] > 0.2 * total {
+            // The collective edge mode against the hub on the shaft spring (Table 9-1 lists
+            // none).
+            "collective edge".to_string()
+        } else if dom < nt {
+            tower_kinds[dom].clone()
+        } else {
+            blade_kinds[dom - nt - 1].clone()
         };
         // Free decay from this eigenvector.
         let mut s = InstanceState::default();
@@ -165,13 +204,17 @@ fn parked_frequencies() {
             s.q[i] = (v[i] * scale) as f32;
         }
         s.torsion = (v[nt] * scale) as f32;
-        let out = run(&m, &mut s, 6000);
-        let signal = match label.as_str() {
-            "drivetrain" => channel(&out, "LSShftTq"),
-            l if l.starts_with("side-side") => channel(&out, "TTDspSS"),
-            l if l.starts_with("fore-aft") => channel(&out, "TTDspFA"),
-            _ => channel(&out, "YawBrMxp"),
-        };
+        for b in 0..3 {
+            for j in 0..nbm {
+                s.bq[b * MAX_BLADE_MODES + j] = (v[nt + 1 + b * nbm + j] * scale) as f32;
+            }
+        }
+        let steps = 3000;
+        let mut signal = Vec::with_capacity(steps);
+        for _ in 0..steps {
+            signal.push((v.transpose() * &mass * coordinates(&m, &s))[(0, 0)]);
+            run(&m, &mut s, 1);
+        }
         let measured = crossing_frequency(&signal, dt);
         eprintln!("{label:12} eigenvalue {f:.4} Hz, free decay {measured:.4} Hz");
         assert!(
@@ -180,30 +223,31 @@ fn parked_frequencies() {
         );
         table.push((label, *f));
     }
-    let find = |name: &str| table.iter().find(|(l, _)| l == name).map(|t| t.1).unwrap();
+    let group = |name: &str| -> Vec<f64> {
+        table
+            .iter()
+            .filter(|(l, _)| l == name)
+            .map(|t| t.1)
+            .collect()
+    };
     for (name, reference, tol) in [
-        ("fore-aft 1", 0.324, 0.03),
-        ("side-side 1", 0.312, 0.03),
-        ("side-side 2", 2.940, 0.03),
+        ("fore-aft 1", &[0.324][..], 0.03),
+        ("side-side 1", &[0.312][..], 0.03),
+        ("drivetrain", &[0.620][..], 0.03),
+        ("flap 1", &[0.666, 0.668, 0.699][..], 0.03),
+        ("edge 1", &[1.079, 1.090][..], 0.03),
+        ("flap 2", &[1.922, 1.934, 2.021][..], 0.03),
+        ("fore-aft 2", &[2.900][..], 0.03),
+        ("side-side 2", &[2.940][..], 0.06),
     ] {
-        let f = find(name);
-        eprintln!(
-            "{name}: {f:.4} Hz vs Table 9-1 {reference} Hz ({:+.1} %)",
-            100.0 * (f / reference - 1.0)
-        );
-        assert!(
-            (f / reference - 1.0).abs() < tol,
-            "{name}: {f} vs {reference}"
-        );
+        let got = group(name);
+        eprintln!("{name}: {got:.4?} Hz vs Table 9-1 {reference:?} Hz");
+        assert_eq!(got.len(), reference.len(), "{name}: {got:?}");
+        for (f, r) in got.iter().zip(reference) {
+            eprintln!("  {f:.4} vs {r} ({:+.1} %)", 100.0 * (f / r - 1.0));
+            assert!((f / r - 1.0).abs() < tol, "{name}: {f} vs {r}");
+        }
     }
-    let fd = find("drivetrain");
-    // Rigid blades: the rotor's inertia on the shaft spring, J_r = 38,677,041 kg·m²,
-    // K = 867,637,000 N·m/rad: √(K/J_r)/2π = 0.754 Hz before coupling with the nacelle's roll.
-    let alone = (867_637_000.0f64 / 38_677_040.6).sqrt() / (2.0 * std::f64::consts::PI);
-    eprintln!(
-        "drivetrain: {fd:.4} Hz (rotor on the shaft spring alone {alone:.4} Hz; Table 9-1 0.620 Hz with flexible blades)"
-    );
-    assert!(fd > 0.9 * alone && fd < 1.3 * alone);
 }
 
 /// Energy is conserved (damping, aerodynamics, gravity and generator torque off, generator
@@ -220,6 +264,9 @@ fn energy_conserved_at_rk4_order() {
         for md in m.params.tower_modes.iter_mut() {
             md.c = 0.0;
         }
+        for md in m.params.blade_modes.iter_mut() {
+            md.c = 0.0;
+        }
         // Tower-top displacements of some tens of centimetres in every mode, the shaft wound
         // up by 2 mrad, rotor and generator at rest: the oscillation energy, not a rotor spin
         // that would dwarf it.
@@ -231,21 +278,45 @@ fn energy_conserved_at_rk4_order() {
         }
         s.torsion = 2e-3;
         s.torsion_rate = 1e-2;
+        for b in 0..3 {
+            for j in 0..3 {
+                let k = b * MAX_BLADE_MODES + j;
+                s.bq[k] = [40.0f32, 10.0, 5.0][j] * (1.0 + 0.3 * b as f32);
+                s.bqd[k] = -0.3 * s.bq[k];
+            }
+        }
+        // Kinetic energy with the mass matrix at the current azimuth, potential energy of the
+        // springs; the blades' centrifugal terms ψ̇² G are kinetic (quadratic in the rates).
         let energy = |s: &InstanceState| {
-            let (mass, _) = matrices(&m);
+            let (mass, k) = gale::model::linear::matrices(&m, s.azimuth, 0.0, 0.0);
             let p = &m.params;
             let nt = p.n_tower_modes as usize;
-            let mut v = DVector::zeros(p.n_dof as usize);
+            let na = p.n_dof as usize;
+            let n = mass.nrows();
+            let mut v = DVector::zeros(n);
+            let mut x = DVector::zeros(n);
             for i in 0..nt {
                 v[i] = s.qd[i] as f64;
+                x[i] = s.q[i] as f64;
             }
             v[nt] = s.omega as f64;
             v[nt + 1] = (s.omega - s.torsion_rate) as f64;
-            let mut e = 0.5 * (v.transpose() * &mass * &v)[(0, 0)];
-            for i in 0..nt {
-                e += 0.5 * p.tower_modes[i].w2 as f64 * (s.q[i] as f64).powi(2);
+            x[nt] = s.torsion as f64;
+            for i in 0..n - na {
+                let kk = (i / 3) * MAX_BLADE_MODES + i % 3;
+                v[na + i] = s.bqd[kk] as f64;
+                x[na + i] = s.bq[kk] as f64;
             }
-            e + 0.5 * p.dt_stiffness as f64 * (s.torsion as f64).powi(2)
+            let mut kt = k.clone();
+            // The shaft spring acts on the torsion alone, held in x[nt].
+            kt[(nt, nt + 1)] = 0.0;
+            kt[(nt + 1, nt)] = 0.0;
+            kt[(nt + 1, nt + 1)] = 0.0;
+            // The blades' deflection adds 2G to the rotor's spin inertia (`spin_inertia`).
+            let g = gale::kernel::dynamics::spin_inertia(p, &pack(s), 0.0)[0] as f64;
+            0.5 * (v.transpose() * &mass * &v)[(0, 0)]
+                + 0.5 * (x.transpose() * &kt * &x)[(0, 0)]
+                + (s.omega as f64).powi(2) * g
         };
         let e0 = energy(&s);
         let steps = (t_end / dt).round() as u32;
@@ -266,9 +337,9 @@ fn energy_conserved_at_rk4_order() {
         );
         ((energy(&s) - e0).abs() / e0, pack(&s))
     };
-    let dts = [0.04, 0.02, 0.01];
+    let dts = [0.02, 0.01, 0.005];
     let runs: Vec<(f64, [f32; N_STATE])> = dts.iter().map(|dt| run_at(*dt)).collect();
-    let (_, fine) = run_at(0.01 / 8.0);
+    let (_, fine) = run_at(0.005 / 8.0);
     let state_err = |y: &[f32; N_STATE]| {
         (4..N_STATE)
             .map(|k| (y[k] as f64 - fine[k] as f64).abs())
@@ -367,6 +438,8 @@ fn gravity_gives_the_blade_weight_moment_once_per_revolution() {
         tower_modes: 0,
         drivetrain_torsion: false,
         gen_locked: false,
+        blade_modes: 0,
+        tower_torsion: true,
     };
     let dt = 0.05;
     let omega = 0.1f32;

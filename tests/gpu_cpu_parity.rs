@@ -14,16 +14,19 @@
 //! closed loop amplifies such differences: the BEM residual, the rotor equilibrium and the PI
 //! pitch controller, whose integrator and rate limit turn a 1e-7 speed difference into a pitch
 //! difference that persists. Measured on lavapipe (llvmpipe, Mesa 22.3.6) with the default
-//! model (five tower modes, torsional drivetrain, rigid blades with their weight and inertia)
-//! and every aerodynamic correction on (tower shadow and drag, skewed wake, dynamic wake and
-//! stall, shear, tilt and precone): largest difference 6.8e-6 of the channel scale in the
-//! steady ensemble and 4.7e-6 in the turbulent one, both in YawBrMyp (the yaw-bearing moment,
-//! a small difference of large aerodynamic, weight and inertial moments). Before the twins, GPU
-//! `acos` in the Prandtl factor alone put 1.5e-4 into RootMxc1; a tower shadow cut off sharply
-//! at the tower top put 5.7e-4 into one sample (the shadow now fades out above the top);
-//! integrating the generator speed instead of the torsion rate put 2e-5 into LSShftTq. The bound
-//! is 2e-5 of each channel's scale (its largest magnitude in the case): three times the measured
-//! 6.8e-6, and far below any physical effect.
+//! model (five tower modes, torsional drivetrain, three modes per blade) and every aerodynamic
+//! correction on (tower shadow and drag, skewed wake, dynamic wake and stall, shear, tilt and
+//! precone): largest difference 1.97e-5 of the channel scale in the steady ensemble (BldPitch1
+//! in the 12 m/s case, where the pitch controller starts from 3°), 8.4e-6 on 132 instances and
+//! 5.0e-6 in the turbulent ensemble (YawBrMyp, the yaw-bearing moment, a small difference of
+//! large aerodynamic, weight and inertial moments). With rigid blades the steady ensemble's
+//! largest was 6.8e-6 (YawBrMyp). Before the twins, GPU `acos` in the Prandtl factor alone put
+//! 1.5e-4 into RootMxc1; a tower shadow cut off sharply at the tower top put 5.7e-4 into one
+//! sample (the shadow now fades out above the top); integrating the generator speed instead of
+//! the torsion rate put 2e-5 into LSShftTq. The bound is 2e-5 of each channel's scale (its
+//! largest magnitude in the case), set at three times the rigid-blade 6.8e-6 and unchanged: the
+//! steady ensemble with modal blades sits just under it, and a change that moves it above is a
+//! change to look at.
 
 #![allow(
     clippy::needless_range_loop,

@@ -44,6 +44,7 @@ shear = "none"
 [model]
 tower = "rigid"
 drivetrain = "rigid"
+blades = "rigid"
 "#,
     );
     let out = common::run_cpu(&prep, false);
@@ -94,7 +95,7 @@ drivetrain = "rigid"
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// The flexible turbine (modal tower, torsional drivetrain; blades still rigid) in steady
+/// The flexible turbine (modal tower, torsional drivetrain, modal blades) in steady
 /// uniform wind, through `gale steady`'s spec. Reference: the flexible NREL 5-MW steady states
 /// quoted in issue 7 from OpenFAST steady-state tables: about 8.97 rpm, 0° and 1.66 MW at
 /// 8 m/s; 12.1 rpm, 23.0° and 5 MW at 25 m/s. Tolerances as for the rigid comparison above
@@ -126,11 +127,13 @@ shear = "none"
         };
         let (s, p, k) = (mean("RotSpeed"), mean("GenPwr"), mean("BldPitch1"));
         eprintln!(
-            "{ws} m/s: {s:.3} rpm ({:+.2} %), {p:.1} kW ({:+.2} %), pitch {k:.2} deg ({:+.2}), TTDspFA {:.3} m",
+            "{ws} m/s: {s:.3} rpm ({:+.2} %), {p:.1} kW ({:+.2} %), pitch {k:.2} deg ({:+.2}), TTDspFA {:.3} m, OoPDefl1 {:.3} m, IPDefl1 {:.3} m",
             100.0 * (s / rpm - 1.0),
             100.0 * (p / power - 1.0),
             k - pitch,
-            mean("TTDspFA")
+            mean("TTDspFA"),
+            mean("OoPDefl1"),
+            mean("IPDefl1")
         );
         assert!((s / rpm - 1.0).abs() < tol_speed, "{ws} m/s speed {s}");
         assert!((p / power - 1.0).abs() < tol_power, "{ws} m/s power {p}");

@@ -4,7 +4,7 @@
 
 use gale::gpu::shaders;
 use gale::kernel::types::{
-    CaseInput, Dispatch, Element, InstanceState, Params, PolarRow, TowerNode,
+    BladeMode, CaseInput, Dispatch, Element, InstanceState, Params, PolarRow, TowerMode, TowerNode,
 };
 
 fn validate(name: &str, src: &str) -> naga::Module {
@@ -51,6 +51,8 @@ fn shared_structs_match_rust_layout() {
         ("InstanceState", std::mem::size_of::<InstanceState>()),
         ("Dispatch", std::mem::size_of::<Dispatch>()),
         ("TowerNode", std::mem::size_of::<TowerNode>()),
+        ("TowerMode", std::mem::size_of::<TowerMode>()),
+        ("BladeMode", std::mem::size_of::<BladeMode>()),
     ];
     for (name, rust) in pairs {
         assert_eq!(
@@ -75,6 +77,8 @@ fn shared_struct_fields_match_rust_order() {
         "InstanceState",
         "Dispatch",
         "TowerNode",
+        "TowerMode",
+        "BladeMode",
     ] {
         let wgsl: Vec<String> = module
             .types

@@ -14,6 +14,8 @@ struct RotorInput {
     hub_disp: vec3<f32>,
     hub_vel: vec3<f32>,
     hub_omega: vec3<f32>,
+    blade_q: array<f32, 9>,
+    blade_qd: array<f32, 9>,
     stage: u32,
     dt: f32,
 }
@@ -25,6 +27,7 @@ struct RotorLoads {
     root_myc: array<f32, 3>,
     force: vec3<f32>,
     moment: vec3<f32>,
+    blade_force: array<f32, 9>,
 }
 
 fn dot3(a: vec3<f32>, b: vec3<f32>) -> f32 {
@@ -84,6 +87,15 @@ fn blade_frame(p: Params, psi: f32) -> BladeFrame {
     );
 }
 
+fn blade_axes(fr: BladeFrame, cp: f32, sp: f32) -> array<vec3<f32>, 2> {
+    let n = fr.nrm;
+    let t = fr.t;
+    return array<vec3<f32>, 2>(
+        vec3<f32>(cp * n.x + sp * t.x, cp * n.y + sp * t.y, cp * n.z + sp * t.z),
+        vec3<f32>(cp * t.x - sp * n.x, cp * t.y - sp * n.y, cp * t.z - sp * n.z),
+    );
+}
+
 fn state_index(p: Params, abase: u32, part: u32, j: u32, k: u32) -> u32 {
     let n = p.n_blades * p.n_elements;
     return abase + (part * n + j) * AERO_STATES + k;
@@ -125,10 +137,13 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
     if stage == 0u || stage >= STAGE_READ {
         part = 0u;
     }
-    var loads = RotorLoads(0.0, 0.0, array<f32, 3>(), array<f32, 3>(), vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 0.0, 0.0));
+    var loads = RotorLoads(0.0, 0.0, array<f32, 3>(), array<f32, 3>(), vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 0.0, 0.0), array<f32, 9>());
     if (p.aero_flags & AERO_NONE) != 0u {
         return loads;
     }
+    let nbm = p.n_blade_modes;
+    let cpt = cos(inp.pitch);
+    let spt = sin(inp.pitch);
     for (var b = 0u; b < p.n_blades; b++) {
         let psi = inp.azimuth + 2.0 * PI * f32(b) / f32(p.n_blades);
         let fr = blade_frame(p, psi);
@@ -138,7 +153,26 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
         let nrm = fr.nrm;
         for (var e = 0u; e < p.n_elements; e++) {
             let el = elements[e];
-            let pos = vec3<f32>(hub.x + el.r * eb.x, hub.y + el.r * eb.y, hub.z + el.r * eb.z);
+            var pn = array<f32, 3>();
+            var pt = array<f32, 3>();
+            var dn = 0.0;
+            var dtn = 0.0;
+            var vn = 0.0;
+            var vt = 0.0;
+            for (var jm = 0u; jm < nbm; jm++) {
+                pn[jm] = el.phi_x[jm] * cpt - el.phi_y[jm] * spt;
+                pt[jm] = el.phi_x[jm] * spt + el.phi_y[jm] * cpt;
+                let k = b * MAX_BLADE_MODES + jm;
+                dn += inp.blade_q[k] * pn[jm];
+                dtn += inp.blade_q[k] * pt[jm];
+                vn += inp.blade_qd[k] * pn[jm];
+                vt += inp.blade_qd[k] * pt[jm];
+            }
+            let pos = vec3<f32>(
+                hub.x + el.r * eb.x + dn * nrm.x + dtn * t.x,
+                hub.y + el.r * eb.y + dn * nrm.y + dtn * t.y,
+                hub.z + el.r * eb.z + dn * nrm.z + dtn * t.z,
+            );
             let rp = el.r * cb;
             var w = undisturbed_wind(p, wbase, pos, inp.x_t, inp.wind_speed);
             if (p.aero_flags & AERO_TOWER_SHADOW) != 0u {
@@ -151,8 +185,8 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
                 w.y - inp.omega * rp * t.y - inp.hub_vel.y - spin.y,
                 w.z - inp.omega * rp * t.z - inp.hub_vel.z - spin.z,
             );
-            let vx = dot3(rel, nrm);
-            let vy = -dot3(rel, t);
+            let vx = dot3(rel, nrm) - vn;
+            let vy = -dot3(rel, t) + vt;
             let theta = el.twist + inp.pitch;
             let inflow = ElementInflow(vx, vy, theta);
             let sol = solve_element(el, half_b, p.r_tip, p.r_hub, p.rho, inflow);
@@ -235,6 +269,9 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
             }
             loads.root_mxc[b] += f_t * (el.r - p.r_hub) * el.dr;
             loads.root_myc[b] += f_n * (el.r - p.r_hub) * el.dr;
+            for (var jm = 0u; jm < nbm; jm++) {
+                loads.blade_force[b * MAX_BLADE_MODES + jm] += (f_n * pn[jm] + f_t * pt[jm]) * el.dr;
+            }
         }
     }
     return loads;

@@ -5,9 +5,11 @@ const MAX_POLAR_ROWS: u32 = 257u;
 const POLAR_SEARCH_STEPS: u32 = 8u;
 const BEM_ITERATIONS: u32 = 20u;
 const BEM_BISECTIONS: u32 = 6u;
-const N_CHANNELS: u32 = 24u;
+const N_CHANNELS: u32 = 26u;
 const MAX_TOWER_MODES: u32 = 6u;
 const MAX_DOF: u32 = 8u;
+const MAX_BLADE_MODES: u32 = 3u;
+const N_BLADE_DOF: u32 = 9u;
 
 const DRIVETRAIN_RIGID: u32 = 0u;
 const DRIVETRAIN_TORSION: u32 = 1u;
@@ -114,9 +116,10 @@ struct Params {
     blade_mass: f32,
     blade_s1: f32,
     blade_srs: f32,
-    pad1: u32,
+    n_blade_modes: u32,
     tower_modes: array<TowerMode, 6>,
-    minv: array<f32, 64>,
+    blade_modes: array<BladeMode, 3>,
+    mass0: array<f32, 64>,
 }
 
 // Rust twin: kernel::types::TowerMode
@@ -139,6 +142,24 @@ struct TowerMode {
     pad2: f32,
 }
 
+// Rust twin: kernel::types::BladeMode
+struct BladeMode {
+    w2: f32,
+    c: f32,
+    kc: array<f32, 3>,
+    ax: f32,
+    ay: f32,
+    bx: f32,
+    by: f32,
+    sx: f32,
+    sy: f32,
+    tip_x: f32,
+    tip_y: f32,
+    pad0: f32,
+    pad1: f32,
+    pad2: f32,
+}
+
 // Rust twin: kernel::types::Element
 struct Element {
     r: f32,
@@ -149,6 +170,10 @@ struct Element {
     polar_start: u32,
     polar_len: u32,
     pad0: u32,
+    phi_x: array<f32, 3>,
+    phi_y: array<f32, 3>,
+    pad1: u32,
+    pad2: u32,
 }
 
 // Rust twin: kernel::types::PolarRow
@@ -195,6 +220,8 @@ struct InstanceState {
     torsion_rate: f32,
     q: array<f32, 6>,
     qd: array<f32, 6>,
+    bq: array<f32, 9>,
+    bqd: array<f32, 9>,
 }
 
 // Rust twin: kernel::types::Dispatch

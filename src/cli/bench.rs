@@ -31,6 +31,9 @@ pub struct Args {
     /// counted in the time) instead of steady wind.
     #[arg(long)]
     pub turbulent: bool,
+    /// Blade model: `modal` (three modes per blade, the default) or `rigid`.
+    #[arg(long, default_value = "modal")]
+    pub blades: String,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
@@ -60,6 +63,7 @@ pub fn run_bench(args: &Args) -> Result<()> {
     if args.turbulent {
         text += "turbulence_class = \"B\"\n";
     }
+    text += &format!("[model]\nblades = \"{}\"\n", args.blades);
     let spec = Spec::parse(&text, "<gale bench>")?;
     let prep = prepare(&spec, "<gale bench>")?;
     let mut note = |m: &str| eprintln!("gale: {m}");
@@ -75,6 +79,7 @@ pub fn run_bench(args: &Args) -> Result<()> {
         "steps": out.steps,
         "dt_s": dt,
         "turbulent": args.turbulent,
+        "blades": args.blades,
         "wall_s": out.wall_s,
         "instance_steps_per_s": instance_steps / out.wall_s,
         "sim_s_per_wall_s": out.sim_s / out.wall_s,
@@ -96,6 +101,7 @@ pub fn run_bench(args: &Args) -> Result<()> {
                     "steady wind"
                 }
             );
+            println!("blades             {}", args.blades);
             println!("wall time          {:.3} s", out.wall_s);
             println!("instance-steps/s   {:.0}", instance_steps / out.wall_s);
             println!("simulated s/s      {:.1}", out.sim_s / out.wall_s);

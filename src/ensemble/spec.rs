@@ -127,9 +127,17 @@ pub struct ModelSpec {
     /// mode of the NREL 5-MW (its third mode is the tower's torsion).
     #[serde(default = "tower_modes")]
     pub tower_modes: usize,
-    /// Blade model: `rigid` (the only one the kernels have so far).
-    #[serde(default = "rigid")]
+    /// Keep the tower's torsion mode among the tower modes (default true); `false` picks the
+    /// modes as ElastoDyn's torsion-free tower has them.
+    #[serde(default = "yes")]
+    pub tower_torsion: bool,
+    /// Blade model: `modal` (default) or `rigid`.
+    #[serde(default = "modal")]
     pub blades: String,
+    /// Modes per modal blade (-), 1..=3; the default 3 are the first flap, first edge and
+    /// second flap modes of the NREL 5-MW, as in ElastoDyn.
+    #[serde(default = "blade_modes")]
+    pub blade_modes: usize,
     /// Drivetrain: `torsion` (default: spring and damper between rotor and generator) or
     /// `rigid`.
     #[serde(default = "torsion")]
@@ -141,7 +149,9 @@ impl Default for ModelSpec {
         ModelSpec {
             tower: modal(),
             tower_modes: tower_modes(),
-            blades: rigid(),
+            tower_torsion: true,
+            blades: modal(),
+            blade_modes: blade_modes(),
             drivetrain: torsion(),
         }
     }
@@ -156,6 +166,12 @@ fn torsion() -> String {
 fn tower_modes() -> usize {
     5
 }
+fn blade_modes() -> usize {
+    3
+}
+fn yes() -> bool {
+    true
+}
 
 impl ModelSpec {
     /// The model's structural settings.
@@ -168,12 +184,14 @@ impl ModelSpec {
             },
             drivetrain_torsion: self.drivetrain == "torsion",
             gen_locked: false,
+            blade_modes: if self.blades == "modal" {
+                self.blade_modes
+            } else {
+                0
+            },
+            tower_torsion: self.tower_torsion,
         }
     }
-}
-
-fn rigid() -> String {
-    "rigid".into()
 }
 
 /// A sweep, as written in `ensembles/*.toml`.
@@ -470,7 +488,7 @@ impl Spec {
         }
         for (key, value, allowed) in [
             ("model.tower", &self.model.tower, &["modal", "rigid"][..]),
-            ("model.blades", &self.model.blades, &["rigid"][..]),
+            ("model.blades", &self.model.blades, &["modal", "rigid"][..]),
             (
                 "model.drivetrain",
                 &self.model.drivetrain,
@@ -482,7 +500,7 @@ impl Spec {
                 return Err(bad(
                     key,
                     format!(
-                        "\"{value}\" is not available: expected {} (flexible blades are not in the kernels yet)",
+                        "\"{value}\" is not available: expected {}",
                         list.join(" or ")
                     ),
                 ));
@@ -495,6 +513,16 @@ impl Spec {
                     "expected 1..={}, found {}",
                     crate::kernel::types::MAX_TOWER_MODES,
                     self.model.tower_modes
+                ),
+            ));
+        }
+        if !(1..=crate::kernel::types::MAX_BLADE_MODES).contains(&self.model.blade_modes) {
+            return Err(bad(
+                "model.blade_modes",
+                format!(
+                    "expected 1..={}, found {}",
+                    crate::kernel::types::MAX_BLADE_MODES,
+                    self.model.blade_modes
                 ),
             ));
         }

@@ -37,9 +37,10 @@ pub const LAVAPIPE_LOOP_BUDGET: u32 = 60_000;
 /// Most steps one dispatch may take. On a CPU (software) adapter the step loop must stay
 /// within [`LAVAPIPE_LOOP_BUDGET`] iterations of its inner loops: per step, 4 RK4 stages ×
 /// blades × elements, each element taking `BEM_ITERATIONS` + 1 loop trips, 3 more for the
-/// field sampling, one per tower node for the shadow's diameter and two per element state,
-/// plus one per tower node for the drag of a recorded step. Rounded down to
-/// whole output intervals so that samples stay on the global decimation grid.
+/// field sampling, one per tower node for the shadow's diameter, two per element state and
+/// two per blade mode, plus the structural loops of each stage ([`structural_loops`]) and
+/// one per tower node for the drag of a recorded step. Rounded down to whole output
+/// intervals so that samples stay on the global decimation grid.
 pub fn max_steps_per_dispatch(software: bool, p: &crate::kernel::types::Params) -> u32 {
     if !software {
         return u32::MAX;
@@ -50,12 +51,33 @@ pub fn max_steps_per_dispatch(software: bool, p: &crate::kernel::types::Params) 
             * (crate::kernel::types::BEM_ITERATIONS
                 + 4
                 + p.n_tower
-                + 2 * crate::kernel::types::AERO_STATES as u32)
+                + 2 * crate::kernel::types::AERO_STATES as u32
+                + 2 * p.n_blade_modes)
             + 1)
+        + 4 * structural_loops(p)
         + p.n_tower
         + 8;
     let steps = (LAVAPIPE_LOOP_BUDGET / per_step).max(1);
     (steps / p.decimation * p.decimation).max(p.decimation)
+}
+
+/// Loop trips of one evaluation of the equations of motion besides the aerodynamics, and of
+/// the loads of a recorded sample, counted from the loops of `shaders/shared/dynamics.wgsl`
+/// (an upper bound: every loop at its full length).
+pub fn structural_loops(p: &crate::kernel::types::Params) -> u32 {
+    let nb = p.n_blades;
+    let nbm = p.n_blade_modes;
+    let nt = p.n_tower_modes;
+    let n = p.n_dof;
+    let nbd = crate::kernel::types::N_BLADE_DOF as u32;
+    let coupling = nb * (4 + nbm * (7 + nt));
+    let forces = nb * (1 + nbm + nbm * (4 + nbm + nt));
+    let spin = nb * (1 + nbm * (4 + nbm));
+    let solve =
+        n * (1 + nbd + n * (1 + nbd)) + n * (1 + n + n * n) + 2 * n * (1 + n) + nbd * (1 + n);
+    let rest = 2 * nbd + 7 * nt + nt * (1 + nbd) + nb * (1 + 7 * nbm);
+    let sample = nb * (6 + 7 * nbm) + nbm + 2 * nt;
+    coupling + forces + spin + solve + rest + sample
 }
 
 /// Workgroup counts (x, y) covering `n` instances, split 2-D past 65,535 workgroups.

@@ -27,7 +27,8 @@ use super::mathf::atan2_k;
 use super::tower::tower_shadow;
 use super::types::{
     AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_NONE, AERO_SKEW, AERO_STATES, AERO_TOWER_SHADOW,
-    Element, MAX_BLADES, MAX_TOWER_MODES, Params, PolarRow, SHEAR_LOG, SHEAR_POWER, TowerNode,
+    Element, MAX_BLADE_MODES, MAX_BLADES, MAX_TOWER_MODES, N_BLADE_DOF, Params, PolarRow,
+    SHEAR_LOG, SHEAR_POWER, TowerNode,
 };
 use super::unsteady::{
     dynamic_lift, skew_factor, stall_derivative, wake_derivative, wake_time_constants,
@@ -73,6 +74,10 @@ pub struct RotorInput {
     pub hub_vel: [f32; 3],
     /// Angular velocity of the nacelle (the rotor frame less its spin) (rad/s), ground frame.
     pub hub_omega: [f32; 3],
+    /// Blade modal coordinates, blade-major (modal units).
+    pub blade_q: [f32; N_BLADE_DOF],
+    /// Blade modal velocities (modal units/s).
+    pub blade_qd: [f32; N_BLADE_DOF],
     /// RK4 stage 0..3, or [`STAGE_READ`] or [`STAGE_INIT`].
     pub stage: u32,
     /// Integrator step (s), for the stage updates of the element states.
@@ -97,6 +102,9 @@ pub struct RotorLoads {
     /// Aerodynamic moment on the rotor about the rotor centre (N·m), ground frame; its
     /// component along the shaft is `torque`.
     pub moment: [f32; 3],
+    /// Generalized aerodynamic force on each blade mode, φᵀF, blade-major (N·m per modal
+    /// unit … N·√kg).
+    pub blade_force: [f32; N_BLADE_DOF],
 }
 
 /// a · b.
@@ -173,6 +181,26 @@ pub fn blade_frame(p: &Params, psi: f32) -> BladeFrame {
     }
 }
 
+/// The blade's own axes (x out of plane, y in plane towards the motion at zero pitch, see
+/// `BladeMode`) turned by the pitch with cosine `cp` and sine `sp`: feathering turns the
+/// leading edge (along t) upwind. `[x, y]`, ground frame.
+pub fn blade_axes(fr: &BladeFrame, cp: f32, sp: f32) -> [[f32; 3]; 2] {
+    let n = fr.nrm;
+    let t = fr.t;
+    [
+        [
+            cp * n[0] + sp * t[0],
+            cp * n[1] + sp * t[1],
+            cp * n[2] + sp * t[2],
+        ],
+        [
+            cp * t[0] - sp * n[0],
+            cp * t[1] - sp * n[1],
+            cp * t[2] - sp * n[2],
+        ],
+    ]
+}
+
 /// Index of state `k` of element `j` in `part` (0: value at the step's start, 1: value at the
 /// current stage, 2: the RK4 sum of derivatives).
 pub fn state_index(p: &Params, part: usize, j: usize, k: usize) -> usize {
@@ -205,16 +233,35 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     if (p.aero_flags & AERO_NONE) != 0 {
         return loads;
     }
+    let nbm = p.n_blade_modes as usize;
+    let cpt = inp.pitch.cos();
+    let spt = inp.pitch.sin();
     for b in 0..p.n_blades as usize {
         let psi = inp.azimuth + 2.0 * PI * b as f32 / p.n_blades as f32;
         let fr = blade_frame(p, psi);
         let (d, t, eb, nrm) = (fr.d, fr.t, fr.eb, fr.nrm);
         for e in 0..p.n_elements as usize {
             let el = m.elements[e];
+            // Blade deflection and its rate at the element, along n and t.
+            let mut pn = [0.0f32; MAX_BLADE_MODES];
+            let mut pt = [0.0f32; MAX_BLADE_MODES];
+            let mut dn = 0.0f32;
+            let mut dtn = 0.0f32;
+            let mut vn = 0.0f32;
+            let mut vt = 0.0f32;
+            for jm in 0..nbm {
+                pn[jm] = el.phi_x[jm] * cpt - el.phi_y[jm] * spt;
+                pt[jm] = el.phi_x[jm] * spt + el.phi_y[jm] * cpt;
+                let k = b * MAX_BLADE_MODES + jm;
+                dn += inp.blade_q[k] * pn[jm];
+                dtn += inp.blade_q[k] * pt[jm];
+                vn += inp.blade_qd[k] * pn[jm];
+                vt += inp.blade_qd[k] * pt[jm];
+            }
             let pos = [
-                hub[0] + el.r * eb[0],
-                hub[1] + el.r * eb[1],
-                hub[2] + el.r * eb[2],
+                hub[0] + el.r * eb[0] + dn * nrm[0] + dtn * t[0],
+                hub[1] + el.r * eb[1] + dn * nrm[1] + dtn * t[1],
+                hub[2] + el.r * eb[2] + dn * nrm[2] + dtn * t[2],
             ];
             let rp = el.r * cb;
             let mut w = undisturbed_wind(p, wind, pos, inp.x_t, inp.wind_speed);
@@ -228,8 +275,8 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
                 w[1] - inp.omega * rp * t[1] - inp.hub_vel[1] - spin[1],
                 w[2] - inp.omega * rp * t[2] - inp.hub_vel[2] - spin[2],
             ];
-            let vx = dot(rel, nrm);
-            let vy = -dot(rel, t);
+            let vx = dot(rel, nrm) - vn;
+            let vy = -dot(rel, t) + vt;
             let theta = el.twist + inp.pitch;
             let inflow = ElementInflow { vx, vy, theta };
             let sol = solve_element(&el, m.polars, half_b, p.r_tip, p.r_hub, p.rho, &inflow);
@@ -312,6 +359,10 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             }
             loads.root_mxc[b] += f_t * (el.r - p.r_hub) * el.dr;
             loads.root_myc[b] += f_n * (el.r - p.r_hub) * el.dr;
+            for jm in 0..nbm {
+                loads.blade_force[b * MAX_BLADE_MODES + jm] +=
+                    (f_n * pn[jm] + f_t * pt[jm]) * el.dr;
+            }
         }
     }
     loads

@@ -1,7 +1,7 @@
 //! One instance advanced over a dispatch of fixed RK4 steps: CPU twin of `shaders/step.wgsl`.
 //!
 //! Continuous states (`dynamics`): rotor azimuth and speed, drivetrain torsion and generator
-//! speed, tower modal coordinates and velocities. The controller's commands (generator torque,
+//! speed, tower and blade modal coordinates and velocities. The controller's commands (generator torque,
 //! collective pitch) are discrete states, updated every `ctrl_every` steps and held between
 //! updates. The aerodynamic element states (dynamic wake and stall) advance with the same
 //! RK4 stages inside `aero::rotor_loads`. Output samples are taken at the start of a step,
@@ -13,10 +13,11 @@
 )]
 
 use super::aero::Buffers;
+use super::aero::dot;
 use super::controller::controller_update;
 use super::dynamics::{
-    Evaluation, N_STATE, blade_root_moments, evaluate, pack, tower_base_moments, unpack,
-    yaw_bearing_moments,
+    Evaluation, N_STATE, blade_root_moments, evaluate, pack, shaft_axis, tip_deflection,
+    tower_base_moments, unpack, yaw_bearing_moments,
 };
 use super::types::{
     CTRL_BASELINE, CaseInput, Dispatch, InstanceState, MAX_BLADES, N_CHANNELS, Params,
@@ -44,7 +45,8 @@ pub fn write_sample(
     out[base + 3] = s.gen_tq * 0.001;
     out[base + 4] = s.pitch * (180.0 / PI);
     out[base + 5] = ev.loads.thrust * 0.001;
-    out[base + 6] = (ev.loads.torque - p.inertia_rotor * ev.dy[1]) * 0.001;
+    let flex_torque = dot(ev.flex_moment, shaft_axis(p));
+    out[base + 6] = (ev.loads.torque + flex_torque - p.inertia_rotor * ev.dy[1]) * 0.001;
     let mut root = [[0.0f32; 2]; MAX_BLADES];
     for (b, r) in root.iter_mut().enumerate().take(p.n_blades as usize) {
         *r = blade_root_moments(p, ev, y, b);
@@ -68,6 +70,9 @@ pub fn write_sample(
     let sp = s.pitch.sin();
     out[base + 22] = (root[0][0] * cp + root[0][1] * sp) * 0.001;
     out[base + 23] = (-root[0][0] * sp + root[0][1] * cp) * 0.001;
+    let tip = tip_deflection(p, ev, y, 0);
+    out[base + 24] = tip[0];
+    out[base + 25] = tip[1];
 }
 
 /// Field time (in slices from the chunk's first slice) at simulation time

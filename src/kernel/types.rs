@@ -23,7 +23,7 @@ pub const MAX_BLADES: usize = 3;
 /// Most aerodynamic elements per blade.
 pub const MAX_ELEMENTS: usize = 64;
 /// Number of output channels per sample (see `model::channels`).
-pub const N_CHANNELS: usize = 24;
+pub const N_CHANNELS: usize = 26;
 /// Most tower nodes of the tower aerodynamics (shadow diameter and drag).
 pub const MAX_TOWER_NODES: usize = 32;
 /// Aerodynamic states per blade element: the dynamic-wake filter (intermediate and filtered
@@ -55,8 +55,13 @@ pub const SHEAR_LOG: u32 = 2;
 
 /// Most tower modes in the coupled model.
 pub const MAX_TOWER_MODES: usize = 6;
-/// Most degrees of freedom of the coupled mass matrix: tower modes, rotor, generator.
+/// Most degrees of freedom of the constant part of the mass matrix: tower modes, rotor,
+/// generator.
 pub const MAX_DOF: usize = MAX_TOWER_MODES + 2;
+/// Most modes per blade (first flap, first edge, second flap for the NREL 5-MW).
+pub const MAX_BLADE_MODES: usize = 3;
+/// Most blade modal coordinates of a rotor, blade-major (`b * MAX_BLADE_MODES + j`).
+pub const N_BLADE_DOF: usize = MAX_BLADES * MAX_BLADE_MODES;
 
 /// `Params::drivetrain`: one rigid shaft, rotor and generator turn together.
 pub const DRIVETRAIN_RIGID: u32 = 0;
@@ -237,13 +242,17 @@ pub struct Params {
     pub blade_s1: f32,
     /// ∫ m s r ds over one blade, s from the root and r = hub radius + s (kg·m²).
     pub blade_srs: f32,
-    /// Unused.
-    pub pad1: u32,
+    /// Modes per blade, 0 for rigid blades (at most `MAX_BLADE_MODES`).
+    pub n_blade_modes: u32,
     /// The tower modes.
     pub tower_modes: [TowerMode; MAX_TOWER_MODES],
-    /// Inverse of the coupled mass matrix, row-major `MAX_DOF` × `MAX_DOF`, the first `n_dof`
-    /// rows and columns used (units of the inverse of the DOF's inertia).
-    pub minv: [f32; MAX_DOF * MAX_DOF],
+    /// The modes of one blade (every blade the same).
+    pub blade_modes: [BladeMode; MAX_BLADE_MODES],
+    /// The constant part of the coupled mass matrix over (tower modes, rotor, generator),
+    /// row-major `MAX_DOF` × `MAX_DOF`, the first `n_dof` rows and columns used (units of the
+    /// DOF's inertia). The blade modes add an identity block and their azimuth-dependent
+    /// coupling, assembled per evaluation (`dynamics::coupling`).
+    pub mass0: [f32; MAX_DOF * MAX_DOF],
 }
 
 impl Default for Params {
@@ -293,6 +302,44 @@ pub struct TowerMode {
     pub pad2: f32,
 }
 
+/// One mode of a blade, mass-normalised (modal mass 1, modal coordinate in √kg·m), in the
+/// blade's own axes at zero pitch: x out of the rotor plane (downwind), y in the rotor plane
+/// towards the blade's motion, z along the span. Sums over the FEM nodes of the mode's
+/// inertial loads L = M φ (kg·m per modal unit for a translation). WGSL twin: `BladeMode`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct BladeMode {
+    /// ω² at rest (1/s²).
+    pub w2: f32,
+    /// Modal damping 2ζω (1/s).
+    pub c: f32,
+    /// Row of φᵀ K_c φ, the centrifugal stiffness (spin softening included) per (rad/s)² of
+    /// rotor speed, against modes 0..2 (-).
+    pub kc: [f32; MAX_BLADE_MODES],
+    /// Σ L_x: coupling with a translation of the root along x (kg·m per modal unit … √kg).
+    pub ax: f32,
+    /// Σ L_y.
+    pub ay: f32,
+    /// Σ r L_x, r the node's distance from the rotor centre (√kg·m … per modal unit).
+    pub bx: f32,
+    /// Σ r L_y.
+    pub by: f32,
+    /// Σ s L_x, s the node's distance from the root (moment arm for the root loads).
+    pub sx: f32,
+    /// Σ s L_y.
+    pub sy: f32,
+    /// Tip displacement along x per unit modal coordinate (m per modal unit).
+    pub tip_x: f32,
+    /// Tip displacement along y per unit modal coordinate (m per modal unit).
+    pub tip_y: f32,
+    /// Unused.
+    pub pad0: f32,
+    /// Unused.
+    pub pad1: f32,
+    /// Unused.
+    pub pad2: f32,
+}
+
 /// One aerodynamic blade node with its integration weight. WGSL twin: `Element`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
@@ -313,6 +360,15 @@ pub struct Element {
     pub polar_len: u32,
     /// Unused.
     pub pad0: u32,
+    /// Blade mode shapes at the node along the blade's x axis (out of plane at zero pitch)
+    /// (m per modal unit), see [`BladeMode`].
+    pub phi_x: [f32; MAX_BLADE_MODES],
+    /// Blade mode shapes at the node along the blade's y axis (in plane, towards the motion).
+    pub phi_y: [f32; MAX_BLADE_MODES],
+    /// Unused.
+    pub pad1: u32,
+    /// Unused.
+    pub pad2: u32,
 }
 
 /// One row of a polar. WGSL twin: `PolarRow`.
@@ -402,6 +458,10 @@ pub struct InstanceState {
     pub q: [f32; MAX_TOWER_MODES],
     /// Tower modal velocities (modal units/s).
     pub qd: [f32; MAX_TOWER_MODES],
+    /// Blade modal coordinates, blade-major (modal units, √kg·m).
+    pub bq: [f32; N_BLADE_DOF],
+    /// Blade modal velocities (modal units/s).
+    pub bqd: [f32; N_BLADE_DOF],
 }
 
 /// What one dispatch does. WGSL twin: `Dispatch` (a uniform).

@@ -181,6 +181,18 @@ pub const CHANNELS: [Channel; N_CHANNELS] = [
         description: "blade 1 root flapwise moment: -RootMxc1 sin(pitch) + RootMyc1 cos(pitch)",
         family: Family::Blade,
     },
+    Channel {
+        name: "OoPDefl1",
+        units: "m",
+        description: "blade 1 out-of-plane tip deflection from the undeflected coned blade, along the element normal (downwind)",
+        family: Family::Blade,
+    },
+    Channel {
+        name: "IPDefl1",
+        units: "m",
+        description: "blade 1 in-plane tip deflection, towards the trailing edge (against the rotation)",
+        family: Family::Blade,
+    },
 ];
 
 /// Index of a channel by name.

@@ -2,12 +2,14 @@
 //! that the transient before the analysed window is short.
 
 use crate::kernel::aero::{Buffers, RotorInput, STAGE_INIT, STAGE_READ, rotor_loads, tower_drag};
+use crate::kernel::aero::{RotorLoads, blade_axes, blade_frame};
 use crate::kernel::controller::torque_law;
-use crate::kernel::dynamics::modal_load;
+use crate::kernel::dynamics::{blade_mode_load, modal_load};
 use crate::kernel::types::{
     AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_TOWER_DRAG, DRIVETRAIN_TORSION, InstanceState,
-    MAX_TOWER_MODES, Params, STATUS_OK,
+    MAX_BLADE_MODES, MAX_TOWER_MODES, N_BLADE_DOF, Params, STATUS_OK,
 };
+use nalgebra::{DMatrix, DVector};
 
 /// The parameters of the quasi-steady aerodynamics in steady inflow: no element states.
 fn quasi_steady(p: &Params) -> Params {
@@ -151,6 +153,8 @@ pub fn initial_state(m: &ModelData, wind: f32, over: &InitialOverride) -> Instan
         torsion_rate: 0.0,
         q: [0.0; MAX_TOWER_MODES],
         qd: [0.0; MAX_TOWER_MODES],
+        bq: [0.0; N_BLADE_DOF],
+        bqd: [0.0; N_BLADE_DOF],
     };
     if p.drivetrain == DRIVETRAIN_TORSION && p.dt_stiffness > 0.0 {
         s.torsion = p.gear_ratio * gen_tq / p.dt_stiffness;
@@ -162,7 +166,8 @@ pub fn initial_state(m: &ModelData, wind: f32, over: &InitialOverride) -> Instan
         }
     }
     let nt = p.n_tower_modes as usize;
-    if nt > 0 {
+    let nbm = p.n_blade_modes as usize;
+    if nt > 0 || nbm > 0 {
         let steady = quasi_steady(p);
         let buffers = Buffers {
             p: &steady,
@@ -187,6 +192,39 @@ pub fn initial_state(m: &ModelData, wind: f32, over: &InitialOverride) -> Instan
         for (i, d) in drag.iter().enumerate().take(nt) {
             s.q[i] = modal_load(p, &loads, *d, i) / p.tower_modes[i].w2;
         }
+        for b in (0..p.n_blades as usize).filter(|_| nbm > 0) {
+            s.bq[b * MAX_BLADE_MODES..b * MAX_BLADE_MODES + nbm]
+                .copy_from_slice(&blade_static(p, &loads, s.omega, s.azimuth, pitch, b));
+        }
     }
     s
+}
+
+/// Static deflection of blade `b` (modal units, `n_blade_modes` values) under the aerodynamic
+/// loads `loads`, its weight and centrifugal force at rotor speed `omega` (rad/s), azimuth
+/// and pitch (rad): (diag ω² + Ω² K_c) b = F.
+fn blade_static(
+    p: &Params,
+    loads: &RotorLoads,
+    omega: f32,
+    azimuth: f32,
+    pitch: f32,
+    b: usize,
+) -> Vec<f32> {
+    let n = p.n_blade_modes as usize;
+    let psi = azimuth + 2.0 * std::f32::consts::PI * b as f32 / p.n_blades as f32;
+    let fr = blade_frame(p, psi);
+    let ax = blade_axes(&fr, pitch.cos(), pitch.sin());
+    let zero = [0.0f32; MAX_BLADE_MODES];
+    let w2 = (omega * omega) as f64;
+    let k = DMatrix::from_fn(n, n, |i, j| {
+        let md = p.blade_modes[i];
+        md.kc[j] as f64 * w2 + if i == j { md.w2 as f64 } else { 0.0 }
+    });
+    let f = DVector::from_fn(n, |j, _| {
+        (loads.blade_force[b * MAX_BLADE_MODES + j]
+            + blade_mode_load(p, &fr, &ax, omega, &zero, &zero, j)) as f64
+    });
+    let x = k.lu().solve(&f).unwrap_or_else(|| DVector::zeros(n));
+    x.iter().map(|v| *v as f32).collect()
 }

@@ -1,13 +1,15 @@
 //! The coupled turbine model: where turbine data, aerodynamics and control meet.
 //!
-//! The turbine as the kernels step it: rigid blades on a modal tower with a torsional
-//! drivetrain (`tower`), the controller's discrete states, and the aerodynamic states of every
+//! The turbine as the kernels step it: modal blades (`blade`) on a modal tower with a
+//! torsional drivetrain (`tower`), the controller's discrete states, and the aerodynamic states of every
 //! blade element. [`build`] turns a [`Turbine`] and the integrator settings
 //! into the plain arrays the kernels step ([`ModelData`]); [`initial_state`] finds the state an
 //! instance starts from.
 
+pub mod blade;
 pub mod channels;
 mod initial;
+pub mod linear;
 pub mod tower;
 
 pub use initial::{InitialOverride, initial_aero, initial_state, steady_state};
@@ -204,7 +206,12 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         }
     }
     let mut tower = tower_nodes(turbine);
-    let tdata = tower::tower_data(turbine, s.structure.tower_modes, &mut tower)?;
+    let tdata = tower::tower_data(
+        turbine,
+        s.structure.tower_modes,
+        s.structure.tower_torsion,
+        &mut tower,
+    )?;
     let dtr = &turbine.drivetrain;
     if s.structure.drivetrain_torsion && dtr.torsional_stiffness_nm_rad.is_none() {
         return Err(ModelError::Setting {
@@ -226,7 +233,7 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         dtr.gearbox_ratio,
         &s.structure,
     );
-    let minv = tower::packed_inverse(&mass)?;
+    let mass0 = tower::packed(&mass)?;
     let blade = blade_mass_integrals(turbine);
     let top_height = if tdata.height > 0.0 {
         tdata.height
@@ -261,7 +268,7 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
     }
     let b = turbine.rotor.blades as f64;
     let r_hub = turbine.rotor.hub_radius_m;
-    let elements = turbine
+    let mut elements: Vec<Element> = turbine
         .elements
         .iter()
         .map(|e| {
@@ -275,10 +282,11 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
                 sigma_p: (b * e.chord / (2.0 * std::f64::consts::PI * r)) as f32,
                 polar_start: start,
                 polar_len: len,
-                pad0: 0,
+                ..Element::default()
             }
         })
         .collect();
+    let bdata = blade::blade_data(turbine, s.structure.blade_modes, &mut elements)?;
     let c = &turbine.controller;
     let n = turbine.drivetrain.gearbox_ratio;
     let controller_dt = ctrl_every * s.dt;
@@ -378,9 +386,10 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         blade_mass: blade.0 as f32,
         blade_s1: blade.1 as f32,
         blade_srs: blade.2 as f32,
-        pad1: 0,
+        n_blade_modes: s.structure.blade_modes as u32,
         tower_modes: tdata.modes,
-        minv,
+        blade_modes: bdata.modes,
+        mass0,
     };
     Ok(ModelData {
         params,

@@ -25,16 +25,24 @@ pub struct StructureSettings {
     pub drivetrain_torsion: bool,
     /// The generator held by its brake (a parked turbine).
     pub gen_locked: bool,
+    /// Modes per blade, 0 for rigid blades (at most `MAX_BLADE_MODES`).
+    pub blade_modes: usize,
+    /// Keep the tower's torsion modes among the tower modes (ElastoDyn's tower has none; drop
+    /// them to compare with it).
+    pub tower_torsion: bool,
 }
 
 impl Default for StructureSettings {
     /// Five tower modes (for the NREL 5-MW: first side-side and fore-aft, first torsion,
-    /// second side-side and fore-aft), torsional drivetrain, free generator.
+    /// second side-side and fore-aft), torsional drivetrain, free generator, three modes per
+    /// blade (first flap, first edge, second flap, as ElastoDyn's).
     fn default() -> Self {
         StructureSettings {
             tower_modes: 5,
             drivetrain_torsion: true,
             gen_locked: false,
+            blade_modes: 3,
+            tower_torsion: true,
         }
     }
 }
@@ -44,18 +52,22 @@ impl Default for StructureSettings {
 pub struct TowerData {
     /// The modes, `MAX_TOWER_MODES` entries, unused ones zero.
     pub modes: [TowerMode; MAX_TOWER_MODES],
-    /// Modal data of the tower (for reports and tests).
+    /// Modal data of the tower (for reports and tests); it may hold more modes than were
+    /// kept.
     pub modal: Option<ModalData>,
+    /// Labels of the kept modes (`fore-aft 1` …), in order.
+    pub kinds: Vec<String>,
     /// Tower height (m).
     pub height: f64,
 }
 
 /// Tower modes of `turbine`: the FEM tower carrying the `[tower_top]` body less the rotor's spin
-/// inertia, reduced to `n` modes; `nodes` (the tower aerodynamic nodes) receive each mode's
-/// displacement at their heights.
+/// inertia, reduced to its first `n` modes (without the torsion modes unless `torsion`);
+/// `nodes` (the tower aerodynamic nodes) receive each mode's displacement at their heights.
 pub fn tower_data(
     turbine: &Turbine,
     n: usize,
+    torsion: bool,
     nodes: &mut [TowerNode],
 ) -> Result<TowerData, ModelError> {
     let mut modes = [TowerMode::default(); MAX_TOWER_MODES];
@@ -64,6 +76,7 @@ pub fn tower_data(
         return Ok(TowerData {
             modes,
             modal: None,
+            kinds: Vec::new(),
             height,
         });
     }
@@ -81,7 +94,20 @@ pub fn tower_data(
     })?;
     let fem = tower_fem(turbine, TopMass::NacelleWithSpinningRotor, TOWER_ELEMENTS)
         .map_err(|e| err(e.to_string()))?;
-    let modal = ModalData::reduce(&fem, Component::Tower, n).map_err(|e| err(e.to_string()))?;
+    let extra = if torsion { 0 } else { 3 };
+    let modal = ModalData::reduce(&fem, Component::Tower, (n + extra).min(fem.dof()))
+        .map_err(|e| err(e.to_string()))?;
+    let picked: Vec<usize> = (0..modal.modes())
+        .filter(|&i| torsion || !modal.kinds[i].starts_with("torsion"))
+        .take(n)
+        .collect();
+    if picked.len() < n {
+        return Err(err(format!(
+            "the tower has only {} modes without torsion among its first {}",
+            picked.len(),
+            modal.modes()
+        )));
+    }
     let top_node = fem.mesh.nodes.len() - 1;
     let mut body_inertia = top.inertia_kg_m2;
     body_inertia[0] -= turbine.rotor.inertia_kg_m2;
@@ -93,7 +119,8 @@ pub fn tower_data(
     }
     .matrix();
     for (i, mode) in modes.iter_mut().take(n).enumerate() {
-        let phi: Vec<f64> = modal.phi.iter().map(|row| row[i]).collect();
+        let src = picked[i];
+        let phi: Vec<f64> = modal.phi.iter().map(|row| row[src]).collect();
         let at = |node: usize, dof: usize| phi[node * NODE_DOF + dof];
         let loads = inertial_loads(&fem, &phi);
         let (mut bmx, mut bmy) = (0.0, 0.0);
@@ -109,8 +136,8 @@ pub fn tower_data(
         let c = top.cm_offset_m;
         let dz_cm = shape[UZ] + shape[RX] * c[1] - shape[RY] * c[0];
         *mode = TowerMode {
-            w2: modal.stiffness[i][i] as f32,
-            c: modal.damping[i][i] as f32,
+            w2: modal.stiffness[src][src] as f32,
+            c: modal.damping[src][src] as f32,
             ux: shape[UX] as f32,
             uy: shape[UY] as f32,
             uz: shape[UZ] as f32,
@@ -130,16 +157,18 @@ pub fn tower_data(
             node.phi_y[i] = interpolate(&fem.mesh.nodes, &phi, UY, z) as f32;
         }
     }
+    let kinds = picked.iter().map(|&i| modal.kinds[i].clone()).collect();
     Ok(TowerData {
         modes,
         modal: Some(modal),
+        kinds,
         height,
     })
 }
 
 /// Nodal inertial loads M φ of a mode shape `phi` (global DOF, 6 per node): the free-DOF
 /// consistent mass (with the tower-top body) times the shape; the clamped root carries none.
-fn inertial_loads(fem: &BeamFem, phi: &[f64]) -> Vec<f64> {
+pub(crate) fn inertial_loads(fem: &BeamFem, phi: &[f64]) -> Vec<f64> {
     let free: Vec<f64> = fem.free.iter().map(|&g| phi[g]).collect();
     let mut out = vec![0.0; phi.len()];
     for (r, &g) in fem.free.iter().enumerate() {
@@ -149,7 +178,7 @@ fn inertial_loads(fem: &BeamFem, phi: &[f64]) -> Vec<f64> {
 }
 
 /// DOF `dof` of `phi` at height `z` (m), linear between FEM nodes.
-fn interpolate(nodes: &[f64], phi: &[f64], dof: usize, z: f64) -> f64 {
+pub(crate) fn interpolate(nodes: &[f64], phi: &[f64], dof: usize, z: f64) -> f64 {
     let n = nodes.len();
     let k = nodes.partition_point(|x| *x <= z).clamp(1, n - 1);
     let (a, b) = (nodes[k - 1], nodes[k]);
@@ -202,16 +231,19 @@ pub fn mass_matrix(
     m
 }
 
-/// `MAX_DOF` × `MAX_DOF` row-major f32 copy of the inverse of `m`.
-pub fn packed_inverse(m: &DMatrix<f64>) -> Result<[f32; MAX_DOF * MAX_DOF], ModelError> {
-    let inv = m.clone().try_inverse().ok_or_else(|| ModelError::Setting {
-        field: "model",
-        message: "the coupled mass matrix is singular".into(),
-    })?;
+/// `MAX_DOF` × `MAX_DOF` row-major f32 copy of `m`, after checking that it is positive
+/// definite (the kernel factors it, less the blade coupling, by Cholesky).
+pub fn packed(m: &DMatrix<f64>) -> Result<[f32; MAX_DOF * MAX_DOF], ModelError> {
+    if m.nrows() > 0 && m.clone().cholesky().is_none() {
+        return Err(ModelError::Setting {
+            field: "model",
+            message: "the coupled mass matrix is not positive definite".into(),
+        });
+    }
     let mut out = [0.0f32; MAX_DOF * MAX_DOF];
     for r in 0..m.nrows() {
         for c in 0..m.ncols() {
-            out[r * MAX_DOF + c] = inv[(r, c)] as f32;
+            out[r * MAX_DOF + c] = m[(r, c)] as f32;
         }
     }
     Ok(out)
