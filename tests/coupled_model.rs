@@ -483,3 +483,183 @@ fn gravity_gives_the_blade_weight_moment_once_per_revolution() {
         "blade 2 lags blade 1 by a third of a turn: {lag}"
     );
 }
+
+/// A flexible blade held horizontal (azimuth 90°, rotor held, no aerodynamics) sags under its
+/// own weight. The kernel's static tip deflection (its three blade modes settled with heavy
+/// damping, f32) equals the three-mode static solution computed here in f64 from the FEM
+/// blade's own modes, Σ φⱼ (φⱼᵀ M g)/ωⱼ², to 0.2 %; that modal solution converges to the full
+/// FEM static solution K⁻¹ M g with 20 modes (0.2 %). Three modes, as in ElastoDyn, leave a
+/// truncation error against the FEM, printed: the in-plane deflection needs the second edge
+/// mode (−3.6 % out of plane, +6.2 % in plane when this test was written; bound 10 %). The
+/// root moments by force summation match the moment of the blade's weight g·S1 about the root
+/// (0.5 %: the deflected arm adds a second-order part).
+#[test]
+fn flexible_blade_sags_as_the_fem_blade() {
+    let settings = StructureSettings {
+        tower_modes: 0,
+        drivetrain_torsion: false,
+        gen_locked: true,
+        blade_modes: 3,
+        tower_torsion: true,
+    };
+    let dt = 0.01;
+    let steps = 3000;
+    let mut m = model(dt, settings, AERO_NONE, steps);
+    m.params.ctrl_mode = CTRL_FIXED;
+    m.params.n_dof = 0;
+    for md in m.params.blade_modes.iter_mut() {
+        md.c = 1.4 * md.w2.sqrt();
+    }
+    let mut s = InstanceState {
+        azimuth: std::f32::consts::FRAC_PI_2,
+        ..InstanceState::default()
+    };
+    let out = run(&m, &mut s, steps as u32);
+    let last = |name: &str| *channel(&out, name).last().unwrap();
+    let (oop, ip) = (last("OoPDefl1"), last("IPDefl1"));
+    // The FEM blade under the same weight, in the blade's axes (x along the coned blade's
+    // normal, y along t at zero pitch).
+    let turbine = Turbine::nrel5mw();
+    let fem = gale::structure::turbine::blade_fem(
+        &turbine,
+        gale::structure::turbine::BLADE_MAX_ELEMENT_M,
+    )
+    .unwrap();
+    let fr = gale::kernel::aero::blade_frame(&m.params, std::f32::consts::FRAC_PI_2);
+    let g = 9.80665;
+    let gx = -g * fr.nrm[2] as f64;
+    let gy = -g * fr.t[2] as f64;
+    let rigid = DVector::from_iterator(
+        fem.dof(),
+        fem.free.iter().map(|&d| match d % 6 {
+            0 => gx,
+            1 => gy,
+            _ => 0.0,
+        }),
+    );
+    let weight = &fem.m * &rigid;
+    let full = fem.expand(&fem.static_solve(&weight).unwrap());
+    let tip = (fem.mesh.nodes.len() - 1) * 6;
+    // Tip deflection [out of plane, in plane] of the first n modes' static solution.
+    let modal = |n: usize| {
+        let md =
+            gale::structure::ModalData::reduce(&fem, gale::structure::Component::Blade, n).unwrap();
+        let mut u = [0.0f64; 2];
+        for j in 0..n {
+            let phi: Vec<f64> = md.phi.iter().map(|r| r[j]).collect();
+            let fj: f64 = fem
+                .free
+                .iter()
+                .enumerate()
+                .map(|(r, &d)| phi[d] * weight[r])
+                .sum();
+            let qj = fj / md.stiffness[j][j];
+            u[0] += qj * phi[tip];
+            u[1] -= qj * phi[tip + 1];
+        }
+        u
+    };
+    let fem_tip = [full[tip], -full[tip + 1]];
+    let three = modal(3);
+    let twenty = modal(20);
+    eprintln!(
+        "tip under its weight [out of plane, in plane] (m): kernel [{oop:.4}, {ip:.4}], 3 modes [{:.4}, {:.4}], 20 modes [{:.4}, {:.4}], FEM [{:.4}, {:.4}]",
+        three[0], three[1], twenty[0], twenty[1], fem_tip[0], fem_tip[1]
+    );
+    for (k, got) in [oop, ip].into_iter().enumerate() {
+        assert!(
+            (got / three[k] - 1.0).abs() < 2e-3,
+            "kernel {got} vs 3 modes {}",
+            three[k]
+        );
+        assert!(
+            (twenty[k] / fem_tip[k] - 1.0).abs() < 2e-3,
+            "20 modes vs FEM"
+        );
+        let trunc = three[k] / fem_tip[k] - 1.0;
+        eprintln!("  three-mode truncation error {:+.1} %", 100.0 * trunc);
+        assert!(trunc.abs() < 0.10);
+    }
+    // Root moments: the blade's weight about the root.
+    let s1 = m.params.blade_s1 as f64;
+    let eb = fr.eb.map(|v| v as f64);
+    let w = [0.0, 0.0, -g * s1];
+    let mw = [
+        eb[1] * w[2] - eb[2] * w[1],
+        eb[2] * w[0] - eb[0] * w[2],
+        eb[0] * w[1] - eb[1] * w[0],
+    ];
+    let dotv =
+        |a: [f64; 3], b: [f32; 3]| a[0] * b[0] as f64 + a[1] * b[1] as f64 + a[2] * b[2] as f64;
+    let (want_x, want_y) = (dotv(mw, fr.nrm), -dotv(mw, fr.t));
+    let (mx, my) = (last("RootMxc1") * 1e3, last("RootMyc1") * 1e3);
+    eprintln!(
+        "root: RootMxc1 {mx:.0} N-m (weight {want_x:.0}), RootMyc1 {my:.0} N-m (weight {want_y:.0})"
+    );
+    assert!((mx / want_x - 1.0).abs() < 0.005, "{mx} vs {want_x}");
+    assert!(
+        (my - want_y).abs() < 0.005 * want_x.abs(),
+        "{my} vs {want_y}"
+    );
+}
+
+/// Centrifugal stiffening: blade 1 spinning at 12.1 rpm (rotor held at that speed, no
+/// aerodynamics, gravity and damping off) oscillates in its first flap mode at the rotating
+/// frequency of the full FEM blade, the eigenvalue of K + Ω² K_c (geometric stiffening less
+/// spin softening) with M, to 1 %; the three-mode model the kernel integrates, to 0.2 %. The
+/// frequency rises from the parked one by the stiffening.
+#[test]
+fn spinning_blade_flaps_at_the_stiffened_frequency() {
+    let settings = StructureSettings {
+        tower_modes: 0,
+        drivetrain_torsion: false,
+        gen_locked: true,
+        blade_modes: 3,
+        tower_torsion: true,
+    };
+    let dt = 0.01;
+    let steps = 3000;
+    let mut m = model(dt, settings, AERO_NONE, steps);
+    structural(&mut m);
+    m.params.n_dof = 0;
+    for md in m.params.blade_modes.iter_mut() {
+        md.c = 0.0;
+    }
+    let om = 12.1 * std::f64::consts::PI / 30.0;
+    let turbine = Turbine::nrel5mw();
+    let fem = gale::structure::turbine::blade_fem(
+        &turbine,
+        gale::structure::turbine::BLADE_MAX_ELEMENT_M,
+    )
+    .unwrap();
+    let full = gale::structure::generalized_eigen(&fem.stiffness_at(om), &fem.m, "blade").unwrap();
+    let parked = gale::structure::generalized_eigen(&fem.k, &fem.m, "blade").unwrap();
+    let md =
+        gale::structure::ModalData::reduce(&fem, gale::structure::Component::Blade, 3).unwrap();
+    let reduced =
+        gale::structure::generalized_eigen(&md.stiffness_matrix(om), &md.mass_matrix(), "3 modes")
+            .unwrap();
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let (f_full, f_parked, f_reduced) = (
+        full.omega[0] / two_pi,
+        parked.omega[0] / two_pi,
+        reduced.omega[0] / two_pi,
+    );
+    let mut s = InstanceState {
+        omega: om as f32,
+        ..InstanceState::default()
+    };
+    let v = reduced.vectors.column(0);
+    let scale = 50.0 / v.amax();
+    for j in 0..3 {
+        s.bq[j] = (v[j] * scale) as f32;
+    }
+    let out = run(&m, &mut s, steps as u32);
+    let f = crossing_frequency(&channel(&out, "OoPDefl1"), dt);
+    eprintln!(
+        "flap 1 at 12.1 rpm: kernel {f:.4} Hz, 3-mode model {f_reduced:.4} Hz, full FEM {f_full:.4} Hz (parked {f_parked:.4} Hz)"
+    );
+    assert!((f / f_reduced - 1.0).abs() < 2e-3);
+    assert!((f / f_full - 1.0).abs() < 0.01);
+    assert!(f > f_parked * 1.02, "the spinning blade is stiffer");
+}
