@@ -514,7 +514,7 @@ fn flexible_blade_sags_as_the_fem_blade() {
         azimuth: std::f32::consts::FRAC_PI_2,
         ..InstanceState::default()
     };
-    let out = run(&m, &mut s, steps as u32);
+    let out = run(&m, &mut s, steps);
     let last = |name: &str| *channel(&out, name).last().unwrap();
     let (oop, ip) = (last("OoPDefl1"), last("IPDefl1"));
     // The FEM blade under the same weight, in the blade's axes (x along the coned blade's
@@ -654,7 +654,7 @@ fn spinning_blade_flaps_at_the_stiffened_frequency() {
     for j in 0..3 {
         s.bq[j] = (v[j] * scale) as f32;
     }
-    let out = run(&m, &mut s, steps as u32);
+    let out = run(&m, &mut s, steps);
     let f = crossing_frequency(&channel(&out, "OoPDefl1"), dt);
     eprintln!(
         "flap 1 at 12.1 rpm: kernel {f:.4} Hz, 3-mode model {f_reduced:.4} Hz, full FEM {f_full:.4} Hz (parked {f_parked:.4} Hz)"
