@@ -95,37 +95,47 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         if p.ctrl_mode == CTRL_BASELINE && gstep % p.ctrl_every == 0u {
             s = controller_update(p, s);
         }
-        var x1 = 0.0;
-        var x2 = 0.0;
-        var x4 = 0.0;
-        if p.wind_mode == 1u {
-            x1 = field_time(p, d, gstep, 0.0);
-            x2 = field_time(p, d, gstep, 0.5);
-            x4 = field_time(p, d, gstep, 1.0);
-        }
         let w = case_in.wind_speed;
         let y0 = pack(s);
-        let e1 = evaluate(p, w, wbase, abase, y0, s.pitch, s.gen_tq, x1, 0u);
-        if record {
-            write_sample(p, s, e1, y0, base);
+        // The four RK4 stages in one loop (one copy of the evaluation in the compiled code):
+        // stage k is evaluated at ys, its derivative joins the weighted sum and sets the next
+        // stage's state.
+        var ys = y0;
+        var ksum = array<f32, 34>();
+        for (var stage = 0u; stage < 4u; stage++) {
+            var frac = 0.5;
+            var h = 0.5 * dt;
+            var weight = 2.0;
+            if stage == 0u {
+                frac = 0.0;
+                weight = 1.0;
+            } else if stage == 2u {
+                h = dt;
+            } else if stage == 3u {
+                frac = 1.0;
+                weight = 1.0;
+            }
+            var xt = 0.0;
+            if p.wind_mode == 1u {
+                xt = field_time(p, d, gstep, frac);
+            }
+            let ev = evaluate(p, w, wbase, abase, ys, s.pitch, s.gen_tq, xt, stage);
+            if stage == 0u && record {
+                write_sample(p, s, ev, y0, base);
+            }
+            for (var k = 0u; k < N_STATE; k++) {
+                if stage == 0u {
+                    ksum[k] = ev.dy[k];
+                } else {
+                    ksum[k] += weight * ev.dy[k];
+                }
+                ys[k] = y0[k] + h * ev.dy[k];
+            }
         }
-        var ys = array<f32, 34>();
-        for (var k = 0u; k < N_STATE; k++) {
-            ys[k] = y0[k] + 0.5 * dt * e1.dy[k];
-        }
-        let e2 = evaluate(p, w, wbase, abase, ys, s.pitch, s.gen_tq, x2, 1u);
-        for (var k = 0u; k < N_STATE; k++) {
-            ys[k] = y0[k] + 0.5 * dt * e2.dy[k];
-        }
-        let e3 = evaluate(p, w, wbase, abase, ys, s.pitch, s.gen_tq, x2, 2u);
-        for (var k = 0u; k < N_STATE; k++) {
-            ys[k] = y0[k] + dt * e3.dy[k];
-        }
-        let e4 = evaluate(p, w, wbase, abase, ys, s.pitch, s.gen_tq, x4, 3u);
         var y1 = array<f32, 34>();
         var finite = true;
         for (var k = 0u; k < N_STATE; k++) {
-            y1[k] = y0[k] + dt / 6.0 * (e1.dy[k] + 2.0 * e2.dy[k] + 2.0 * e3.dy[k] + e4.dy[k]);
+            y1[k] = y0[k] + dt / 6.0 * ksum[k];
             finite = finite && is_finite(y1[k]);
         }
         if y1[0] >= 2.0 * PI {

@@ -71,8 +71,18 @@ fn polar_row(start: u32, len: u32, alpha: f32) -> PolarRow {
 fn prandtl(half_b: f32, r: f32, r_tip: f32, r_hub: f32, sphi_abs: f32) -> f32 {
     let ftip = half_b * (r_tip - r) / (r * sphi_abs);
     let fhub = half_b * (r - r_hub) / (r_hub * sphi_abs);
-    let f = (2.0 / PI) * acos_k(exp(-ftip)) * ((2.0 / PI) * acos_k(exp(-fhub)));
+    let f = loss_factor(ftip) * loss_factor(fhub);
     return max(f, 1e-6);
+}
+
+const LOSS_SATURATED: f32 = 17.0;
+
+fn loss_factor(f: f32) -> f32 {
+    var a = FRAC_PI_2;
+    if f <= LOSS_SATURATED {
+        a = acos_k(exp(-f));
+    }
+    return (2.0 / PI) * a;
 }
 
 struct Induction {

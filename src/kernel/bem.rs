@@ -107,8 +107,23 @@ pub fn polar_row(polars: &[PolarRow], start: u32, len: u32, alpha: f32) -> Polar
 pub fn prandtl(half_b: f32, r: f32, r_tip: f32, r_hub: f32, sphi_abs: f32) -> f32 {
     let ftip = half_b * (r_tip - r) / (r * sphi_abs);
     let fhub = half_b * (r - r_hub) / (r_hub * sphi_abs);
-    let f = (2.0 / PI) * acos_k((-ftip).exp()) * ((2.0 / PI) * acos_k((-fhub).exp()));
+    let f = loss_factor(ftip) * loss_factor(fhub);
     f.max(1e-6)
+}
+
+/// Loss exponent beyond which (2/π) acos(e^-f) is (2/π)·(π/2) in f32 exactly: e^-17 = 4.1e-8 is
+/// below half an ulp of π/2 (6.0e-8), so `acos_k` returns π/2 to the bit. Skipping `exp` and
+/// `acos_k` there changes no result and saves most of the hub loss on outboard elements and
+/// the tip loss on inboard ones.
+pub const LOSS_SATURATED: f32 = 17.0;
+
+/// One Prandtl loss factor (2/π) acos(e^-f) (-).
+pub fn loss_factor(f: f32) -> f32 {
+    let mut a = std::f32::consts::FRAC_PI_2;
+    if f <= LOSS_SATURATED {
+        a = acos_k((-f).exp());
+    }
+    (2.0 / PI) * a
 }
 
 /// Everything the residual at one inflow angle yields.

@@ -111,38 +111,47 @@ pub fn step_instance(
         if p.ctrl_mode == CTRL_BASELINE && step % p.ctrl_every == 0 {
             controller_update(p, s);
         }
-        let (x1, x2, x4) = if p.wind_mode == 1 {
-            (
-                field_time(p, d, step, 0.0),
-                field_time(p, d, step, 0.5),
-                field_time(p, d, step, 1.0),
-            )
-        } else {
-            (0.0, 0.0, 0.0)
-        };
         let w = case.wind_speed;
         let y0 = pack(s);
-        let e1 = evaluate(m, w, wind, aero, &y0, s.pitch, s.gen_tq, x1, 0);
-        if record {
-            write_sample(p, s, &e1, &y0, out, base);
+        // The four RK4 stages in one loop (one copy of the evaluation in the compiled shader):
+        // stage k is evaluated at ys, its derivative joins the weighted sum and sets the next
+        // stage's state.
+        let mut ys = y0;
+        let mut ksum = [0.0f32; N_STATE];
+        for stage in 0..4u32 {
+            let mut frac = 0.5f32;
+            let mut h = 0.5 * dt;
+            let mut weight = 2.0f32;
+            if stage == 0 {
+                frac = 0.0;
+                weight = 1.0;
+            } else if stage == 2 {
+                h = dt;
+            } else if stage == 3 {
+                frac = 1.0;
+                weight = 1.0;
+            }
+            let mut xt = 0.0f32;
+            if p.wind_mode == 1 {
+                xt = field_time(p, d, step, frac);
+            }
+            let ev = evaluate(m, w, wind, aero, &ys, s.pitch, s.gen_tq, xt, stage);
+            if stage == 0 && record {
+                write_sample(p, s, &ev, &y0, out, base);
+            }
+            for k in 0..N_STATE {
+                if stage == 0 {
+                    ksum[k] = ev.dy[k];
+                } else {
+                    ksum[k] += weight * ev.dy[k];
+                }
+                ys[k] = y0[k] + h * ev.dy[k];
+            }
         }
-        let mut ys = [0.0f32; N_STATE];
-        for k in 0..N_STATE {
-            ys[k] = y0[k] + 0.5 * dt * e1.dy[k];
-        }
-        let e2 = evaluate(m, w, wind, aero, &ys, s.pitch, s.gen_tq, x2, 1);
-        for k in 0..N_STATE {
-            ys[k] = y0[k] + 0.5 * dt * e2.dy[k];
-        }
-        let e3 = evaluate(m, w, wind, aero, &ys, s.pitch, s.gen_tq, x2, 2);
-        for k in 0..N_STATE {
-            ys[k] = y0[k] + dt * e3.dy[k];
-        }
-        let e4 = evaluate(m, w, wind, aero, &ys, s.pitch, s.gen_tq, x4, 3);
         let mut y1 = [0.0f32; N_STATE];
         let mut finite = true;
         for k in 0..N_STATE {
-            y1[k] = y0[k] + dt / 6.0 * (e1.dy[k] + 2.0 * e2.dy[k] + 2.0 * e3.dy[k] + e4.dy[k]);
+            y1[k] = y0[k] + dt / 6.0 * ksum[k];
             finite = finite && y1[k].is_finite();
         }
         if y1[0] >= 2.0 * PI {
