@@ -65,6 +65,55 @@ fn modes_writes_csv_and_modal_data() {
     }
 }
 
+/// `gale modes --coupled` lists the parked coupled turbine's modes in the same CSV columns;
+/// without the tower's torsion its drivetrain mode is NREL/TP-500-38060 Table 9-1's 0.620 Hz
+/// within 3 % (the same model as `tests/coupled_model.rs`), and its first flap modes lie
+/// within 3 % of Table 9-1's 0.666–0.699 Hz.
+#[test]
+fn modes_lists_the_coupled_turbine() {
+    let out = gale(&[
+        "modes",
+        "--coupled",
+        "--no-tower-torsion",
+        "--format",
+        "csv",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("component,mode,frequency_hz,kind"));
+    let rows: Vec<(f64, String)> = lines
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            assert_eq!(f[0], "coupled");
+            (f[2].parse().unwrap(), f[3].to_string())
+        })
+        .collect();
+    // 5 tower modes, the rotor on the shaft spring, 3 modes on each of 3 blades.
+    assert_eq!(rows.len(), 15, "{rows:?}");
+    let drivetrain: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.1 == "drivetrain")
+        .map(|r| r.0)
+        .collect();
+    assert_eq!(drivetrain.len(), 1);
+    assert!((drivetrain[0] / 0.620 - 1.0).abs() < 0.03, "{drivetrain:?}");
+    let flap: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.1 == "flap 1")
+        .map(|r| r.0)
+        .collect();
+    assert_eq!(flap.len(), 3);
+    assert!(
+        flap.iter().all(|f| *f > 0.666 * 0.97 && *f < 0.699 * 1.03),
+        "{flap:?}"
+    );
+}
+
 #[test]
 fn convergence_writes_its_tables() {
     let dir = std::env::temp_dir().join(format!("gale-conv-{}", std::process::id()));

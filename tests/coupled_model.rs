@@ -9,10 +9,10 @@ use gale::kernel::types::{
     AERO_NONE, CTRL_FIXED, CaseInput, Dispatch, InstanceState, MAX_BLADE_MODES, MAX_TOWER_MODES,
     N_CHANNELS,
 };
-use gale::model::tower::{StructureSettings, tower_data};
+use gale::model::tower::StructureSettings;
 use gale::model::{AeroSettings, ModelData, Shear, StepSettings, build};
 use gale::turbine::Turbine;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
 fn model(dt: f64, structure: StructureSettings, flags: u32, samples: u32) -> ModelData {
     build(
@@ -68,25 +68,8 @@ fn channel(out: &[f32], name: &str) -> Vec<f64> {
 }
 
 /// Mass and stiffness matrices the kernel integrates, parked at azimuth 0 and pitch 0.
-fn matrices(m: &ModelData) -> (DMatrix<f64>, DMatrix<f64>) {
+fn matrices(m: &ModelData) -> (nalgebra::DMatrix<f64>, nalgebra::DMatrix<f64>) {
     gale::model::linear::matrices(m, 0.0, 0.0, 0.0)
-}
-
-/// Natural frequencies (Hz) and mode vectors of M ẍ + K x = 0, from the symmetric problem
-/// L⁻¹ K L⁻ᵀ with M = L Lᵀ.
-fn eigen(mass: &DMatrix<f64>, k: &DMatrix<f64>) -> Vec<(f64, DVector<f64>)> {
-    let l = mass.clone().cholesky().expect("M positive definite").l();
-    let li = l.clone().try_inverse().unwrap();
-    let a = &li * k * li.transpose();
-    let e = a.symmetric_eigen();
-    let mut out: Vec<(f64, DVector<f64>)> = (0..k.nrows())
-        .map(|i| {
-            let f = e.eigenvalues[i].max(0.0).sqrt() / (2.0 * std::f64::consts::PI);
-            (f, li.transpose() * e.eigenvectors.column(i))
-        })
-        .collect();
-    out.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
-    out
 }
 
 /// Frequency (Hz) of a decaying oscillation from its zero crossings (linear interpolation).
@@ -156,47 +139,13 @@ fn parked_frequencies() {
     for md in m.params.blade_modes.iter_mut() {
         md.c = 0.0;
     }
-    let turbine = Turbine::nrel5mw();
-    let tower_kinds = tower_data(&turbine, 5, false, &mut []).unwrap().kinds;
-    let blade_kinds = gale::model::blade::blade_data(&turbine, 3, &mut [])
-        .unwrap()
-        .modal
-        .unwrap()
-        .kinds;
-    let (mass, k) = matrices(&m);
-    let modes = eigen(&mass, &k);
+    let (mass, _) = matrices(&m);
+    let modes = gale::model::linear::natural_modes(&m, 0.0, 0.0, 0.0);
     let nt = 5;
     let nbm = 3;
     let mut table: Vec<(String, f64)> = Vec::new();
-    for (f, v) in &modes {
-        // The group of DOFs that holds most of the mode's kinetic energy; a mode with a fifth
-        // of it in the shaft's torsion is the drivetrain mode.
-        let mv = &mass * v;
-        let energy: Vec<f64> = (0..v.len()).map(|i| (v[i] * mv[i]).abs()).collect();
-        let total: f64 = energy.iter().sum();
-        let mut group = vec![0.0; nt + 1 + nbm];
-        for (i, e) in energy.iter().enumerate() {
-            let g = if i <= nt {
-                i
-            } else {
-                nt + 1 + (i - nt - 1) % nbm
-            };
-            group[g] += e;
-        }
-        let dom = (0..group.len())
-            .max_by(|a, b| group[*a].partial_cmp(&group[*b]).unwrap())
-            .unwrap();
-        let label = if energy[nt] > 0.2 * total && *f < 1.0 {
-            "drivetrain".to_string()
-        } else if energy[nt] > 0.2 * total {
-            // The collective edge mode against the hub on the shaft spring (Table 9-1 lists
-            // none).
-            "collective edge".to_string()
-        } else if dom < nt {
-            tower_kinds[dom].clone()
-        } else {
-            blade_kinds[dom - nt - 1].clone()
-        };
+    for mode in &modes {
+        let (f, v, label) = (&mode.frequency_hz, &mode.vector, mode.label.clone());
         // Free decay from this eigenvector.
         let mut s = InstanceState::default();
         let scale = 0.5 / v.amax();

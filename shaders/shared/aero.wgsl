@@ -141,7 +141,6 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
     if (p.aero_flags & AERO_NONE) != 0u {
         return loads;
     }
-    let nbm = p.n_blade_modes;
     let cpt = cos(inp.pitch);
     let spt = sin(inp.pitch);
     for (var b = 0u; b < p.n_blades; b++) {
@@ -159,7 +158,7 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
             var dtn = 0.0;
             var vn = 0.0;
             var vt = 0.0;
-            for (var jm = 0u; jm < nbm; jm++) {
+            for (var jm = 0u; jm < MAX_BLADE_MODES; jm++) {
                 pn[jm] = el.phi_x[jm] * cpt - el.phi_y[jm] * spt;
                 pt[jm] = el.phi_x[jm] * spt + el.phi_y[jm] * cpt;
                 let k = b * MAX_BLADE_MODES + jm;
@@ -269,7 +268,7 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
             }
             loads.root_mxc[b] += f_t * (el.r - p.r_hub) * el.dr;
             loads.root_myc[b] += f_n * (el.r - p.r_hub) * el.dr;
-            for (var jm = 0u; jm < nbm; jm++) {
+            for (var jm = 0u; jm < MAX_BLADE_MODES; jm++) {
                 loads.blade_force[b * MAX_BLADE_MODES + jm] += (f_n * pn[jm] + f_t * pt[jm]) * el.dr;
             }
         }

@@ -29,6 +29,13 @@ pub struct Args {
     /// Also list the blade's modes at this rotor speed (rpm), with centrifugal stiffening.
     #[arg(long)]
     pub rpm: Option<f64>,
+    /// List the natural modes of the coupled turbine instead (parked: generator locked,
+    /// azimuth 0, pitch 0; modal tower, drivetrain and modal blades as the kernels step them).
+    #[arg(long)]
+    pub coupled: bool,
+    /// With `--coupled`: leave the tower's torsion modes out, as ElastoDyn's tower has none.
+    #[arg(long)]
+    pub no_tower_torsion: bool,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
@@ -56,6 +63,9 @@ pub fn run(args: &Args) -> Result<()> {
     }
     anyhow::ensure!(args.modes >= 1, "--modes: expected at least 1");
     let turbine = Turbine::load(&args.turbine)?;
+    if args.coupled {
+        return coupled(&turbine, args);
+    }
     let (rows, file) = modes(&turbine, args.modes, args.rpm)?;
     match args.format {
         Format::Csv => {
@@ -83,6 +93,60 @@ pub fn run(args: &Args) -> Result<()> {
         let json = serde_json::to_vec_pretty(&file)?;
         write_atomic(path, &json).with_context(|| format!("writing {}", path.display()))?;
         eprintln!("gale: wrote the modal data to {}", path.display());
+    }
+    Ok(())
+}
+
+/// `gale modes --coupled`: the parked coupled turbine's natural modes.
+fn coupled(turbine: &Turbine, args: &Args) -> Result<()> {
+    use gale::model::{AeroSettings, StepSettings, StructureSettings, build, linear};
+    let structure = StructureSettings {
+        gen_locked: true,
+        tower_torsion: !args.no_tower_torsion,
+        ..StructureSettings::default()
+    };
+    let m = build(
+        turbine,
+        &StepSettings {
+            dt: 0.0125,
+            controller_dt: 0.0125,
+            decimation: 1,
+            chunk_samples: 1,
+            wind: None,
+            aero: AeroSettings::default(),
+            structure,
+        },
+    )?;
+    let rows: Vec<ModeRow> = linear::natural_modes(&m, 0.0, 0.0, 0.0)
+        .into_iter()
+        .enumerate()
+        .map(|(i, n)| ModeRow {
+            component: "coupled".into(),
+            mode: i + 1,
+            frequency_hz: n.frequency_hz,
+            kind: n.label,
+        })
+        .collect();
+    match args.format {
+        Format::Csv => {
+            use std::io::Write;
+            std::io::stdout().write_all(&csv(&rows)?)?;
+        }
+        Format::Table => {
+            println!(
+                "{}: natural frequencies of the parked coupled turbine (generator locked, azimuth 0, pitch 0{})",
+                turbine.name,
+                if args.no_tower_torsion {
+                    ", no tower torsion"
+                } else {
+                    ""
+                }
+            );
+            println!("{:>4} {:>14}  kind", "mode", "frequency_hz");
+            for r in &rows {
+                println!("{:>4} {:>14.4}  {}", r.mode, r.frequency_hz, r.kind);
+            }
+        }
     }
     Ok(())
 }

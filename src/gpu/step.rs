@@ -52,7 +52,7 @@ pub fn max_steps_per_dispatch(software: bool, p: &crate::kernel::types::Params) 
                 + 4
                 + p.n_tower
                 + 2 * crate::kernel::types::AERO_STATES as u32
-                + 2 * p.n_blade_modes)
+                + 2 * crate::kernel::types::MAX_BLADE_MODES as u32)
             + 1)
         + 4 * structural_loops(p)
         + p.n_tower

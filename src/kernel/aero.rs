@@ -233,7 +233,6 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     if (p.aero_flags & AERO_NONE) != 0 {
         return loads;
     }
-    let nbm = p.n_blade_modes as usize;
     let cpt = inp.pitch.cos();
     let spt = inp.pitch.sin();
     for b in 0..p.n_blades as usize {
@@ -249,7 +248,9 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             let mut dtn = 0.0f32;
             let mut vn = 0.0f32;
             let mut vt = 0.0f32;
-            for jm in 0..nbm {
+            // Every slot, used or not (unused shapes are zero): a fixed trip count that the
+            // shader compiler unrolls into registers.
+            for jm in 0..MAX_BLADE_MODES {
                 pn[jm] = el.phi_x[jm] * cpt - el.phi_y[jm] * spt;
                 pt[jm] = el.phi_x[jm] * spt + el.phi_y[jm] * cpt;
                 let k = b * MAX_BLADE_MODES + jm;
@@ -359,7 +360,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             }
             loads.root_mxc[b] += f_t * (el.r - p.r_hub) * el.dr;
             loads.root_myc[b] += f_n * (el.r - p.r_hub) * el.dr;
-            for jm in 0..nbm {
+            for jm in 0..MAX_BLADE_MODES {
                 loads.blade_force[b * MAX_BLADE_MODES + jm] +=
                     (f_n * pn[jm] + f_t * pt[jm]) * el.dr;
             }

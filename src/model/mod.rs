@@ -147,6 +147,10 @@ pub struct ModelData {
     pub polars: Vec<PolarRow>,
     /// Tower nodes of the tower aerodynamics, base to top (empty without `[tower_aero]`).
     pub tower: Vec<TowerNode>,
+    /// Labels of the kept tower modes, in order (`side-side 1` …).
+    pub tower_labels: Vec<String>,
+    /// Labels of the kept modes of one blade, in order (`flap 1` …).
+    pub blade_labels: Vec<String>,
 }
 
 impl ModelData {
@@ -396,6 +400,8 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         elements,
         polars,
         tower,
+        tower_labels: tdata.kinds,
+        blade_labels: bdata.modal.map(|m| m.kinds).unwrap_or_default(),
     })
 }
 
