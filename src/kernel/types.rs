@@ -316,15 +316,16 @@ pub struct BladeMode {
     /// Row of φᵀ K_c φ, the centrifugal stiffness (spin softening included) per (rad/s)² of
     /// rotor speed, against modes 0..2 (-).
     pub kc: [f32; MAX_BLADE_MODES],
-    /// Σ L_x: coupling with a translation of the root along x (kg·m per modal unit … √kg).
+    /// Σ L_x: coupling with a translation of the root along x (√kg: kg·m per modal unit of
+    /// √kg·m).
     pub ax: f32,
     /// Σ L_y.
     pub ay: f32,
-    /// Σ r L_x, r the node's distance from the rotor centre (√kg·m … per modal unit).
+    /// Σ r L_x, r the node's distance from the rotor centre (√kg·m).
     pub bx: f32,
     /// Σ r L_y.
     pub by: f32,
-    /// Σ s L_x, s the node's distance from the root (moment arm for the root loads).
+    /// Σ s L_x, s the node's distance from the root: the moment arm of the root loads (√kg·m).
     pub sx: f32,
     /// Σ s L_y.
     pub sy: f32,
