@@ -1,7 +1,7 @@
 //! Cost of one evaluation of the coupled equations of motion and of one RK4 step of one
 //! instance (the NREL 5-MW with the default model: five tower modes, torsional drivetrain,
-//! every aerodynamic correction on, 3 × 17 blade elements), on one CPU thread. Run with
-//! `cargo bench --bench kernel`.
+//! three modes per blade, every aerodynamic correction on, 3 × 17 blade elements), on one CPU
+//! thread. Run with `cargo bench --bench kernel`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gale::kernel::dynamics::{evaluate, pack};
