@@ -18,19 +18,9 @@ fn model(aero: AeroSettings) -> gale::model::ModelData {
     build(
         &Turbine::nrel5mw(),
         &StepSettings {
-            dt: 0.0125,
-            controller_dt: 0.0125,
-            decimation: 1,
-            chunk_samples: 1,
-            wind: None,
             aero,
-            structure: gale::model::StructureSettings {
-                tower_modes: 0,
-                drivetrain_torsion: false,
-                gen_locked: false,
-                blade_modes: 0,
-                tower_torsion: true,
-            },
+            structure: gale::model::StructureSettings::rigid(),
+            ..StepSettings::default()
         },
     )
     .expect("model")

@@ -7,27 +7,12 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use gale::kernel::dynamics::{evaluate, pack};
 use gale::kernel::step::step_instance;
 use gale::kernel::types::{CaseInput, Dispatch};
-use gale::model::{
-    AeroSettings, InitialOverride, StepSettings, StructureSettings, build, initial_aero,
-    initial_state,
-};
+use gale::model::{InitialOverride, StepSettings, build, initial_aero, initial_state};
 use gale::turbine::Turbine;
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
-    let m = build(
-        &Turbine::nrel5mw(),
-        &StepSettings {
-            dt: 0.0125,
-            controller_dt: 0.0125,
-            decimation: 1,
-            chunk_samples: 1,
-            wind: None,
-            aero: AeroSettings::default(),
-            structure: StructureSettings::default(),
-        },
-    )
-    .expect("model");
+    let m = build(&Turbine::nrel5mw(), &StepSettings::default()).expect("model");
     let wind = 11.0f32;
     let s0 = initial_state(&m, wind, &InitialOverride::default());
     let mut aero = initial_aero(&m, wind, &s0);

@@ -32,13 +32,7 @@ fn model(aero: AeroSettings, samples: u32) -> ModelData {
             chunk_samples: samples,
             wind: None,
             aero,
-            structure: gale::model::StructureSettings {
-                tower_modes: 0,
-                drivetrain_torsion: false,
-                gen_locked: false,
-                blade_modes: 0,
-                tower_torsion: true,
-            },
+            structure: gale::model::StructureSettings::rigid(),
         },
     )
     .expect("model")

@@ -11,6 +11,21 @@ fn gale(args: &[&str]) -> std::process::Output {
         .expect("gale runs")
 }
 
+/// The rows of a successful `gale modes --format csv`, after checking its header.
+fn mode_rows(out: std::process::Output) -> Vec<Vec<String>> {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("component,mode,frequency_hz,kind"));
+    lines
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
 #[test]
 fn modes_writes_csv_and_modal_data() {
     let file = std::env::temp_dir().join(format!("gale-modes-{}.json", std::process::id()));
@@ -25,15 +40,11 @@ fn modes_writes_csv_and_modal_data() {
         "--write",
         file.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
-    let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("component,mode,frequency_hz,kind"));
-    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let rows = mode_rows(out);
+    let rows: Vec<Vec<&str>> = rows
+        .iter()
+        .map(|r| r.iter().map(String::as_str).collect())
+        .collect();
     assert_eq!(rows.len(), 12, "4 tower, 4 blade, 4 rotating blade modes");
     let components: Vec<&str> = rows.iter().map(|r| r[0]).collect();
     assert!(
@@ -78,19 +89,11 @@ fn modes_lists_the_coupled_turbine() {
         "--format",
         "csv",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
-    let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("component,mode,frequency_hz,kind"));
-    let rows: Vec<(f64, String)> = lines
-        .map(|l| {
-            let f: Vec<&str> = l.split(',').collect();
+    let rows: Vec<(f64, String)> = mode_rows(out)
+        .into_iter()
+        .map(|f| {
             assert_eq!(f[0], "coupled");
-            (f[2].parse().unwrap(), f[3].to_string())
+            (f[2].parse().unwrap(), f[3].clone())
         })
         .collect();
     // 5 tower modes, the rotor on the shaft spring, 3 modes on each of 3 blades.

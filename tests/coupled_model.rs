@@ -1,7 +1,8 @@
-//! The coupled turbine (modal tower with nacelle and rotor on top, torsional drivetrain)
-//! against independent expectations: the parked turbine's natural frequencies (NREL/TP-500-38060
-//! Table 9-1 and the model's own eigenvalues), energy conservation at RK4's order, and the
-//! static balance of the tower-base moment.
+//! The coupled turbine (modal tower with nacelle and rotor on top, torsional drivetrain, modal
+//! blades) against independent expectations: the parked turbine's natural frequencies
+//! (NREL/TP-500-38060 Table 9-1 and the model's own eigenvalues), energy conservation at RK4's
+//! order, the static balance of the tower-base moment, the blade's weight moment, its sag
+//! against the FEM blade and its centrifugal stiffening against the rotating FEM blade.
 
 use gale::kernel::dynamics::{N_STATE, pack};
 use gale::kernel::step::step_instance;
@@ -383,13 +384,7 @@ fn tower_base_moment_balances_the_mean_loads() {
 /// kernel's moment amplitude with g · S1 · cos τ of the table to 1 %.
 #[test]
 fn gravity_gives_the_blade_weight_moment_once_per_revolution() {
-    let settings = StructureSettings {
-        tower_modes: 0,
-        drivetrain_torsion: false,
-        gen_locked: false,
-        blade_modes: 0,
-        tower_torsion: true,
-    };
+    let settings = StructureSettings::rigid();
     let dt = 0.05;
     let omega = 0.1f32;
     let steps = (2.0 * std::f64::consts::PI / (omega as f64 * dt)).ceil() as u32;
@@ -433,6 +428,30 @@ fn gravity_gives_the_blade_weight_moment_once_per_revolution() {
     );
 }
 
+/// Modal blades on a held rotor (no tower modes, no rotor DOF: `n_dof` 0, the rotor speed
+/// stays what the state says), no aerodynamics, no controller; `steps` samples per chunk.
+fn held_blades(dt: f64, steps: u32) -> ModelData {
+    let settings = StructureSettings {
+        gen_locked: true,
+        drivetrain_torsion: false,
+        tower_modes: 0,
+        ..StructureSettings::default()
+    };
+    let mut m = model(dt, settings, AERO_NONE, steps);
+    m.params.ctrl_mode = CTRL_FIXED;
+    m.params.n_dof = 0;
+    m
+}
+
+/// The FEM blade of the built-in NREL 5-MW, as `model::blade` reduces it.
+fn fem_blade() -> gale::structure::BeamFem {
+    gale::structure::turbine::blade_fem(
+        &Turbine::nrel5mw(),
+        gale::structure::turbine::BLADE_MAX_ELEMENT_M,
+    )
+    .unwrap()
+}
+
 /// A flexible blade held horizontal (azimuth 90°, rotor held, no aerodynamics) sags under its
 /// own weight. The kernel's static tip deflection (its three blade modes settled with heavy
 /// damping, f32) equals the three-mode static solution computed here in f64 from the FEM
@@ -444,18 +463,9 @@ fn gravity_gives_the_blade_weight_moment_once_per_revolution() {
 /// (0.5 %: the deflected arm adds a second-order part).
 #[test]
 fn flexible_blade_sags_as_the_fem_blade() {
-    let settings = StructureSettings {
-        tower_modes: 0,
-        drivetrain_torsion: false,
-        gen_locked: true,
-        blade_modes: 3,
-        tower_torsion: true,
-    };
     let dt = 0.01;
     let steps = 3000;
-    let mut m = model(dt, settings, AERO_NONE, steps);
-    m.params.ctrl_mode = CTRL_FIXED;
-    m.params.n_dof = 0;
+    let mut m = held_blades(dt, steps);
     for md in m.params.blade_modes.iter_mut() {
         md.c = 1.4 * md.w2.sqrt();
     }
@@ -468,12 +478,7 @@ fn flexible_blade_sags_as_the_fem_blade() {
     let (oop, ip) = (last("OoPDefl1"), last("IPDefl1"));
     // The FEM blade under the same weight, in the blade's axes (x along the coned blade's
     // normal, y along t at zero pitch).
-    let turbine = Turbine::nrel5mw();
-    let fem = gale::structure::turbine::blade_fem(
-        &turbine,
-        gale::structure::turbine::BLADE_MAX_ELEMENT_M,
-    )
-    .unwrap();
+    let fem = fem_blade();
     let fr = gale::kernel::aero::blade_frame(&m.params, std::f32::consts::FRAC_PI_2);
     let g = 9.80665;
     let gx = -g * fr.nrm[2] as f64;
@@ -559,28 +564,15 @@ fn flexible_blade_sags_as_the_fem_blade() {
 /// frequency rises from the parked one by the stiffening.
 #[test]
 fn spinning_blade_flaps_at_the_stiffened_frequency() {
-    let settings = StructureSettings {
-        tower_modes: 0,
-        drivetrain_torsion: false,
-        gen_locked: true,
-        blade_modes: 3,
-        tower_torsion: true,
-    };
     let dt = 0.01;
     let steps = 3000;
-    let mut m = model(dt, settings, AERO_NONE, steps);
+    let mut m = held_blades(dt, steps);
     structural(&mut m);
-    m.params.n_dof = 0;
     for md in m.params.blade_modes.iter_mut() {
         md.c = 0.0;
     }
     let om = 12.1 * std::f64::consts::PI / 30.0;
-    let turbine = Turbine::nrel5mw();
-    let fem = gale::structure::turbine::blade_fem(
-        &turbine,
-        gale::structure::turbine::BLADE_MAX_ELEMENT_M,
-    )
-    .unwrap();
+    let fem = fem_blade();
     let full = gale::structure::generalized_eigen(&fem.stiffness_at(om), &fem.m, "blade").unwrap();
     let parked = gale::structure::generalized_eigen(&fem.k, &fem.m, "blade").unwrap();
     let md =

@@ -180,18 +180,7 @@ pub fn run(args: &Args) -> Result<()> {
         "--wind: expected a positive speed (m/s)"
     );
     let turbine = Turbine::load(&args.turbine)?;
-    let model = build(
-        &turbine,
-        &StepSettings {
-            dt: 0.0125,
-            controller_dt: 0.0125,
-            decimation: 1,
-            chunk_samples: 1,
-            wind: None,
-            aero: gale::model::AeroSettings::default(),
-            structure: gale::model::StructureSettings::default(),
-        },
-    )?;
+    let model = build(&turbine, &StepSettings::default())?;
     if let Some(path) = &args.compare {
         return compare(args, &model, path);
     }

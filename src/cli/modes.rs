@@ -99,7 +99,7 @@ pub fn run(args: &Args) -> Result<()> {
 
 /// `gale modes --coupled`: the parked coupled turbine's natural modes.
 fn coupled(turbine: &Turbine, args: &Args) -> Result<()> {
-    use gale::model::{AeroSettings, StepSettings, StructureSettings, build, linear};
+    use gale::model::{StepSettings, StructureSettings, build, linear};
     let structure = StructureSettings {
         gen_locked: true,
         tower_torsion: !args.no_tower_torsion,
@@ -108,13 +108,8 @@ fn coupled(turbine: &Turbine, args: &Args) -> Result<()> {
     let m = build(
         turbine,
         &StepSettings {
-            dt: 0.0125,
-            controller_dt: 0.0125,
-            decimation: 1,
-            chunk_samples: 1,
-            wind: None,
-            aero: AeroSettings::default(),
             structure,
+            ..StepSettings::default()
         },
     )?;
     let rows: Vec<ModeRow> = linear::natural_modes(&m, 0.0, 0.0, 0.0)

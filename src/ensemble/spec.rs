@@ -506,25 +506,21 @@ impl Spec {
                 ));
             }
         }
-        if !(1..=crate::kernel::types::MAX_TOWER_MODES).contains(&self.model.tower_modes) {
-            return Err(bad(
+        for (key, n, most) in [
+            (
                 "model.tower_modes",
-                format!(
-                    "expected 1..={}, found {}",
-                    crate::kernel::types::MAX_TOWER_MODES,
-                    self.model.tower_modes
-                ),
-            ));
-        }
-        if !(1..=crate::kernel::types::MAX_BLADE_MODES).contains(&self.model.blade_modes) {
-            return Err(bad(
+                self.model.tower_modes,
+                crate::kernel::types::MAX_TOWER_MODES,
+            ),
+            (
                 "model.blade_modes",
-                format!(
-                    "expected 1..={}, found {}",
-                    crate::kernel::types::MAX_BLADE_MODES,
-                    self.model.blade_modes
-                ),
-            ));
+                self.model.blade_modes,
+                crate::kernel::types::MAX_BLADE_MODES,
+            ),
+        ] {
+            if !(1..=most).contains(&n) {
+                return Err(bad(key, format!("expected 1..={most}, found {n}")));
+            }
         }
         if let Err((key, message)) = self.aero.validate() {
             return Err(bad(key, message));

@@ -86,6 +86,23 @@ pub struct StepSettings {
     pub structure: StructureSettings,
 }
 
+impl Default for StepSettings {
+    /// The 0.0125 s step of the NREL 5-MW ensembles with the controller at the same step, a
+    /// sample every step, one sample per chunk, steady wind, and the default aerodynamics and
+    /// structure: the settings of tools that build a model without stepping it far.
+    fn default() -> Self {
+        StepSettings {
+            dt: 0.0125,
+            controller_dt: 0.0125,
+            decimation: 1,
+            chunk_samples: 1,
+            wind: None,
+            aero: AeroSettings::default(),
+            structure: StructureSettings::default(),
+        }
+    }
+}
+
 /// The grid of a full wind field as the kernels sample it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WindLayout {

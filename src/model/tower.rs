@@ -47,6 +47,20 @@ impl Default for StructureSettings {
     }
 }
 
+impl StructureSettings {
+    /// Everything rigid: no tower modes, one rigid shaft, rigid blades, generator free (the
+    /// rotor-only model of the aerodynamic tests and benchmarks).
+    pub fn rigid() -> Self {
+        StructureSettings {
+            tower_modes: 0,
+            drivetrain_torsion: false,
+            gen_locked: false,
+            blade_modes: 0,
+            tower_torsion: true,
+        }
+    }
+}
+
 /// The tower part of the kernel data.
 #[derive(Clone, Debug)]
 pub struct TowerData {

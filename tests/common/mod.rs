@@ -79,14 +79,9 @@ pub fn prepared(text: &str) -> Prepared {
 /// Kernel data of the built-in NREL 5-MW at a 0.0125 s step (for tests of the physics that do
 /// not step in time).
 pub fn nrel5mw_model() -> gale::model::ModelData {
-    let s = gale::model::StepSettings {
-        dt: 0.0125,
-        controller_dt: 0.0125,
-        decimation: 1,
-        chunk_samples: 1,
-        wind: None,
-        aero: gale::model::AeroSettings::default(),
-        structure: gale::model::StructureSettings::default(),
-    };
-    gale::model::build(&gale::turbine::Turbine::nrel5mw(), &s).expect("model")
+    gale::model::build(
+        &gale::turbine::Turbine::nrel5mw(),
+        &gale::model::StepSettings::default(),
+    )
+    .expect("model")
 }
