@@ -82,7 +82,7 @@ pub const CHANNELS: [Channel; N_CHANNELS] = [
     Channel {
         name: "RootMxc1",
         units: "kN-m",
-        description: "blade 1 root in-plane moment (about the blade's normal n) by force summation: aerodynamic, gravity and inertial loads of the rigid blade; aerodynamic part positive driving the rotor",
+        description: "blade 1 root in-plane moment (about the blade's normal n) by force summation: aerodynamic, gravity and inertial loads of the blade in its rigid-body and elastic motion; aerodynamic part positive driving the rotor",
         family: Family::Blade,
     },
     Channel {
