@@ -62,6 +62,22 @@ fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 34>, 
     outputs[base + 25u] = tip.y;
 }
 
+fn rk4_stage(dt: f32, stage: u32) -> vec3<f32> {
+    var frac = 0.5;
+    var h = 0.5 * dt;
+    var weight = 2.0;
+    if stage == 0u {
+        frac = 0.0;
+        weight = 1.0;
+    } else if stage == 2u {
+        h = dt;
+    } else if stage == 3u {
+        frac = 1.0;
+        weight = 1.0;
+    }
+    return vec3<f32>(frac, h, weight);
+}
+
 fn field_time(p: Params, d: Dispatch, step: u32, frac: f32) -> f32 {
     return (f32(step) * p.dt + frac * p.dt) / p.wind_dt - f32(d.wind_slice0);
 }
@@ -103,18 +119,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         var ys = y0;
         var ksum = array<f32, 34>();
         for (var stage = 0u; stage < 4u; stage++) {
-            var frac = 0.5;
-            var h = 0.5 * dt;
-            var weight = 2.0;
-            if stage == 0u {
-                frac = 0.0;
-                weight = 1.0;
-            } else if stage == 2u {
-                h = dt;
-            } else if stage == 3u {
-                frac = 1.0;
-                weight = 1.0;
-            }
+            let rs = rk4_stage(dt, stage);
+            let frac = rs.x;
+            let h = rs.y;
+            let weight = rs.z;
             var xt = 0.0;
             if p.wind_mode == 1u {
                 xt = field_time(p, d, gstep, frac);

@@ -33,6 +33,15 @@ pub fn make_stepper(
     if choice == BackendChoice::Cpu {
         return Ok(cpu());
     }
+    if prep.model.fem_tower.is_some() {
+        if choice == BackendChoice::Gpu {
+            return Err(RunError::Gpu(
+                "the FEM tower (model.tower = \"fem\") runs on the CPU only; use --backend cpu or auto".into(),
+            ));
+        }
+        note("the FEM tower (model.tower = \"fem\") runs on the CPU only; running on the CPU");
+        return Ok(cpu());
+    }
     match GpuContext::new().and_then(|ctx| {
         GpuStepper::new(
             ctx,

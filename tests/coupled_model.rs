@@ -128,6 +128,7 @@ fn parked_frequencies() {
         gen_locked: true,
         blade_modes: 3,
         tower_torsion: false,
+        tower_fem: false,
     };
     let mut m = model(dt, settings, AERO_NONE, 1);
     structural(&mut m);

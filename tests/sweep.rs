@@ -295,7 +295,7 @@ fn bad_specs_name_the_key() {
         ("[wohler]\nRootMyc1 = 0", "wohler"),
         ("[model]\nblades = \"beamdyn\"", "model.blades"),
         ("[model]\nblade_modes = 4", "model.blade_modes"),
-        ("[model]\ntower = \"fem\"", "model.tower"),
+        ("[model]\ntower = \"beam\"", "model.tower"),
         ("[model]\ntower_modes = 7", "model.tower_modes"),
         ("[model]\ndrivetrain = \"geared\"", "model.drivetrain"),
         ("[aero]\nshear = \"cubic\"", "aero.shear"),

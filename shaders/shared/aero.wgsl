@@ -281,15 +281,20 @@ struct TowerDrag {
     modal: array<f32, 6>,
 }
 
+fn node_drag(p: Params, wbase: u32, node: TowerNode, x_t: f32, v0: f32) -> vec2<f32> {
+    let w = undisturbed_wind(p, wbase, vec3<f32>(0.0, 0.0, node.z), x_t, v0);
+    let uh = sqrt(w.x * w.x + w.y * w.y);
+    let c = 0.5 * p.rho * node.cd * node.d * uh * node.dz;
+    return vec2<f32>(c * w.x, c * w.y);
+}
+
 fn tower_drag(p: Params, wbase: u32, x_t: f32, v0: f32) -> TowerDrag {
     var out = TowerDrag(vec4<f32>(0.0, 0.0, 0.0, 0.0), array<f32, 6>());
     for (var i = 0u; i < p.n_tower; i++) {
         let node = tower[i];
-        let w = undisturbed_wind(p, wbase, vec3<f32>(0.0, 0.0, node.z), x_t, v0);
-        let uh = sqrt(w.x * w.x + w.y * w.y);
-        let c = 0.5 * p.rho * node.cd * node.d * uh * node.dz;
-        let fx = c * w.x;
-        let fy = c * w.y;
+        let fd = node_drag(p, wbase, node, x_t, v0);
+        let fx = fd.x;
+        let fy = fd.y;
         out.loads.x += fx;
         out.loads.y += fy;
         out.loads.z -= fy * node.z;

@@ -31,6 +31,18 @@ struct Solved {
     accb: array<f32, 9>,
 }
 
+struct Forces {
+    loads: RotorLoads,
+    drag: vec4<f32>,
+    f: array<f32, 8>,
+    fb: array<f32, 9>,
+    c: Coupling,
+    spin: vec2<f32>,
+    top_disp: vec3<f32>,
+    shaft: f32,
+    q_aero: f32,
+}
+
 fn pack(s: InstanceState) -> array<f32, 34> {
     var y = array<f32, 34>();
     y[0] = s.azimuth;
@@ -255,6 +267,12 @@ fn spin_inertia(p: Params, y: array<f32, 34>, pitch: f32) -> vec2<f32> {
 }
 
 fn evaluate(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 34>, pitch: f32, gen_tq: f32, x_t: f32, stage: u32) -> Evaluation {
+    let fo = forces(p, wind_speed, wbase, abase, y, pitch, gen_tq, x_t, stage);
+    let sol = solve(p, fo.c, p.n_dof, blade_dof(p), p.n_tower_modes, 2.0 * fo.spin.x, fo.f, fo.fb);
+    return finish(p, y, fo, sol, pitch);
+}
+
+fn forces(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 34>, pitch: f32, gen_tq: f32, x_t: f32, stage: u32) -> Forces {
     let nt = p.n_tower_modes;
     let nbm = p.n_blade_modes;
     let nbd = blade_dof(p);
@@ -306,7 +324,7 @@ fn evaluate(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 34
     let torsion = p.drivetrain == DRIVETRAIN_TORSION;
     let q_aero = dot3(loads.moment, e);
     let tors_rate = y[3];
-    var shaft = p.dt_stiffness * y[2] + p.dt_damping * tors_rate;
+    let shaft = p.dt_stiffness * y[2] + p.dt_damping * tors_rate;
     var f = array<f32, 8>();
     for (var i = 0u; i < nt; i++) {
         let md = p.tower_modes[i];
@@ -364,7 +382,20 @@ fn evaluate(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 34
             f[nt] += y[4u + MAX_TOWER_MODES + i] * gyro;
         }
     }
-    let sol = solve(p, c, n_dof, nbd, nt, 2.0 * spin.x, f, fb);
+    return Forces(loads, td.loads, f, fb, c, spin, u, shaft, q_aero);
+}
+
+fn finish(p: Params, y: array<f32, 34>, fo: Forces, sol: Solved, pitch: f32) -> Evaluation {
+    let nt = p.n_tower_modes;
+    let nbm = p.n_blade_modes;
+    let e = shaft_axis(p);
+    let torsion = p.drivetrain == DRIVETRAIN_TORSION;
+    let n_dof = p.n_dof;
+    let rotor_free = n_dof > nt;
+    let tors_rate = y[3];
+    var shaft = fo.shaft;
+    let cp = cos(pitch);
+    let sp = sin(pitch);
     let acc = sol.acc;
     let blade_acc = sol.accb;
     var dy = array<f32, 34>();
@@ -396,7 +427,7 @@ fn evaluate(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 34
     let gen_acc = p.gear_ratio * gen_rel + roll_acc;
     let spin_moment = p.inertia_rotor * (dy[1] + roll_acc) + p.inertia_gen * gen_acc;
     if !torsion {
-        shaft = q_aero - p.inertia_rotor * (dy[1] + roll_acc);
+        shaft = fo.q_aero - p.inertia_rotor * (dy[1] + roll_acc);
     }
     var hub_acc = vec3<f32>(0.0, 0.0, 0.0);
     var nacelle_acc = vec3<f32>(0.0, 0.0, 0.0);
@@ -424,7 +455,7 @@ fn evaluate(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 34
             }
         }
     }
-    return Evaluation(dy, loads, td.loads, acc, u, shaft, spin_moment, hub_acc, nacelle_acc, blade_acc, flex_force, flex_moment, pitch);
+    return Evaluation(dy, fo.loads, fo.drag, acc, fo.top_disp, shaft, spin_moment, hub_acc, nacelle_acc, blade_acc, flex_force, flex_moment, pitch);
 }
 
 fn blade_root_moments(p: Params, ev: Evaluation, y: array<f32, 34>, b: u32) -> vec2<f32> {

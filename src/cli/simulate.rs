@@ -39,9 +39,19 @@ pub struct SimulateArgs {
     /// RK4 step (s).
     #[arg(long, default_value_t = 0.0125)]
     pub dt: f64,
+    /// Controller step (s), a whole multiple of `--dt`; `--dt` if absent.
+    #[arg(long)]
+    pub controller_dt: Option<f64>,
     /// Integrator steps between written samples (-).
     #[arg(long, default_value_t = 4)]
     pub decimation: u32,
+    /// Tower model: `modal`, `rigid` or `fem` (the full FEM beam, CPU only, with a small
+    /// `--dt`).
+    #[arg(long, default_value = "modal")]
+    pub tower: String,
+    /// Modes of the modal tower (-), 1..6.
+    #[arg(long, default_value_t = 5)]
+    pub tower_modes: usize,
     /// Where to run.
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,
@@ -123,12 +133,20 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
         args.dt,
         args.decimation
     );
+    if let Some(c) = args.controller_dt {
+        text += &format!("controller_dt_s = {c}\n");
+    }
     if let Some(seed) = args.turbulence {
         text += &format!(
             "sweep_seed = {seed}\nturbulence_class = {}\n",
             toml_str(&args.class)
         );
     }
+    text += &format!(
+        "[model]\ntower = {}\ntower_modes = {}\n",
+        toml_str(&args.tower),
+        args.tower_modes
+    );
     if let Some(bts) = &args.bts {
         let path = std::fs::canonicalize(bts)
             .with_context(|| format!("--bts {}: cannot read the file", bts.display()))?;

@@ -1,12 +1,14 @@
 //! The CPU stepper: every instance through the CPU twin of the step kernel, rayon across
 //! instances. Each instance is independent, so the thread count changes who computes an
-//! instance, never what is computed.
+//! instance, never what is computed. A model with the FEM tower (`model::fem_tower`) steps
+//! here too, each instance with its FEM DOFs beside the kernel states.
 
 use rayon::prelude::*;
 
 use crate::kernel::step::step_instance;
 use crate::kernel::types::{CaseInput, Dispatch, InstanceState, N_CHANNELS};
 use crate::model::ModelData;
+use crate::model::fem_tower::FemState;
 
 use super::runner::{RunError, Stepper};
 
@@ -16,6 +18,8 @@ pub struct CpuStepper {
     cases: Vec<CaseInput>,
     states: Vec<InstanceState>,
     aero: Vec<f32>,
+    /// The FEM tower's DOFs of every instance (empty without a FEM tower).
+    fem: Vec<FemState>,
 }
 
 impl CpuStepper {
@@ -27,11 +31,17 @@ impl CpuStepper {
         states: Vec<InstanceState>,
         aero: Vec<f32>,
     ) -> CpuStepper {
+        let fem = cases
+            .iter()
+            .zip(&states)
+            .filter_map(|(c, s)| crate::model::initial_fem(&model, c.wind_speed, s))
+            .collect();
         CpuStepper {
             model,
             cases,
             states,
             aero,
+            fem,
         }
     }
 }
@@ -42,7 +52,12 @@ impl Stepper for CpuStepper {
     }
 
     fn device(&self) -> String {
-        format!("CPU, {} rayon threads", rayon::current_num_threads())
+        let fem = if self.model.fem_tower.is_some() {
+            ", FEM tower"
+        } else {
+            ""
+        };
+        format!("CPU, {} rayon threads{fem}", rayon::current_num_threads())
     }
 
     fn advance(&mut self, d: &Dispatch, wind: &[f32], out: &mut [f32]) -> Result<(), RunError> {
@@ -64,16 +79,27 @@ impl Stepper for CpuStepper {
                 .map(|_| <&mut [f32]>::default())
                 .collect()
         };
-        self.states
+        let wind_of =
+            |i: usize| &wind[(i * per_wind).min(wind.len())..((i + 1) * per_wind).min(wind.len())];
+        let instances = self
+            .states
             .par_iter_mut()
             .zip(self.cases.par_iter())
             .zip(out.par_chunks_mut(per))
             .zip(aero_parts.into_par_iter())
-            .enumerate()
-            .for_each(|(i, (((s, c), o), a))| {
-                let w = &wind[(i * per_wind).min(wind.len())..((i + 1) * per_wind).min(wind.len())];
-                step_instance(&buffers, c, w, a, s, d, o)
-            });
+            .enumerate();
+        match &m.fem_tower {
+            Some(fem) => {
+                instances
+                    .zip(self.fem.par_iter_mut())
+                    .for_each(|((i, (((s, c), o), a)), f)| {
+                        fem.step_instance(&buffers, c, wind_of(i), a, s, f, d, o)
+                    })
+            }
+            None => instances.for_each(|(i, (((s, c), o), a))| {
+                step_instance(&buffers, c, wind_of(i), a, s, d, o)
+            }),
+        }
         Ok(())
     }
 

@@ -120,7 +120,8 @@ impl Default for TurbulenceSpec {
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelSpec {
-    /// Tower model: `modal` (default) or `rigid`.
+    /// Tower model: `modal` (default), `rigid`, or `fem` (the full FEM beam in the time domain,
+    /// CPU only; its highest modes need a small `dt_s`).
     #[serde(default = "modal")]
     pub tower: String,
     /// Tower modes of the modal tower (-), 1..=6; the default 5 reaches the second fore-aft
@@ -190,6 +191,7 @@ impl ModelSpec {
                 0
             },
             tower_torsion: self.tower_torsion,
+            tower_fem: self.tower == "fem",
         }
     }
 }
@@ -487,7 +489,11 @@ impl Spec {
             }
         }
         for (key, value, allowed) in [
-            ("model.tower", &self.model.tower, &["modal", "rigid"][..]),
+            (
+                "model.tower",
+                &self.model.tower,
+                &["modal", "rigid", "fem"][..],
+            ),
             ("model.blades", &self.model.blades, &["modal", "rigid"][..]),
             (
                 "model.drivetrain",

@@ -35,6 +35,9 @@ pub enum GpuError {
     /// Reading results back failed.
     #[error("GPU readback failed: {0}")]
     Readback(String),
+    /// The model has a part the GPU kernels do not step.
+    #[error("not available on the GPU: {0}")]
+    Unsupported(String),
 }
 
 /// A device and its queue.

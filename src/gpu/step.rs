@@ -114,6 +114,11 @@ impl GpuStepper {
         states: &[InstanceState],
         aero: &[f32],
     ) -> Result<GpuStepper, GpuError> {
+        if model.fem_tower.is_some() {
+            return Err(GpuError::Unsupported(
+                "the FEM tower (model.tower = \"fem\") runs on the CPU only".into(),
+            ));
+        }
         let n = cases.len() as u32;
         let out_len = (n as u64) * model.params.chunk_samples as u64 * N_CHANNELS as u64 * 4;
         let source = super::shaders::step_source();

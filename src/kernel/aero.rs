@@ -394,6 +394,15 @@ pub fn stage_update(p: &Params, aero: &mut [f32], j: usize, stage: u32, dt: f32,
     }
 }
 
+/// Drag `[fx, fy]` (N) on the tower strip of `node` in the undisturbed wind at field time
+/// `x_t` (steady wind of `v0` m/s in steady mode): ½ ρ C_d d |u| u dz.
+pub fn node_drag(p: &Params, wind: &[f32], node: &TowerNode, x_t: f32, v0: f32) -> [f32; 2] {
+    let w = undisturbed_wind(p, wind, [0.0, 0.0, node.z], x_t, v0);
+    let uh = (w[0] * w[0] + w[1] * w[1]).sqrt();
+    let c = 0.5 * p.rho * node.cd * node.d * uh * node.dz;
+    [c * w[0], c * w[1]]
+}
+
 /// Drag of the tower in the undisturbed wind, from ½ ρ C_d D |u_h| u per unit height (u_h the
 /// horizontal wind) at the tower nodes with their trapezoidal weights: force along x and y
 /// (N) and moment about the tower base about x and y (N·m), `[fx, fy, mx, my]`. The
@@ -409,11 +418,7 @@ pub fn tower_drag(
     let mut out = [0.0f32; 4];
     for i in 0..p.n_tower as usize {
         let node = m.tower[i];
-        let w = undisturbed_wind(p, wind, [0.0, 0.0, node.z], x_t, v0);
-        let uh = (w[0] * w[0] + w[1] * w[1]).sqrt();
-        let c = 0.5 * p.rho * node.cd * node.d * uh * node.dz;
-        let fx = c * w[0];
-        let fy = c * w[1];
+        let [fx, fy] = node_drag(p, wind, &node, x_t, v0);
         out[0] += fx;
         out[1] += fy;
         out[2] -= fy * node.z;

@@ -129,6 +129,31 @@ pub struct Coupling {
     pub db: [[f32; N_BLADE_DOF]; MAX_DOF],
 }
 
+/// The generalized forces of one evaluation, before the mass matrix is solved: what
+/// [`forces`] hands to the solve and to [`finish`].
+#[derive(Clone, Copy, Debug)]
+pub struct Forces {
+    /// Aerodynamic loads on the rotor.
+    pub loads: RotorLoads,
+    /// Tower drag `[fx, fy, mx, my]` (N, N·m about the base).
+    pub drag: [f32; 4],
+    /// Generalized forces on the mass-matrix DOFs (tower modes, rotor, generator), velocity
+    /// terms included (N·m per modal unit, N·m).
+    pub f: [f32; MAX_DOF],
+    /// Generalized forces on the blade coordinates (N·m per modal unit).
+    pub fb: [f32; N_BLADE_DOF],
+    /// The azimuth-dependent coupling of the mass matrix.
+    pub c: Coupling,
+    /// `[G, Ġ]` of [`spin_inertia`] (kg·m², kg·m²/s).
+    pub spin: [f32; 2],
+    /// Tower-top translation (m).
+    pub top_disp: [f32; 3],
+    /// Drivetrain spring and damper torque (N·m).
+    pub shaft: f32,
+    /// Aerodynamic torque about the shaft (N·m).
+    pub q_aero: f32,
+}
+
 /// The vectors of blade mode `j` in the ground frame for blade axes `ax` (see
 /// `aero::blade_axes`): `[g, h, s]` = the mode's Σ L, Σ r L and Σ s L along the axes.
 pub fn mode_vectors(p: &Params, ax: &[[f32; 3]; 2], j: usize) -> [[f32; 3]; 3] {
@@ -375,7 +400,7 @@ pub fn spin_inertia(p: &Params, y: &[f32; N_STATE], pitch: f32) -> [f32; 2] {
 
 /// Evaluates the equations of motion at state `y` with the held pitch (rad) and generator
 /// torque (N·m on the high-speed shaft); the aerodynamic element states advance as `stage`
-/// says (see `aero::rotor_loads`).
+/// says (see `aero::rotor_loads`): [`forces`], the mass matrix solved, then [`finish`].
 #[allow(clippy::too_many_arguments)]
 pub fn evaluate(
     m: &Buffers,
@@ -388,6 +413,37 @@ pub fn evaluate(
     x_t: f32,
     stage: u32,
 ) -> Evaluation {
+    let p = m.p;
+    let fo = forces(m, wind_speed, wind, aero, y, pitch, gen_tq, x_t, stage);
+    let nt = p.n_tower_modes as usize;
+    let (acc, blade_acc) = solve(
+        p,
+        &fo.c,
+        p.n_dof as usize,
+        blade_dof(p),
+        nt,
+        2.0 * fo.spin[0],
+        &fo.f,
+        &fo.fb,
+    );
+    finish(p, y, &fo, &acc, &blade_acc, pitch)
+}
+
+/// The generalized forces at state `y` with the held pitch (rad) and generator torque (N·m
+/// on the high-speed shaft): the first half of [`evaluate`]. The aerodynamic element states
+/// advance as `stage` says (see `aero::rotor_loads`).
+#[allow(clippy::too_many_arguments)]
+pub fn forces(
+    m: &Buffers,
+    wind_speed: f32,
+    wind: &[f32],
+    aero: &mut [f32],
+    y: &[f32; N_STATE],
+    pitch: f32,
+    gen_tq: f32,
+    x_t: f32,
+    stage: u32,
+) -> Forces {
     let p = m.p;
     let nt = p.n_tower_modes as usize;
     let nbm = p.n_blade_modes as usize;
@@ -438,7 +494,7 @@ pub fn evaluate(
     let torsion = p.drivetrain == DRIVETRAIN_TORSION;
     let q_aero = dot(loads.moment, e);
     let tors_rate = y[3];
-    let mut shaft = p.dt_stiffness * y[2] + p.dt_damping * tors_rate;
+    let shaft = p.dt_stiffness * y[2] + p.dt_damping * tors_rate;
     let mut f = [0.0f32; MAX_DOF];
     for i in 0..nt {
         let md = p.tower_modes[i];
@@ -497,7 +553,40 @@ pub fn evaluate(
             f[nt] += y[4 + MAX_TOWER_MODES + i] * gyro;
         }
     }
-    let (acc, blade_acc) = solve(p, &c, n_dof, nbd, nt, 2.0 * spin[0], &f, &fb);
+    Forces {
+        loads,
+        drag,
+        f,
+        fb,
+        c,
+        spin,
+        top_disp: u,
+        shaft,
+        q_aero,
+    }
+}
+
+/// The state derivative and the loads at state `y` from the forces `fo` and the solved
+/// accelerations of the mass-matrix DOFs `acc` and of the blade coordinates `blade_acc`: the
+/// second half of [`evaluate`].
+pub fn finish(
+    p: &Params,
+    y: &[f32; N_STATE],
+    fo: &Forces,
+    acc: &[f32; MAX_DOF],
+    blade_acc: &[f32; N_BLADE_DOF],
+    pitch: f32,
+) -> Evaluation {
+    let nt = p.n_tower_modes as usize;
+    let nbm = p.n_blade_modes as usize;
+    let e = shaft_axis(p);
+    let torsion = p.drivetrain == DRIVETRAIN_TORSION;
+    let n_dof = p.n_dof as usize;
+    let rotor_free = n_dof > nt;
+    let tors_rate = y[3];
+    let mut shaft = fo.shaft;
+    let cp = pitch.cos();
+    let sp = pitch.sin();
     let mut dy = [0.0f32; N_STATE];
     dy[0] = y[1];
     if rotor_free {
@@ -528,7 +617,7 @@ pub fn evaluate(
     let gen_acc = p.gear_ratio * gen_rel + roll_acc;
     let spin_moment = p.inertia_rotor * (dy[1] + roll_acc) + p.inertia_gen * gen_acc;
     if !torsion {
-        shaft = q_aero - p.inertia_rotor * (dy[1] + roll_acc);
+        shaft = fo.q_aero - p.inertia_rotor * (dy[1] + roll_acc);
     }
     let mut hub_acc = [0.0f32; 3];
     let mut nacelle_acc = [0.0f32; 3];
@@ -559,15 +648,15 @@ pub fn evaluate(
     }
     Evaluation {
         dy,
-        loads,
-        drag,
-        acc,
-        top_disp: u,
+        loads: fo.loads,
+        drag: fo.drag,
+        acc: *acc,
+        top_disp: fo.top_disp,
         shaft_torque: shaft,
         spin_moment,
         hub_acc,
         nacelle_acc,
-        blade_acc,
+        blade_acc: *blade_acc,
         flex_force,
         flex_moment,
         pitch,

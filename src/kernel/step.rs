@@ -81,6 +81,25 @@ pub fn field_time(p: &Params, d: &Dispatch, step: u32, frac: f32) -> f32 {
     (step as f32 * p.dt + frac * p.dt) / p.wind_dt - d.wind_slice0 as f32
 }
 
+/// Stage `stage` (0..4) of a classical RK4 step of `dt` (s), as `[frac, h, weight]`: the
+/// stage's time as a fraction of the step (-), the step from the start of the step to the
+/// next stage's state (s), and the stage derivative's weight in the sum (-).
+pub fn rk4_stage(dt: f32, stage: u32) -> [f32; 3] {
+    let mut frac = 0.5f32;
+    let mut h = 0.5 * dt;
+    let mut weight = 2.0f32;
+    if stage == 0 {
+        frac = 0.0;
+        weight = 1.0;
+    } else if stage == 2 {
+        h = dt;
+    } else if stage == 3 {
+        frac = 1.0;
+        weight = 1.0;
+    }
+    [frac, h, weight]
+}
+
 /// Advances one instance over the steps of a dispatch; `out` is this instance's slice of the
 /// output buffer (`chunk_samples * N_CHANNELS` values), `wind` its slice of the wind buffer
 /// (empty in steady mode), `aero` its slice of the aerodynamic-state buffer (`aero_stride`
@@ -119,18 +138,7 @@ pub fn step_instance(
         let mut ys = y0;
         let mut ksum = [0.0f32; N_STATE];
         for stage in 0..4u32 {
-            let mut frac = 0.5f32;
-            let mut h = 0.5 * dt;
-            let mut weight = 2.0f32;
-            if stage == 0 {
-                frac = 0.0;
-                weight = 1.0;
-            } else if stage == 2 {
-                h = dt;
-            } else if stage == 3 {
-                frac = 1.0;
-                weight = 1.0;
-            }
+            let [frac, h, weight] = rk4_stage(dt, stage);
             let mut xt = 0.0f32;
             if p.wind_mode == 1 {
                 xt = field_time(p, d, step, frac);

@@ -22,6 +22,7 @@ fn quasi_steady(p: &Params) -> Params {
 }
 
 use super::ModelData;
+use super::fem_tower::FemState;
 
 /// User-set initial conditions, overriding the steady operating point (as ElastoDyn's
 /// `RotSpeed` and `BlPitch` do).
@@ -173,24 +174,19 @@ pub fn initial_state(m: &ModelData, wind: f32, over: &InitialOverride) -> Instan
             p: &steady,
             ..m.buffers()
         };
-        let loads = rotor_loads(
-            &buffers,
-            &[],
-            &mut [],
-            &RotorInput {
-                wind_speed: wind,
-                omega: s.omega,
-                pitch,
-                stage: STAGE_READ,
-                ..RotorInput::default()
-            },
-        );
+        let loads = steady_loads(&buffers, wind, s.omega, pitch);
         let mut drag = [0.0f32; MAX_TOWER_MODES];
         if (p.aero_flags & AERO_TOWER_DRAG) != 0 {
             tower_drag(&buffers, &[], 0.0, wind, &mut drag);
         }
-        for (i, d) in drag.iter().enumerate().take(nt) {
-            s.q[i] = modal_load(p, &loads, *d, i) / p.tower_modes[i].w2;
+        if let (Some(fem), Some(st)) = (&m.fem_tower, initial_fem(m, wind, &s)) {
+            for (q, &i) in s.q.iter_mut().zip(&fem.top) {
+                *q = st.x[i] as f32;
+            }
+        } else {
+            for (i, d) in drag.iter().enumerate().take(nt) {
+                s.q[i] = modal_load(p, &loads, *d, i) / p.tower_modes[i].w2;
+            }
         }
         for b in (0..p.n_blades as usize).filter(|_| nbm > 0) {
             s.bq[b * MAX_BLADE_MODES..b * MAX_BLADE_MODES + nbm]
@@ -198,6 +194,42 @@ pub fn initial_state(m: &ModelData, wind: f32, over: &InitialOverride) -> Instan
         }
     }
     s
+}
+
+/// Quasi-steady aerodynamic loads of the rotor at azimuth 0 in the steady wind `wind` (m/s)
+/// at rotor speed `omega` (rad/s) and pitch (rad); `buffers` hold quasi-steady parameters.
+fn steady_loads(buffers: &Buffers, wind: f32, omega: f32, pitch: f32) -> RotorLoads {
+    rotor_loads(
+        buffers,
+        &[],
+        &mut [],
+        &RotorInput {
+            wind_speed: wind,
+            omega,
+            pitch,
+            stage: STAGE_READ,
+            ..RotorInput::default()
+        },
+    )
+}
+
+/// The FEM tower's initial state for an instance starting from `s` in the mean wind `wind`
+/// (m/s): at rest at its static deflection under the quasi-steady rotor loads, the tower-top
+/// body's weight and the tower drag (as `initial_state` sets the modal tower); `None` without
+/// a FEM tower.
+pub fn initial_fem(m: &ModelData, wind: f32, s: &InstanceState) -> Option<FemState> {
+    let fem = m.fem_tower.as_ref()?;
+    let steady = quasi_steady(&m.params);
+    let buffers = Buffers {
+        p: &steady,
+        ..m.buffers()
+    };
+    let loads = steady_loads(&buffers, wind, s.omega, s.pitch);
+    let x = fem.static_deflection(&buffers, &loads, wind);
+    Some(FemState {
+        v: nalgebra::DVector::zeros(x.len()),
+        x,
+    })
 }
 
 /// Static deflection of blade `b` (modal units, `n_blade_modes` values) under the aerodynamic

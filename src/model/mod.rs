@@ -8,11 +8,12 @@
 
 pub mod blade;
 pub mod channels;
+pub mod fem_tower;
 mod initial;
 pub mod linear;
 pub mod tower;
 
-pub use initial::{InitialOverride, initial_aero, initial_state, steady_state};
+pub use initial::{InitialOverride, initial_aero, initial_fem, initial_state, steady_state};
 pub use tower::StructureSettings;
 
 use crate::kernel::types::{
@@ -168,6 +169,9 @@ pub struct ModelData {
     pub tower_labels: Vec<String>,
     /// Labels of the kept modes of one blade, in order (`flap 1` …).
     pub blade_labels: Vec<String>,
+    /// The FEM tower when the tower is modelled in the time domain by its FEM beam (CPU only);
+    /// the kernel's six tower coordinates are then its top node's DOFs.
+    pub fem_tower: Option<std::sync::Arc<fem_tower::FemTower>>,
 }
 
 impl ModelData {
@@ -227,12 +231,23 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         }
     }
     let mut tower = tower_nodes(turbine);
-    let tdata = tower::tower_data(
-        turbine,
-        s.structure.tower_modes,
-        s.structure.tower_torsion,
-        &mut tower,
-    )?;
+    let (tdata, fem_beam) = if s.structure.tower_fem {
+        let (data, beam) = fem_tower::pseudo_modes(turbine)?;
+        (data, Some(beam))
+    } else {
+        let data = tower::tower_data(
+            turbine,
+            s.structure.tower_modes,
+            s.structure.tower_torsion,
+            &mut tower,
+        )?;
+        (data, None)
+    };
+    let n_tower_modes = if fem_beam.is_some() {
+        crate::kernel::types::MAX_TOWER_MODES
+    } else {
+        s.structure.tower_modes
+    };
     let dtr = &turbine.drivetrain;
     if s.structure.drivetrain_torsion && dtr.torsional_stiffness_nm_rad.is_none() {
         return Err(ModelError::Setting {
@@ -243,7 +258,7 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
     }
     let tilt = turbine.rotor.shaft_tilt_deg.to_radians();
     let shaft = [tilt.cos(), 0.0, -tilt.sin()];
-    let roll: Vec<f64> = tdata.modes[..s.structure.tower_modes]
+    let roll: Vec<f64> = tdata.modes[..n_tower_modes]
         .iter()
         .map(|m| m.rx as f64 * shaft[0] + m.rz as f64 * shaft[2])
         .collect();
@@ -255,6 +270,22 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         &s.structure,
     );
     let mass0 = tower::packed(&mass)?;
+    let fem = match &fem_beam {
+        Some(beam) => {
+            let f = fem_tower::FemTower::new(beam, &mass, &tower)?;
+            if s.dt > f.max_stable_dt {
+                return Err(ModelError::Setting {
+                    field: "dt_s",
+                    message: format!(
+                        "the FEM tower's highest mode is {:.0} Hz, so RK4 needs dt_s <= {:.3e} s; found {} s (the modal tower runs at 0.0125 s)",
+                        f.highest_hz, f.max_stable_dt, s.dt
+                    ),
+                });
+            }
+            Some(std::sync::Arc::new(f))
+        }
+        None => None,
+    };
     let blade = blade_mass_integrals(turbine);
     let top_height = if tdata.height > 0.0 {
         tdata.height
@@ -386,7 +417,7 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         ds_chords: DYNAMIC_STALL_CHORDS as f32,
         skew_factor: SKEW_FACTOR as f32,
         aero_stride: stride,
-        n_tower_modes: s.structure.tower_modes as u32,
+        n_tower_modes: n_tower_modes as u32,
         drivetrain: if s.structure.drivetrain_torsion {
             DRIVETRAIN_TORSION
         } else {
@@ -419,6 +450,7 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         tower,
         tower_labels: tdata.kinds,
         blade_labels: bdata.modal.map(|m| m.kinds).unwrap_or_default(),
+        fem_tower: fem,
     })
 }
 

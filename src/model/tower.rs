@@ -30,6 +30,9 @@ pub struct StructureSettings {
     /// Keep the tower's torsion modes among the tower modes (ElastoDyn's tower has none; drop
     /// them to compare with it).
     pub tower_torsion: bool,
+    /// The tower as its full FEM beam in the time domain instead of modes (CPU only, see
+    /// `model::fem_tower`); `tower_modes` and `tower_torsion` are then unused.
+    pub tower_fem: bool,
 }
 
 impl Default for StructureSettings {
@@ -43,6 +46,7 @@ impl Default for StructureSettings {
             gen_locked: false,
             blade_modes: 3,
             tower_torsion: true,
+            tower_fem: false,
         }
     }
 }
@@ -57,6 +61,7 @@ impl StructureSettings {
             gen_locked: false,
             blade_modes: 0,
             tower_torsion: true,
+            tower_fem: false,
         }
     }
 }
