@@ -4,47 +4,19 @@
 //! order, the static balance of the tower-base moment, the blade's weight moment, its sag
 //! against the FEM blade and its centrifugal stiffening against the rotating FEM blade.
 
+mod common;
+
+use common::{crossing_frequency, model, structural};
 use gale::kernel::dynamics::{N_STATE, pack};
 use gale::kernel::step::step_instance;
 use gale::kernel::types::{
     AERO_NONE, CTRL_FIXED, CaseInput, Dispatch, InstanceState, MAX_BLADE_MODES, MAX_TOWER_MODES,
     N_CHANNELS,
 };
+use gale::model::ModelData;
 use gale::model::tower::StructureSettings;
-use gale::model::{AeroSettings, ModelData, Shear, StepSettings, build};
 use gale::turbine::Turbine;
 use nalgebra::DVector;
-
-fn model(dt: f64, structure: StructureSettings, flags: u32, samples: u32) -> ModelData {
-    build(
-        &Turbine::nrel5mw(),
-        &StepSettings {
-            dt,
-            controller_dt: dt,
-            decimation: 1,
-            chunk_samples: samples,
-            wind: None,
-            aero: AeroSettings {
-                flags,
-                shear: Shear::None,
-                flow_h: 0.0,
-                flow_v: 0.0,
-            },
-            structure,
-        },
-    )
-    .expect("model")
-}
-
-/// Still air, no controller, generator torque zero, no weight (the model has no gravity
-/// softening, so weight would only shift the equilibrium that the free decay is about).
-fn structural(m: &mut ModelData) {
-    m.params.ctrl_mode = CTRL_FIXED;
-    m.params.gravity = 0.0;
-    for md in m.params.tower_modes.iter_mut() {
-        md.gravity = 0.0;
-    }
-}
 
 fn run(m: &ModelData, s: &mut InstanceState, steps: u32) -> Vec<f32> {
     let mut out = vec![0.0f32; steps as usize * N_CHANNELS];
@@ -71,19 +43,6 @@ fn channel(out: &[f32], name: &str) -> Vec<f64> {
 /// Mass and stiffness matrices the kernel integrates, parked at azimuth 0 and pitch 0.
 fn matrices(m: &ModelData) -> (nalgebra::DMatrix<f64>, nalgebra::DMatrix<f64>) {
     gale::model::linear::matrices(m, 0.0, 0.0, 0.0)
-}
-
-/// Frequency (Hz) of a decaying oscillation from its zero crossings (linear interpolation).
-fn crossing_frequency(x: &[f64], dt: f64) -> f64 {
-    let mean = x.iter().sum::<f64>() / x.len() as f64;
-    let t: Vec<f64> = x
-        .windows(2)
-        .enumerate()
-        .filter(|(_, w)| (w[0] - mean) * (w[1] - mean) < 0.0)
-        .map(|(i, w)| (i as f64 + (w[0] - mean) / (w[0] - w[1])) * dt)
-        .collect();
-    assert!(t.len() > 8, "too few crossings");
-    (t.len() - 1) as f64 / (2.0 * (t[t.len() - 1] - t[0]))
 }
 
 /// The coordinates of `s` in the order of `matrices` (tower modes, rotor, blades); the rotor
@@ -166,7 +125,7 @@ fn parked_frequencies() {
             signal.push((v.transpose() * &mass * coordinates(&m, &s))[(0, 0)]);
             run(&m, &mut s, 1);
         }
-        let measured = crossing_frequency(&signal, dt);
+        let measured = crossing_frequency(&signal, dt, 9);
         eprintln!("{label:12} eigenvalue {f:.4} Hz, free decay {measured:.4} Hz");
         assert!(
             (measured - f).abs() < 2e-3 * f,
@@ -597,7 +556,7 @@ fn spinning_blade_flaps_at_the_stiffened_frequency() {
         s.bq[j] = (v[j] * scale) as f32;
     }
     let out = run(&m, &mut s, steps);
-    let f = crossing_frequency(&channel(&out, "OoPDefl1"), dt);
+    let f = crossing_frequency(&channel(&out, "OoPDefl1"), dt, 9);
     eprintln!(
         "flap 1 at 12.1 rpm: kernel {f:.4} Hz, 3-mode model {f_reduced:.4} Hz, full FEM {f_full:.4} Hz (parked {f_parked:.4} Hz)"
     );

@@ -11,10 +11,10 @@ mod common;
 use gale::kernel::aero::RotorLoads;
 use gale::kernel::dynamics::modal_load;
 use gale::kernel::step::step_instance;
-use gale::kernel::types::{AERO_NONE, CTRL_FIXED, CaseInput, Dispatch, InstanceState, N_CHANNELS};
+use gale::kernel::types::{AERO_NONE, CaseInput, Dispatch, InstanceState, N_CHANNELS};
 use gale::model::fem_tower::FemState;
 use gale::model::tower::StructureSettings;
-use gale::model::{AeroSettings, ModelData, ModelError, Shear, StepSettings, build};
+use gale::model::{ModelData, ModelError, build};
 use gale::turbine::Turbine;
 
 /// The FEM tower's stable step on the NREL 5-MW is about 1.05e-4 s (its highest mode is near
@@ -22,26 +22,14 @@ use gale::turbine::Turbine;
 const DT: f64 = 1e-4;
 
 fn fem_model(dt: f64, flags: u32, samples: u32) -> Result<ModelData, ModelError> {
+    let structure = StructureSettings {
+        gen_locked: true,
+        tower_fem: true,
+        ..StructureSettings::default()
+    };
     build(
         &Turbine::nrel5mw(),
-        &StepSettings {
-            dt,
-            controller_dt: dt,
-            decimation: 1,
-            chunk_samples: samples,
-            wind: None,
-            aero: AeroSettings {
-                flags,
-                shear: Shear::None,
-                flow_h: 0.0,
-                flow_v: 0.0,
-            },
-            structure: StructureSettings {
-                gen_locked: true,
-                tower_fem: true,
-                ..StructureSettings::default()
-            },
-        },
+        &common::still_air(dt, structure, flags, samples),
     )
 }
 
@@ -73,20 +61,6 @@ fn fem_tower_refuses_a_step_beyond_its_stability_limit() {
     assert!(err.to_string().contains("CPU only"), "{err}");
 }
 
-/// Frequency (Hz) of an oscillation from its zero crossings about the mean (linear
-/// interpolation).
-fn crossing_frequency(x: &[f64], dt: f64) -> f64 {
-    let mean = x.iter().sum::<f64>() / x.len() as f64;
-    let t: Vec<f64> = x
-        .windows(2)
-        .enumerate()
-        .filter(|(_, w)| (w[0] - mean) * (w[1] - mean) < 0.0)
-        .map(|(i, w)| (i as f64 + (w[0] - mean) / (w[0] - w[1])) * dt)
-        .collect();
-    assert!(t.len() >= 5, "too few crossings");
-    (t.len() - 1) as f64 / (2.0 * (t[t.len() - 1] - t[0]))
-}
-
 /// Parked, generator locked, no aerodynamics, no weight: the tower released from its static
 /// deflection under a 200 kN hub force along x (then y) swings at the first fore-aft
 /// (side-side) frequency of the full system, NREL/TP-500-38060 Table 9-1: 0.324 Hz and
@@ -100,12 +74,8 @@ fn crossing_frequency(x: &[f64], dt: f64) -> f64 {
 fn parked_fem_tower_swings_at_the_published_frequencies() {
     let samples = 100u32;
     let mut m = fem_model(DT, AERO_NONE, samples).expect("model");
-    m.params.ctrl_mode = CTRL_FIXED;
+    common::structural(&mut m);
     m.params.decimation = 100;
-    m.params.gravity = 0.0;
-    for md in m.params.tower_modes.iter_mut() {
-        md.gravity = 0.0;
-    }
     let fem = m.fem_tower.clone().expect("FEM tower");
     for (axis, channel, published) in [(0usize, "TTDspFA", 0.324), (1, "TTDspSS", 0.312)] {
         let mut loads = RotorLoads::default();
@@ -144,7 +114,7 @@ fn parked_fem_tower_swings_at_the_published_frequencies() {
             );
             signal.extend(out.iter().skip(c).step_by(N_CHANNELS).map(|v| *v as f64));
         }
-        let f = crossing_frequency(&signal, 100.0 * DT);
+        let f = common::crossing_frequency(&signal, 100.0 * DT, 5);
         let f_modal = modal_free_decay(axis, channel);
         eprintln!(
             "{channel}: FEM tower free decay {f:.4} Hz, six modes {f_modal:.4} Hz, Table 9-1 {published} Hz"
@@ -166,32 +136,13 @@ fn parked_fem_tower_swings_at_the_published_frequencies() {
 fn modal_free_decay(axis: usize, channel: &str) -> f64 {
     let dt = 0.0125;
     let steps = 800u32;
-    let mut m = build(
-        &Turbine::nrel5mw(),
-        &StepSettings {
-            dt,
-            controller_dt: dt,
-            chunk_samples: steps,
-            aero: AeroSettings {
-                flags: AERO_NONE,
-                shear: Shear::None,
-                flow_h: 0.0,
-                flow_v: 0.0,
-            },
-            structure: StructureSettings {
-                gen_locked: true,
-                tower_modes: 6,
-                ..StructureSettings::default()
-            },
-            ..StepSettings::default()
-        },
-    )
-    .expect("model");
-    m.params.ctrl_mode = CTRL_FIXED;
-    m.params.gravity = 0.0;
-    for md in m.params.tower_modes.iter_mut() {
-        md.gravity = 0.0;
-    }
+    let structure = StructureSettings {
+        gen_locked: true,
+        tower_modes: 6,
+        ..StructureSettings::default()
+    };
+    let mut m = common::model(dt, structure, AERO_NONE, steps);
+    common::structural(&mut m);
     let mut loads = RotorLoads::default();
     loads.force[axis] = 2e5;
     let mut s = InstanceState::default();
@@ -221,7 +172,7 @@ fn modal_free_decay(axis: usize, channel: &str) -> f64 {
         .step_by(N_CHANNELS)
         .map(|v| *v as f64)
         .collect();
-    crossing_frequency(&signal, dt)
+    common::crossing_frequency(&signal, dt, 5)
 }
 
 /// Operating at 12 m/s in sheared steady wind, controller on, every correction on: 2 s of the

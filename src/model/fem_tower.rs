@@ -36,7 +36,7 @@ use crate::kernel::types::{
     N_BLADE_DOF, N_CHANNELS, STATUS_NON_FINITE, STATUS_OK, STATUS_OVERSPEED, TowerMode, TowerNode,
 };
 use crate::structure::turbine::{TOWER_ELEMENTS, TopMass, tower_fem};
-use crate::structure::{BeamFem, NODE_DOF, NodeMass, RX, RY, UX, UY, generalized_eigen};
+use crate::structure::{BeamFem, NODE_DOF, RX, RY, UX, UY, generalized_eigen};
 use crate::turbine::Turbine;
 
 /// The RK4 stability limit on the imaginary axis, ω dt ≤ 2√2 (-), less a 10 % margin for the
@@ -101,15 +101,7 @@ pub fn pseudo_modes(turbine: &Turbine) -> Result<(TowerData, BeamFem), ModelErro
     let fem = tower_fem(turbine, TopMass::NacelleWithSpinningRotor, TOWER_ELEMENTS)
         .map_err(|e| err(e.to_string()))?;
     let top_node = fem.mesh.nodes.len() - 1;
-    let mut inertia = top.inertia_kg_m2;
-    inertia[0] -= turbine.rotor.inertia_kg_m2;
-    let body = NodeMass {
-        node: top_node,
-        mass: top.mass_kg,
-        offset: top.cm_offset_m,
-        inertia,
-    }
-    .matrix();
+    let body = super::tower::top_body(turbine, top, top_node);
     let c = top.cm_offset_m;
     let mut modes = [TowerMode::default(); MAX_TOWER_MODES];
     for (d, mode) in modes.iter_mut().enumerate() {

@@ -43,19 +43,7 @@ fn aero_torque(m: &ModelData, wind: f32, omega: f32, pitch: f32) -> f32 {
         p: &steady,
         ..m.buffers()
     };
-    rotor_loads(
-        &buffers,
-        &[],
-        &mut [],
-        &RotorInput {
-            wind_speed: wind,
-            omega,
-            pitch,
-            stage: STAGE_READ,
-            ..RotorInput::default()
-        },
-    )
-    .torque
+    steady_loads(&buffers, wind, omega, pitch).torque
 }
 
 /// The aerodynamic element states an instance starts from (`aero_stride` values): every

@@ -128,15 +128,7 @@ pub fn tower_data(
         )));
     }
     let top_node = fem.mesh.nodes.len() - 1;
-    let mut body_inertia = top.inertia_kg_m2;
-    body_inertia[0] -= turbine.rotor.inertia_kg_m2;
-    let body = NodeMass {
-        node: top_node,
-        mass: top.mass_kg,
-        offset: top.cm_offset_m,
-        inertia: body_inertia,
-    }
-    .matrix();
+    let body = top_body(turbine, top, top_node);
     for (i, mode) in modes.iter_mut().take(n).enumerate() {
         let src = picked[i];
         let phi: Vec<f64> = modal.phi.iter().map(|row| row[src]).collect();
@@ -183,6 +175,24 @@ pub fn tower_data(
         kinds,
         height,
     })
+}
+
+/// The 6 × 6 mass matrix of the tower-top body `top` at node `node`, less the rotor's spin
+/// inertia (which the kernels carry about the shaft).
+pub(crate) fn top_body(
+    turbine: &Turbine,
+    top: &crate::turbine::TowerTopSpec,
+    node: usize,
+) -> [[f64; 6]; 6] {
+    let mut inertia = top.inertia_kg_m2;
+    inertia[0] -= turbine.rotor.inertia_kg_m2;
+    NodeMass {
+        node,
+        mass: top.mass_kg,
+        offset: top.cm_offset_m,
+        inertia,
+    }
+    .matrix()
 }
 
 /// Nodal inertial loads M φ of a mode shape `phi` (global DOF, 6 per node): the free-DOF

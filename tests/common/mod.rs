@@ -85,3 +85,69 @@ pub fn nrel5mw_model() -> gale::model::ModelData {
     )
     .expect("model")
 }
+
+/// Settings at step `dt` (s) with the controller at the same step, a sample per step,
+/// `samples` per chunk, steady uniform wind and aerodynamic flags `flags`.
+pub fn still_air(
+    dt: f64,
+    structure: gale::model::StructureSettings,
+    flags: u32,
+    samples: u32,
+) -> gale::model::StepSettings {
+    gale::model::StepSettings {
+        dt,
+        controller_dt: dt,
+        decimation: 1,
+        chunk_samples: samples,
+        wind: None,
+        aero: gale::model::AeroSettings {
+            flags,
+            shear: gale::model::Shear::None,
+            flow_h: 0.0,
+            flow_v: 0.0,
+        },
+        structure,
+    }
+}
+
+/// The built-in NREL 5-MW with the settings of [`still_air`].
+pub fn model(
+    dt: f64,
+    structure: gale::model::StructureSettings,
+    flags: u32,
+    samples: u32,
+) -> gale::model::ModelData {
+    gale::model::build(
+        &gale::turbine::Turbine::nrel5mw(),
+        &still_air(dt, structure, flags, samples),
+    )
+    .expect("model")
+}
+
+/// Still air, no controller, generator torque zero, no weight (the model has no gravity
+/// softening, so weight would only shift the equilibrium that the free decay is about).
+pub fn structural(m: &mut gale::model::ModelData) {
+    m.params.ctrl_mode = gale::kernel::types::CTRL_FIXED;
+    m.params.gravity = 0.0;
+    for md in m.params.tower_modes.iter_mut() {
+        md.gravity = 0.0;
+    }
+}
+
+/// Frequency (Hz) of a decaying oscillation sampled every `dt` (s) from its zero crossings
+/// about the mean (linear interpolation); at least `least` crossings are asked for.
+pub fn crossing_frequency(x: &[f64], dt: f64, least: usize) -> f64 {
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    let t: Vec<f64> = x
+        .windows(2)
+        .enumerate()
+        .filter(|(_, w)| (w[0] - mean) * (w[1] - mean) < 0.0)
+        .map(|(i, w)| (i as f64 + (w[0] - mean) / (w[0] - w[1])) * dt)
+        .collect();
+    assert!(
+        t.len() >= least,
+        "{} crossings, fewer than {least}",
+        t.len()
+    );
+    (t.len() - 1) as f64 / (2.0 * (t[t.len() - 1] - t[0]))
+}
