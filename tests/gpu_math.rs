@@ -1,10 +1,10 @@
-//! The kernels' `atan2` and `acos` twins (`kernel::mathf` ↔ `shaders/shared/mathf.wgsl`) on the
-//! GPU against their CPU side, and, for the record, the GPU built-ins against f64: the reason
+//! The kernels' `atan2`, `acos`, sine-cosine and exponential twins (`kernel::mathf` ↔
+//! `shaders/shared/mathf.wgsl`) on the GPU against their CPU side, and, for the record, the GPU built-ins against f64: the reason
 //! the twins exist. Run with `--nocapture` to see the built-ins' errors (lavapipe, Mesa 22.3.6:
 //! `atan2` about 3e-6 rad, `acos` about 1.6e-4 rad).
 
 use gale::gpu::{GpuContext, gpu_required};
-use gale::kernel::mathf::{acos_k, atan2_k};
+use gale::kernel::mathf::{acos_k, atan2_k, exp_k, sincos_k};
 use wgpu::util::DeviceExt;
 
 const KERNEL: &str = r#"
@@ -25,6 +25,10 @@ fn main(@builtin(global_invocation_id) g: vec3<u32>) {
     ys[3u * n + i] = atan2(x, 0.7);
     ys[4u * n + i] = atan2(0.7, x);
     ys[5u * n + i] = acos(c);
+    let sc = sincos_k(x);
+    ys[6u * n + i] = sc.x;
+    ys[7u * n + i] = sc.y;
+    ys[8u * n + i] = exp_k(3.0 * x);
 }
 "#;
 
@@ -62,7 +66,7 @@ fn twins_agree_on_the_gpu_and_built_ins_do_not() {
         compilation_options: Default::default(),
         cache: None,
     });
-    let size = (6 * n * 4) as u64;
+    let size = (9 * n * 4) as u64;
     let xb = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some("xs"),
         contents: bytemuck::cast_slice(&xs),
@@ -111,6 +115,8 @@ fn twins_agree_on_the_gpu_and_built_ins_do_not() {
     let ys: Vec<f32> = bytemuck::cast_slice(&view).to_vec();
     let mut twin = 0.0f64;
     let mut builtin = [0.0f64; 3];
+    let mut trig = 0.0f64;
+    let mut exp_rel = 0.0f64;
     for (i, &x) in xs.iter().enumerate() {
         let c = (x / 3.0).clamp(-1.0, 1.0);
         let cpu = [atan2_k(x, 0.7), atan2_k(0.7, x), acos_k(c)];
@@ -123,6 +129,12 @@ fn twins_agree_on_the_gpu_and_built_ins_do_not() {
             twin = twin.max((ys[k * n + i] - cpu[k]).abs() as f64);
             builtin[k] = builtin[k].max((ys[(3 + k) * n + i] as f64 - exact[k]).abs());
         }
+        let [s, c] = sincos_k(x);
+        trig = trig
+            .max((ys[6 * n + i] - s).abs() as f64)
+            .max((ys[7 * n + i] - c).abs() as f64);
+        let e = exp_k(3.0 * x);
+        exp_rel = exp_rel.max(((ys[8 * n + i] - e) / e).abs() as f64);
     }
     eprintln!(
         "{}: twins GPU vs CPU {twin:.1e} rad; built-ins vs f64: atan2(x, 0.7) {:.1e}, atan2(0.7, x) {:.1e}, acos {:.1e} rad",
@@ -134,4 +146,8 @@ fn twins_agree_on_the_gpu_and_built_ins_do_not() {
     // The same f32 operations on both sides; a fused multiply-add on one side may move the
     // last bit: two ulp of π.
     assert!(twin < 5e-7, "GPU and CPU twins differ by {twin} rad");
+    eprintln!("sincos_k GPU vs CPU {trig:.1e}, exp_k GPU vs CPU {exp_rel:.1e} relative");
+    // The same operations; a fused multiply-add may move the last bit: two ulp of 1.
+    assert!(trig < 2.5e-7, "sincos_k twins differ by {trig}");
+    assert!(exp_rel < 2.5e-7, "exp_k twins differ by {exp_rel} relative");
 }

@@ -80,7 +80,7 @@ const LOSS_SATURATED: f32 = 17.0;
 fn loss_factor(f: f32) -> f32 {
     var a = FRAC_PI_2;
     if f <= LOSS_SATURATED {
-        a = acos_k(exp(-f));
+        a = acos_k(exp_k(-f));
     }
     return (2.0 / PI) * a;
 }
@@ -100,8 +100,9 @@ struct ElementInflow {
 }
 
 fn induction(el: Element, half_b: f32, r_tip: f32, r_hub: f32, inflow: ElementInflow, phi: f32) -> Induction {
-    let sphi = sin(phi);
-    let cphi = cos(phi);
+    let sc = sincos_k(phi);
+    let sphi = sc.x;
+    let cphi = sc.y;
     let c = polar_lookup(el.polar_start, el.polar_len, phi - inflow.theta);
     let cn = c.cl * cphi + c.cd * sphi;
     let ct = c.cl * sphi - c.cd * cphi;

@@ -21,14 +21,14 @@
     clippy::needless_range_loop,
     reason = "index loops kept comparable to the shader"
 )]
-use super::bem::{ElementInflow, polar_row, solve_element};
+use super::bem::{ElementInflow, ElementLanes, ElementSolution, LANES, polar_row, solve_batch};
 use super::inflow::field_wind;
 use super::mathf::atan2_k;
 use super::tower::tower_shadow;
 use super::types::{
     AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_NONE, AERO_SKEW, AERO_STATES, AERO_TOWER_SHADOW,
-    Element, MAX_BLADE_MODES, MAX_BLADES, MAX_TOWER_MODES, N_BLADE_DOF, Params, PolarRow,
-    SHEAR_LOG, SHEAR_POWER, TowerNode,
+    Element, MAX_BLADE_MODES, MAX_BLADES, MAX_ELEMENTS, MAX_TOWER_MODES, N_BLADE_DOF, Params,
+    PolarRow, SHEAR_LOG, SHEAR_POWER, TowerNode,
 };
 use super::unsteady::{
     dynamic_lift, skew_factor, stall_derivative, wake_derivative, wake_time_constants,
@@ -235,10 +235,12 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     }
     let cpt = inp.pitch.cos();
     let spt = inp.pitch.sin();
+    let mut wind_at = [[0.0f32; 3]; MAX_BLADES * MAX_ELEMENTS];
+    let mut inflows = [ElementInflow::default(); MAX_BLADES * MAX_ELEMENTS];
     for b in 0..p.n_blades as usize {
         let psi = inp.azimuth + 2.0 * PI * b as f32 / p.n_blades as f32;
         let fr = blade_frame(p, psi);
-        let (d, t, eb, nrm) = (fr.d, fr.t, fr.eb, fr.nrm);
+        let (t, eb, nrm) = (fr.t, fr.eb, fr.nrm);
         for e in 0..p.n_elements as usize {
             let el = m.elements[e];
             // Blade deflection and its rate at the element, along n and t.
@@ -279,15 +281,51 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             let vx = dot(rel, nrm) - vn;
             let vy = -dot(rel, t) + vt;
             let theta = el.twist + inp.pitch;
-            let inflow = ElementInflow { vx, vy, theta };
-            let sol = solve_element(&el, m.polars, half_b, p.r_tip, p.r_hub, p.rho, &inflow);
+            let j = b * p.n_elements as usize + e;
+            wind_at[j] = w;
+            inflows[j] = ElementInflow { vx, vy, theta };
+        }
+    }
+    // The BEM solves of every element, LANES at a time (one element at a time in the shader;
+    // the values are the same).
+    let n_el = p.n_blades as usize * p.n_elements as usize;
+    let mut sols = [ElementSolution::default(); MAX_BLADES * MAX_ELEMENTS];
+    let mut j0 = 0usize;
+    while j0 < n_el {
+        let mut lanes = ElementLanes::<LANES>::one(&m.elements[0], &inflows[j0]);
+        for l in 0..LANES {
+            let j = (j0 + l).min(n_el - 1);
+            lanes.set(l, &m.elements[j % p.n_elements as usize], &inflows[j]);
+        }
+        let out = solve_batch(m.polars, half_b, p.r_tip, p.r_hub, p.rho, &lanes);
+        let n = LANES.min(n_el - j0);
+        sols[j0..j0 + n].copy_from_slice(&out[..n]);
+        j0 += LANES;
+    }
+    for b in 0..p.n_blades as usize {
+        let psi = inp.azimuth + 2.0 * PI * b as f32 / p.n_blades as f32;
+        let fr = blade_frame(p, psi);
+        let (d, t, nrm) = (fr.d, fr.t, fr.nrm);
+        for e in 0..p.n_elements as usize {
+            let el = m.elements[e];
+            let mut pn = [0.0f32; MAX_BLADE_MODES];
+            let mut pt = [0.0f32; MAX_BLADE_MODES];
+            for jm in 0..MAX_BLADE_MODES {
+                pn[jm] = el.phi_x[jm] * cpt - el.phi_y[jm] * spt;
+                pt[jm] = el.phi_x[jm] * spt + el.phi_y[jm] * cpt;
+            }
+            let rp = el.r * cb;
+            let arm = [el.r * fr.eb[0], el.r * fr.eb[1], el.r * fr.eb[2]];
+            let j = b * p.n_elements as usize + e;
+            let w = wind_at[j];
+            let ElementInflow { vx, vy, theta } = inflows[j];
+            let sol = sols[j];
             let rr = el.r / p.r_tip;
             let mut a = sol.ind.a;
             if (p.aero_flags & AERO_SKEW) != 0 {
                 a *= skew_factor(p, sol.ind.a, w, ex, d, rr);
             }
             let wqs = [a * vx, sol.ind.ap * vy];
-            let j = b * p.n_elements as usize + e;
             let mut y = [0.0f32; AERO_STATES];
             if p.aero_stride > 0 {
                 for k in 0..AERO_STATES {

@@ -5,10 +5,18 @@
 //! axial and tangential induction follow from φ in closed form, with Prandtl tip and hub
 //! loss and Buhl's high-induction correction, and one residual R(φ) is bracketed and solved.
 //! The solve takes a fixed [`BEM_ITERATIONS`] Illinois steps so GPU invocations stay in
-//! lockstep. Read this file next to the WGSL: same names, same order of operations.
+//! lockstep. Read this file next to the WGSL: same names, same order of operations. The CPU
+//! solves `L` elements at once in lanes (`lanes::V`, branches as selections, [`solve_batch`]);
+//! the one-lane case is the scalar function the shader twins.
+
+#![allow(
+    clippy::needless_range_loop,
+    reason = "lane loops are what the compiler vectorizes"
+)]
 
 use super::clampf;
-use super::mathf::acos_k;
+use super::lanes::{M, V};
+use super::mathf::{acos_v, exp_v, sincos_v};
 use super::types::{BEM_BISECTIONS, BEM_ITERATIONS, Element, POLAR_SEARCH_STEPS, PolarRow};
 
 use std::f32::consts::PI;
@@ -43,7 +51,9 @@ pub struct PolarCell {
 }
 
 /// Locates `alpha` (rad), wrapped into -π..π, in rows `start..start + len` by a fixed-step
-/// binary search.
+/// binary search. Every step reads its middle row and keeps or drops it by selection, so that
+/// lanes of the batched solve search in lockstep.
+#[inline(always)]
 pub fn polar_cell(polars: &[PolarRow], start: u32, len: u32, alpha_in: f32) -> PolarCell {
     let mut alpha = alpha_in;
     if alpha > PI {
@@ -52,28 +62,32 @@ pub fn polar_cell(polars: &[PolarRow], start: u32, len: u32, alpha_in: f32) -> P
     if alpha < -PI {
         alpha += 2.0 * PI;
     }
+    let last = polars.len().saturating_sub(1);
+    let row = |i: u32| polars[((start + i) as usize).min(last)];
     let mut lo = 0u32;
     let mut hi = len - 1;
     for _ in 0..POLAR_SEARCH_STEPS {
-        if hi - lo > 1 {
-            let mid = (lo + hi) / 2;
-            if polars[(start + mid) as usize].alpha <= alpha {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
+        let mid = (lo + hi) / 2;
+        let active = hi - lo > 1;
+        let below = row(mid).alpha <= alpha;
+        if active && below {
+            lo = mid;
+        }
+        if active && !below {
+            hi = mid;
         }
     }
-    let r0 = polars[(start + lo) as usize];
-    let r1 = polars[(start + hi) as usize];
+    let r0 = row(lo);
+    let r1 = row(hi);
     PolarCell {
-        lo: (start + lo) as usize,
-        hi: (start + hi) as usize,
+        lo: ((start + lo) as usize).min(last),
+        hi: ((start + hi) as usize).min(last),
         t: clampf((alpha - r0.alpha) / (r1.alpha - r0.alpha), 0.0, 1.0),
     }
 }
 
 /// Lift and drag of a polar at `alpha` (rad), linearly interpolated.
+#[inline(always)]
 pub fn polar_lookup(polars: &[PolarRow], start: u32, len: u32, alpha: f32) -> Coeffs {
     let c = polar_cell(polars, start, len, alpha);
     let r0 = polars[c.lo];
@@ -105,24 +119,34 @@ pub fn polar_row(polars: &[PolarRow], start: u32, len: u32, alpha: f32) -> Polar
 
 /// Prandtl tip and hub loss factor F (-), floored at 1e-6.
 pub fn prandtl(half_b: f32, r: f32, r_tip: f32, r_hub: f32, sphi_abs: f32) -> f32 {
+    prandtl_v(half_b, V([r]), r_tip, r_hub, V([sphi_abs])).0[0]
+}
+
+/// [`prandtl`] in every lane.
+#[inline(always)]
+fn prandtl_v<const L: usize>(half_b: f32, r: V<L>, r_tip: f32, r_hub: f32, sphi_abs: V<L>) -> V<L> {
     let ftip = half_b * (r_tip - r) / (r * sphi_abs);
     let fhub = half_b * (r - r_hub) / (r_hub * sphi_abs);
-    let f = loss_factor(ftip) * loss_factor(fhub);
-    f.max(1e-6)
+    let f = loss_factor_v(ftip) * loss_factor_v(fhub);
+    f.max(V::splat(1e-6))
 }
 
 /// Loss exponent beyond which (2/π) acos(e^-f) is (2/π)·(π/2) in f32 exactly: e^-17 = 4.1e-8 is
-/// below half an ulp of π/2 (6.0e-8), so `acos_k` returns π/2 to the bit. Skipping `exp` and
-/// `acos_k` there changes no result and saves most of the hub loss on outboard elements and
-/// the tip loss on inboard ones.
+/// below half an ulp of π/2 (6.0e-8), so `acos_k` returns π/2 to the bit. The shader skips
+/// `exp` and `acos_k` there, which changes no result.
 pub const LOSS_SATURATED: f32 = 17.0;
 
 /// One Prandtl loss factor (2/π) acos(e^-f) (-).
 pub fn loss_factor(f: f32) -> f32 {
-    let mut a = std::f32::consts::FRAC_PI_2;
-    if f <= LOSS_SATURATED {
-        a = acos_k((-f).exp());
-    }
+    loss_factor_v(V([f])).0[0]
+}
+
+/// [`loss_factor`] in every lane.
+#[inline(always)]
+fn loss_factor_v<const L: usize>(f: V<L>) -> V<L> {
+    let a = f
+        .gt(V::splat(LOSS_SATURATED))
+        .select(V::splat(std::f32::consts::FRAC_PI_2), acos_v(exp_v(-f)));
     (2.0 / PI) * a
 }
 
@@ -164,50 +188,239 @@ pub fn induction(
     inflow: &ElementInflow,
     phi: f32,
 ) -> Induction {
-    let sphi = phi.sin();
-    let cphi = phi.cos();
-    let c = polar_lookup(polars, el.polar_start, el.polar_len, phi - inflow.theta);
-    let cn = c.cl * cphi + c.cd * sphi;
-    let ct = c.cl * sphi - c.cd * cphi;
-    let sphi_abs = sphi.abs().max(PHI_EPS);
-    let f = prandtl(half_b, el.r, r_tip, r_hub, sphi_abs);
-    let k = el.sigma_p * cn / (4.0 * f * sphi * sphi);
-    let kp = el.sigma_p * ct / (4.0 * f * sphi * cphi);
-    let mut a = 0.0f32;
-    if phi > 0.0 {
-        if k <= 2.0 / 3.0 {
-            a = k / (1.0 + k);
-        } else {
-            let g1 = 2.0 * f * k - (10.0 / 9.0 - f);
-            let g2 = (2.0 * f * k - f * (4.0 / 3.0 - f)).max(0.0);
-            let g3 = 2.0 * f * k - (25.0 / 9.0 - 2.0 * f);
-            // (g1 - √g2)/g3 is 0/0 where g3 → 0 and loses every digit of f32 near it;
-            // multiplied through by (g1 + √g2) it is (2Fk - 4/9)/(g1 + √g2), exact and
-            // well conditioned wherever g1 ≥ 0 (and g3 = 0 implies g1 = 5/3 - F > 0).
-            if g1 >= 0.0 {
-                a = (2.0 * f * k - 4.0 / 9.0) / (g1 + g2.sqrt());
-            } else {
-                a = (g1 - g2.sqrt()) / g3;
-            }
-        }
-    } else if k > 1.0 {
-        a = k / (k - 1.0);
-    }
-    let lambda_r = inflow.vy.max(VY_MIN) / inflow.vx;
-    let mut residual = sphi * (1.0 - k) - cphi / lambda_r * (1.0 - kp);
-    if phi > 0.0 {
-        residual = sphi / (1.0 - a) - cphi / lambda_r * (1.0 - kp);
-    }
-    Induction {
+    let e = ElementLanes::<1>::one(el, inflow);
+    induction_v::<1, false>(polars, half_b, r_tip, r_hub, &e, V([phi])).lane(0)
+}
+
+/// The residual and its by-products in every lane of `e` at the angles `phi`: [`induction`]
+/// with every branch of its formulas computed and the right one selected, the same values.
+#[inline(always)]
+fn induction_v<const L: usize, const G: bool>(
+    polars: &[PolarRow],
+    half_b: f32,
+    r_tip: f32,
+    r_hub: f32,
+    e: &ElementLanes<L>,
+    phi: V<L>,
+) -> InductionV<L> {
+    let zero = V::splat(0.0);
+    let [sphi, cphi] = sincos_v(phi);
+    let [cl, cd] = polar_lookup_v::<L, G>(polars, &e.polar_start, &e.polar_len, phi - e.theta);
+    let cn = cl * cphi + cd * sphi;
+    let ct = cl * sphi - cd * cphi;
+    let sphi_abs = sphi.abs().max(V::splat(PHI_EPS));
+    let f = prandtl_v(half_b, e.r, r_tip, r_hub, sphi_abs);
+    let k = e.sigma_p * cn / (4.0 * f * sphi * sphi);
+    let kp = e.sigma_p * ct / (4.0 * f * sphi * cphi);
+    let g1 = 2.0 * f * k - (10.0 / 9.0 - f);
+    let g2 = (2.0 * f * k - f * (4.0 / 3.0 - f)).max(zero);
+    let g3 = 2.0 * f * k - (25.0 / 9.0 - 2.0 * f);
+    // (g1 - √g2)/g3 is 0/0 where g3 → 0 and loses every digit of f32 near it; multiplied
+    // through by (g1 + √g2) it is (2Fk - 4/9)/(g1 + √g2), exact and well conditioned wherever
+    // g1 ≥ 0 (and g3 = 0 implies g1 = 5/3 - F > 0).
+    let buhl = g1.ge(zero).select(
+        (2.0 * f * k - 4.0 / 9.0) / (g1 + g2.sqrt()),
+        (g1 - g2.sqrt()) / g3,
+    );
+    let a_pos = k.le(V::splat(2.0 / 3.0)).select(k / (1.0 + k), buhl);
+    let a_neg = k.gt(V::splat(1.0)).select(k / (k - 1.0), zero);
+    let positive = phi.gt(zero);
+    let a = positive.select(a_pos, a_neg);
+    let lambda_r = e.vy.max(V::splat(VY_MIN)) / e.vx;
+    let tangential = cphi / lambda_r * (1.0 - kp);
+    let residual = positive.select(sphi / (1.0 - a) - tangential, sphi * (1.0 - k) - tangential);
+    InductionV {
         residual,
         a,
         // Momentum theory gives no meaningful tangential induction where φ nears 0 or 90°
         // (kp → 1): turbulent in-plane wind can bring an element there. |a'| ≤ AP_MAX keeps
         // the relative velocity bounded; the steady BEM, Cp/Ct and operating-point tests pass
         // with it as they did without.
-        ap: clampf(kp / (1.0 - kp), -AP_MAX, AP_MAX),
+        ap: (kp / (1.0 - kp))
+            .max(V::splat(-AP_MAX))
+            .min(V::splat(AP_MAX)),
         cn,
         ct,
+    }
+}
+
+/// [`polar_lookup`] in every lane: `[cl, cd]`.
+#[inline(always)]
+fn polar_lookup_v<const L: usize, const G: bool>(
+    polars: &[PolarRow],
+    start: &[u32; L],
+    len: &[u32; L],
+    alpha_in: V<L>,
+) -> [V<L>; 2] {
+    let mut alpha = alpha_in;
+    alpha = alpha.gt(V::splat(PI)).select(alpha - 2.0 * PI, alpha);
+    alpha = alpha.lt(V::splat(-PI)).select(alpha + 2.0 * PI, alpha);
+    let last = polars.len().saturating_sub(1) as u32;
+    // The fixed-step search with the lanes innermost: each step reads every lane's middle row,
+    // then keeps or drops it.
+    let mut lo = [0u32; L];
+    let mut hi = [0u32; L];
+    for l in 0..L {
+        hi[l] = len[l] - 1;
+    }
+    for _ in 0..POLAR_SEARCH_STEPS {
+        let mut mid = [0u32; L];
+        let mut at = [0u32; L];
+        for l in 0..L {
+            mid[l] = (lo[l] + hi[l]) / 2;
+            at[l] = (start[l] + mid[l]).min(last);
+        }
+        let row_alpha = gather::<L, G>(polars, &at, 0);
+        for l in 0..L {
+            let active = hi[l] - lo[l] > 1;
+            let below = row_alpha[l] <= alpha.0[l];
+            if active && below {
+                lo[l] = mid[l];
+            }
+            if active && !below {
+                hi[l] = mid[l];
+            }
+        }
+    }
+    let mut at0 = [0u32; L];
+    let mut at1 = [0u32; L];
+    for l in 0..L {
+        at0[l] = (start[l] + lo[l]).min(last);
+        at1[l] = (start[l] + hi[l]).min(last);
+    }
+    let field = |at: &[u32; L], f: usize| V(gather::<L, G>(polars, at, f));
+    let (a0, a1) = (field(&at0, 0), field(&at1, 0));
+    let (cl0, cl1) = (field(&at0, 1), field(&at1, 1));
+    let (cd0, cd1) = (field(&at0, 2), field(&at1, 2));
+    let t = ((alpha - a0) / (a1 - a0))
+        .max(V::splat(0.0))
+        .min(V::splat(1.0));
+    [cl0 + t * (cl1 - cl0), cd0 + t * (cd1 - cd0)]
+}
+
+/// Column `field` (0 angle, 1 lift, 2 drag) of the polar rows `at` (each at most the last
+/// row). With `G` (set only in code compiled for AVX2, with eight lanes) one AVX2 gather.
+#[inline(always)]
+fn gather<const L: usize, const G: bool>(
+    polars: &[PolarRow],
+    at: &[u32; L],
+    field: usize,
+) -> [f32; L] {
+    let mut out = [0.0f32; L];
+    #[cfg(target_arch = "x86_64")]
+    if G && L == 8 {
+        use std::arch::x86_64::{
+            __m256, __m256i, _mm256_i32gather_ps, _mm256_loadu_si256, _mm256_storeu_ps,
+        };
+        const ROW: u32 = (std::mem::size_of::<PolarRow>() / 4) as u32;
+        let mut idx = [0u32; L];
+        for l in 0..L {
+            idx[l] = at[l] * ROW + field as u32;
+        }
+        // SAFETY: `G` is only set inside `solve_batch_avx2`, compiled for AVX2 and called
+        // where the CPU has it; every index is a row at most the last times the row length
+        // plus a column below it, inside `polars`; the arrays hold eight 32-bit lanes.
+        unsafe {
+            let v: __m256 = _mm256_i32gather_ps::<4>(
+                polars.as_ptr() as *const f32,
+                _mm256_loadu_si256(idx.as_ptr() as *const __m256i),
+            );
+            _mm256_storeu_ps(out.as_mut_ptr(), v);
+        }
+        return out;
+    }
+    for l in 0..L {
+        let r = polars[at[l] as usize];
+        out[l] = [r.alpha, r.cl, r.cd][field];
+    }
+    out
+}
+
+/// Lanes of the CPU's batched element solve ([`solve_batch`]): eight f32 lanes fill one AVX2
+/// register.
+pub const LANES: usize = 8;
+
+/// The elements and inflows of `L` lanes of a batched solve, one element per lane.
+#[derive(Clone, Copy, Debug)]
+pub struct ElementLanes<const L: usize> {
+    /// Radius (m).
+    pub r: V<L>,
+    /// Local solidity (-).
+    pub sigma_p: V<L>,
+    /// Chord (m).
+    pub chord: V<L>,
+    /// First polar row (-).
+    pub polar_start: [u32; L],
+    /// Polar rows (-).
+    pub polar_len: [u32; L],
+    /// Axial inflow speed (m/s).
+    pub vx: V<L>,
+    /// Tangential inflow speed (m/s).
+    pub vy: V<L>,
+    /// Twist plus pitch (rad).
+    pub theta: V<L>,
+}
+
+impl<const L: usize> ElementLanes<L> {
+    /// Every lane holding element `el` with inflow `inflow`.
+    pub fn one(el: &Element, inflow: &ElementInflow) -> Self {
+        ElementLanes {
+            r: V::splat(el.r),
+            sigma_p: V::splat(el.sigma_p),
+            chord: V::splat(el.chord),
+            polar_start: [el.polar_start; L],
+            polar_len: [el.polar_len; L],
+            vx: V::splat(inflow.vx),
+            vy: V::splat(inflow.vy),
+            theta: V::splat(inflow.theta),
+        }
+    }
+
+    /// Puts element `el` with inflow `inflow` in lane `l`.
+    pub fn set(&mut self, l: usize, el: &Element, inflow: &ElementInflow) {
+        self.r.0[l] = el.r;
+        self.sigma_p.0[l] = el.sigma_p;
+        self.chord.0[l] = el.chord;
+        self.polar_start[l] = el.polar_start;
+        self.polar_len[l] = el.polar_len;
+        self.vx.0[l] = inflow.vx;
+        self.vy.0[l] = inflow.vy;
+        self.theta.0[l] = inflow.theta;
+    }
+}
+
+/// [`Induction`] in every lane.
+#[derive(Clone, Copy, Debug)]
+struct InductionV<const L: usize> {
+    residual: V<L>,
+    a: V<L>,
+    ap: V<L>,
+    cn: V<L>,
+    ct: V<L>,
+}
+
+impl<const L: usize> InductionV<L> {
+    /// Lane `l`.
+    fn lane(&self, l: usize) -> Induction {
+        Induction {
+            residual: self.residual.0[l],
+            a: self.a.0[l],
+            ap: self.ap.0[l],
+            cn: self.cn.0[l],
+            ct: self.ct.0[l],
+        }
+    }
+
+    /// Lanes where `m` holds from `a`, the others from `b`.
+    #[inline(always)]
+    fn select(m: M<L>, a: &Self, b: &Self) -> Self {
+        InductionV {
+            residual: m.select(a.residual, b.residual),
+            a: m.select(a.a, b.a),
+            ap: m.select(a.ap, b.ap),
+            cn: m.select(a.cn, b.cn),
+            ct: m.select(a.ct, b.ct),
+        }
     }
 }
 
@@ -239,49 +452,114 @@ pub fn solve_element(
     rho: f32,
     inflow: &ElementInflow,
 ) -> ElementSolution {
-    let mut lo = PHI_EPS;
-    let mut hi = 0.5 * PI - PHI_EPS;
-    let mut flo = induction(el, polars, half_b, r_tip, r_hub, inflow, lo);
-    let mut fhi = induction(el, polars, half_b, r_tip, r_hub, inflow, hi);
-    if flo.residual * fhi.residual > 0.0 {
-        lo = -0.25 * PI;
-        hi = -PHI_EPS;
-        flo = induction(el, polars, half_b, r_tip, r_hub, inflow, lo);
-        fhi = induction(el, polars, half_b, r_tip, r_hub, inflow, hi);
-        if flo.residual * fhi.residual > 0.0 {
-            lo = 0.5 * PI + PHI_EPS;
-            hi = PI - PHI_EPS;
-            flo = induction(el, polars, half_b, r_tip, r_hub, inflow, lo);
-            fhi = induction(el, polars, half_b, r_tip, r_hub, inflow, hi);
+    let e = ElementLanes::<1>::one(el, inflow);
+    solve_lanes::<1, false>(polars, half_b, r_tip, r_hub, rho, &e)[0]
+}
+
+/// [`solve_element`] for the [`LANES`] elements of `e` at once, with the same values lane by
+/// lane: on x86-64 with AVX2 (detected at run time) the lanes run in one vector register.
+pub fn solve_batch(
+    polars: &[PolarRow],
+    half_b: f32,
+    r_tip: f32,
+    r_hub: f32,
+    rho: f32,
+    e: &ElementLanes<LANES>,
+) -> [ElementSolution; LANES] {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, checked just above.
+        return unsafe { solve_batch_avx2(polars, half_b, r_tip, r_hub, rho, e) };
+    }
+    solve_batch_portable(polars, half_b, r_tip, r_hub, rho, e)
+}
+
+/// [`solve_batch`] as CPUs without AVX2 run it (no gather instruction; the compiler's own
+/// vector width), exposed so that a test can pin that both give the same bits.
+pub fn solve_batch_portable(
+    polars: &[PolarRow],
+    half_b: f32,
+    r_tip: f32,
+    r_hub: f32,
+    rho: f32,
+    e: &ElementLanes<LANES>,
+) -> [ElementSolution; LANES] {
+    solve_lanes::<LANES, false>(polars, half_b, r_tip, r_hub, rho, e)
+}
+
+/// [`solve_lanes`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn solve_batch_avx2(
+    polars: &[PolarRow],
+    half_b: f32,
+    r_tip: f32,
+    r_hub: f32,
+    rho: f32,
+    e: &ElementLanes<LANES>,
+) -> [ElementSolution; LANES] {
+    solve_lanes::<LANES, true>(polars, half_b, r_tip, r_hub, rho, e)
+}
+
+/// The solve of [`solve_element`] in `L` lanes: each lane takes the scalar path's steps (a
+/// further bracket is tried where a lane's first has no sign change, and only then).
+#[inline(always)]
+fn solve_lanes<const L: usize, const G: bool>(
+    polars: &[PolarRow],
+    half_b: f32,
+    r_tip: f32,
+    r_hub: f32,
+    rho: f32,
+    e: &ElementLanes<L>,
+) -> [ElementSolution; L] {
+    let ind = |phi: V<L>| induction_v::<L, G>(polars, half_b, r_tip, r_hub, e, phi);
+    let zero = V::splat(0.0);
+    let mut lo = V::splat(PHI_EPS);
+    let mut hi = V::splat(0.5 * PI - PHI_EPS);
+    let mut flo = ind(lo);
+    let mut fhi = ind(hi);
+    for (blo, bhi) in [(-0.25 * PI, -PHI_EPS), (0.5 * PI + PHI_EPS, PI - PHI_EPS)] {
+        let need = (flo.residual * fhi.residual).gt(zero);
+        if !need.any() {
+            break;
         }
+        let (blo, bhi) = (V::splat(blo), V::splat(bhi));
+        let (glo, ghi) = (ind(blo), ind(bhi));
+        lo = need.select(blo, lo);
+        hi = need.select(bhi, hi);
+        flo = InductionV::select(need, &glo, &flo);
+        fhi = InductionV::select(need, &ghi, &fhi);
     }
     let mut rlo = flo.residual;
     for it in 0..BEM_ITERATIONS {
         let den = fhi.residual - rlo;
         let mut x = 0.5 * (lo + hi);
-        if it >= BEM_BISECTIONS && den != 0.0 {
-            x = hi - fhi.residual * (hi - lo) / den;
+        if it >= BEM_BISECTIONS {
+            x = den.ne(zero).select(hi - fhi.residual * (hi - lo) / den, x);
         }
-        let fx = induction(el, polars, half_b, r_tip, r_hub, inflow, x);
-        if fx.residual * fhi.residual < 0.0 {
-            lo = hi;
-            rlo = fhi.residual;
-        } else if it >= BEM_BISECTIONS {
-            rlo *= 0.5;
-        }
+        let fx = ind(x);
+        let change = (fx.residual * fhi.residual).lt(zero);
+        lo = change.select(hi, lo);
+        let kept = if it >= BEM_BISECTIONS { rlo * 0.5 } else { rlo };
+        rlo = change.select(fhi.residual, kept);
         hi = x;
         fhi = fx;
     }
-    let ind = fhi;
-    let u = inflow.vx * (1.0 - ind.a);
-    let v = inflow.vy * (1.0 + ind.ap);
-    let q = 0.5 * rho * (u * u + v * v) * el.chord;
-    ElementSolution {
-        phi: hi,
-        ind,
-        f_n: q * ind.cn,
-        f_t: q * ind.ct,
+    let u = e.vx * (1.0 - fhi.a);
+    let v = e.vy * (1.0 + fhi.ap);
+    let q = 0.5 * rho * (u * u + v * v) * e.chord;
+    let f_n = q * fhi.cn;
+    let f_t = q * fhi.ct;
+    let mut out = [ElementSolution::default(); L];
+    for l in 0..L {
+        out[l] = ElementSolution {
+            phi: hi.0[l],
+            ind: fhi.lane(l),
+            f_n: f_n.0[l],
+            f_t: f_t.0[l],
+        };
     }
+    out
 }
 
 /// Just the residual, for tests that check the solver.

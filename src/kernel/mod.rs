@@ -12,6 +12,7 @@ pub mod bem;
 pub mod controller;
 pub mod dynamics;
 pub mod inflow;
+pub mod lanes;
 pub mod mathf;
 pub mod step;
 pub mod tower;

@@ -1,0 +1,64 @@
+//! The CPU's batched BEM solve (`kernel::bem::solve_batch`, eight elements in vector lanes,
+//! with AVX2 where the CPU has it) against the one-element solve the shader twins: the same
+//! bits in every lane, for every element of the NREL 5-MW over inflows from parked to beyond
+//! cut-out, pitch from −10° to 35°, and the propeller-brake region. So the lanes change how
+//! many elements are solved at once, never a result.
+
+use gale::kernel::bem::{
+    ElementInflow, ElementLanes, ElementSolution, LANES, solve_batch, solve_batch_portable,
+    solve_element,
+};
+
+fn bits(s: &ElementSolution) -> [u32; 7] {
+    [
+        s.phi.to_bits(),
+        s.ind.a.to_bits(),
+        s.ind.ap.to_bits(),
+        s.ind.cn.to_bits(),
+        s.ind.ct.to_bits(),
+        s.f_n.to_bits(),
+        s.f_t.to_bits(),
+    ]
+}
+
+#[test]
+fn batched_solve_gives_the_scalar_bits_in_every_lane() {
+    let m = gale::model::build(
+        &gale::turbine::Turbine::nrel5mw(),
+        &gale::model::StepSettings::default(),
+    )
+    .expect("model");
+    let p = &m.params;
+    let half_b = 0.5 * p.n_blades as f32;
+    let n = m.elements.len();
+    // A fixed linear congruential sequence: reproducible inputs without a dependency.
+    let mut state = 0x2545_f491u32;
+    let mut next = || {
+        state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        (state >> 8) as f32 / (1u32 << 24) as f32
+    };
+    let mut cases = 0;
+    for _ in 0..400 {
+        let mut lanes = ElementLanes::<LANES>::one(&m.elements[0], &ElementInflow::default());
+        let mut inputs = Vec::new();
+        for l in 0..LANES {
+            let el = m.elements[(next() * n as f32) as usize % n];
+            let inflow = ElementInflow {
+                vx: -5.0 + 35.0 * next(),
+                vy: -10.0 + 100.0 * next(),
+                theta: el.twist + (-10.0 + 45.0 * next()).to_radians(),
+            };
+            lanes.set(l, &el, &inflow);
+            inputs.push((el, inflow));
+        }
+        let fast = solve_batch(&m.polars, half_b, p.r_tip, p.r_hub, p.rho, &lanes);
+        let portable = solve_batch_portable(&m.polars, half_b, p.r_tip, p.r_hub, p.rho, &lanes);
+        for (l, (el, inflow)) in inputs.iter().enumerate() {
+            let one = solve_element(el, &m.polars, half_b, p.r_tip, p.r_hub, p.rho, inflow);
+            assert_eq!(bits(&fast[l]), bits(&one), "lane {l}: {inflow:?}");
+            assert_eq!(bits(&portable[l]), bits(&one), "lane {l}: {inflow:?}");
+            cases += 1;
+        }
+    }
+    assert_eq!(cases, 400 * LANES);
+}
