@@ -1,5 +1,6 @@
 // Aerodynamic loads on the rotor and the tower at one state.
-// CPU twin: src/kernel/aero.rs (same names and order; the geometry is described there).
+// CPU twin: src/kernel/aero.rs (same names and order; the geometry is described there; the CPU
+// solves the elements' BEM in vector lanes between two passes over the elements, same values).
 // Needs module-scope `elements`, `polars`, `tower`, `wind` and `aero` (read_write).
 
 const STAGE_READ: u32 = 4u;

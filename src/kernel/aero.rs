@@ -201,6 +201,18 @@ pub fn blade_axes(fr: &BladeFrame, cp: f32, sp: f32) -> [[f32; 3]; 2] {
     ]
 }
 
+/// The element's blade-mode shapes along the element normal n and along t at pitch with
+/// cosine `cpt` and sine `spt`: `[pn, pt]` (m per modal unit).
+fn mode_shapes_nt(el: &Element, cpt: f32, spt: f32) -> [[f32; MAX_BLADE_MODES]; 2] {
+    let mut pn = [0.0f32; MAX_BLADE_MODES];
+    let mut pt = [0.0f32; MAX_BLADE_MODES];
+    for jm in 0..MAX_BLADE_MODES {
+        pn[jm] = el.phi_x[jm] * cpt - el.phi_y[jm] * spt;
+        pt[jm] = el.phi_x[jm] * spt + el.phi_y[jm] * cpt;
+    }
+    [pn, pt]
+}
+
 /// Index of state `k` of element `j` in `part` (0: value at the step's start, 1: value at the
 /// current stage, 2: the RK4 sum of derivatives).
 pub fn state_index(p: &Params, part: usize, j: usize, k: usize) -> usize {
@@ -209,7 +221,10 @@ pub fn state_index(p: &Params, part: usize, j: usize, k: usize) -> usize {
 }
 
 /// Sums the element loads of every blade, reading and advancing the element states in `aero`
-/// (this instance's part of the aerodynamic-state buffer) as `inp.stage` says.
+/// (this instance's part of the aerodynamic-state buffer) as `inp.stage` says. In three
+/// passes, where the shader takes one element at a time through all three: every element's
+/// inflow, the BEM solves [`LANES`] at a time (`bem::solve_batch`), then each element's
+/// unsteady states and loads. Each element's arithmetic is the shader's.
 pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput) -> RotorLoads {
     let p = m.p;
     let half_b = 0.5 * p.n_blades as f32;
@@ -244,8 +259,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
         for e in 0..p.n_elements as usize {
             let el = m.elements[e];
             // Blade deflection and its rate at the element, along n and t.
-            let mut pn = [0.0f32; MAX_BLADE_MODES];
-            let mut pt = [0.0f32; MAX_BLADE_MODES];
+            let [pn, pt] = mode_shapes_nt(&el, cpt, spt);
             let mut dn = 0.0f32;
             let mut dtn = 0.0f32;
             let mut vn = 0.0f32;
@@ -253,8 +267,6 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             // Every slot, used or not (unused shapes are zero): a fixed trip count that the
             // shader compiler unrolls into registers.
             for jm in 0..MAX_BLADE_MODES {
-                pn[jm] = el.phi_x[jm] * cpt - el.phi_y[jm] * spt;
-                pt[jm] = el.phi_x[jm] * spt + el.phi_y[jm] * cpt;
                 let k = b * MAX_BLADE_MODES + jm;
                 dn += inp.blade_q[k] * pn[jm];
                 dtn += inp.blade_q[k] * pt[jm];
@@ -308,12 +320,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
         let (d, t, nrm) = (fr.d, fr.t, fr.nrm);
         for e in 0..p.n_elements as usize {
             let el = m.elements[e];
-            let mut pn = [0.0f32; MAX_BLADE_MODES];
-            let mut pt = [0.0f32; MAX_BLADE_MODES];
-            for jm in 0..MAX_BLADE_MODES {
-                pn[jm] = el.phi_x[jm] * cpt - el.phi_y[jm] * spt;
-                pt[jm] = el.phi_x[jm] * spt + el.phi_y[jm] * cpt;
-            }
+            let [pn, pt] = mode_shapes_nt(&el, cpt, spt);
             let rp = el.r * cb;
             let arm = [el.r * fr.eb[0], el.r * fr.eb[1], el.r * fr.eb[2]];
             let j = b * p.n_elements as usize + e;
