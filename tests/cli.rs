@@ -258,3 +258,58 @@ fn bench_reports_throughput() {
     let bad = gale(&["bench", "--instances", "0"]);
     assert!(!bad.status.success());
 }
+
+/// `gale simulate --tower fem` runs the FEM tower on the CPU at a step within its limit and
+/// writes the time series; at the modal tower's 0.0125 s it is refused with the limit named.
+#[test]
+fn simulate_runs_the_fem_tower_and_names_its_step_limit() {
+    let dir = std::env::temp_dir().join(format!("gale-cli-fem-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("fem.csv");
+    let ok = gale(&[
+        "simulate",
+        "--backend",
+        "cpu",
+        "--wind",
+        "12",
+        "--time",
+        "0.05",
+        "--tower",
+        "fem",
+        "--dt",
+        "0.0001",
+        "--controller-dt",
+        "0.0125",
+        "--decimation",
+        "125",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).expect("time series");
+    assert!(text.lines().next().unwrap().contains("TTDspFA"));
+    assert_eq!(
+        text.lines().count(),
+        1 + 4,
+        "header and four samples: {text}"
+    );
+    let bad = gale(&[
+        "simulate",
+        "--backend",
+        "cpu",
+        "--wind",
+        "12",
+        "--time",
+        "1",
+        "--tower",
+        "fem",
+    ]);
+    assert!(!bad.status.success());
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("dt_s") && err.contains("1.046e-4"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
