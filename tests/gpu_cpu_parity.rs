@@ -9,8 +9,10 @@
 //!
 //! Tolerances, from f32 rounding: both sides run the same f32 operations in the same order.
 //! `atan2` and `acos`, whose GPU built-ins are loose (lavapipe: 3e-6 and 1.6e-4 rad), are the
-//! kernels' own twins (`kernel::mathf`); the remaining built-ins (`sin`, `cos`, `exp`, `log`,
-//! `tan`) differ from Rust's libm by a few ulp (measured on lavapipe: relative 1e-7..4e-7). The
+//! kernels' own twins (`kernel::mathf`), and so are the BEM's `sin`, `cos` and `exp` (on
+//! lavapipe within 1.2e-7 of their CPU side); the remaining built-ins (`log`, `tan`, and `sin`
+//! and `cos` outside the BEM) differ from Rust's libm by a few ulp (measured on lavapipe:
+//! relative 1e-7..4e-7). The
 //! closed loop amplifies such differences: the BEM residual, the rotor equilibrium and the PI
 //! pitch controller, whose integrator and rate limit turn a 1e-7 speed difference into a pitch
 //! difference that persists. Measured on lavapipe (llvmpipe, Mesa 22.3.6) with the default
@@ -19,7 +21,8 @@
 //! precone): largest difference 1.97e-5 of the channel scale in the steady ensemble (BldPitch1
 //! in the 12 m/s case, where the pitch controller starts from 3°), 8.4e-6 on 132 instances and
 //! 5.0e-6 in the turbulent ensemble (YawBrMyp, the yaw-bearing moment, a small difference of
-//! large aerodynamic, weight and inertial moments). With rigid blades the steady ensemble's
+//! large aerodynamic, weight and inertial moments); with the BEM's own `sin`, `cos` and `exp`
+//! 1.955e-5, 7.0e-6 and 7.9e-6. With rigid blades the steady ensemble's
 //! largest was 6.8e-6 (YawBrMyp). Before the twins, GPU `acos` in the Prandtl factor alone put
 //! 1.5e-4 into RootMxc1; a tower shadow cut off sharply at the tower top put 5.7e-4 into one
 //! sample (the shadow now fades out above the top); integrating the generator speed instead of
@@ -141,6 +144,24 @@ fn gpu_matches_cpu_beyond_one_workgroup() {
 #[test]
 fn gpu_matches_cpu_in_turbulence() {
     compare(TURBULENT, "turbulent");
+}
+
+/// The turbulent ensemble in chunks of at most 4 instances of GPU buffers (two chunks, the
+/// second part full), over more than one dispatch: the same bits in every sample, statistic
+/// and DEL as in one chunk. Chunking changes which buffers hold an instance, never what it
+/// computes; its parity with the CPU is then `gpu_matches_cpu_in_turbulence`'s.
+#[test]
+fn gpu_chunks_of_instances_change_no_result() {
+    let prep = common::prepared(TURBULENT);
+    assert_eq!(prep.cases.len(), 6);
+    let Some(one) = common::run_gpu(&prep, true) else {
+        return;
+    };
+    let chunked = common::run_gpu_chunked(&prep, true, Some(4)).expect("GPU");
+    assert_eq!(one.timeseries, chunked.timeseries);
+    for (a, b) in one.results.iter().zip(&chunked.results) {
+        assert_eq!(a, b);
+    }
 }
 
 fn compare(spec: &str, tag: &str) {

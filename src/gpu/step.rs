@@ -15,19 +15,46 @@ pub const WORKGROUP_SIZE: u32 = 64;
 /// Most workgroups per dispatch dimension (WebGPU limit); larger dispatches go 2-D.
 pub const MAX_WORKGROUPS_PER_DIM: u32 = 65_535;
 
-/// Instances stepped on the GPU.
+/// Instances stepped on the GPU, in chunks of instances whose buffers each fit the device's
+/// storage-binding limit; every chunk runs the same pipeline on its own buffers.
 pub struct GpuStepper {
     ctx: GpuContext,
     pipeline: wgpu::ComputePipeline,
+    staging: wgpu::Buffer,
+    chunks: Vec<Chunk>,
+    n_instances: u32,
+    max_steps: u32,
+    decimation: u32,
+    /// Output floats per instance per chunk of steps.
+    per_out: usize,
+    /// Wind floats per instance per chunk of steps.
+    per_wind: usize,
+}
+
+/// The buffers of one chunk of instances: instances `first..first + n` of the ensemble.
+struct Chunk {
+    first: u32,
+    n: u32,
     bind_group: wgpu::BindGroup,
     dispatch_buf: wgpu::Buffer,
     states_buf: wgpu::Buffer,
     out_buf: wgpu::Buffer,
-    staging: wgpu::Buffer,
     wind_buf: wgpu::Buffer,
-    n_instances: u32,
-    max_steps: u32,
-    decimation: u32,
+}
+
+/// Instances per chunk: the most whose largest per-instance buffer (outputs, wind, element
+/// states, instance states) fits `limit` bytes, at least one.
+pub fn instances_per_chunk(limit: u64, p: &crate::kernel::types::Params) -> u32 {
+    let out = p.chunk_samples as u64 * N_CHANNELS as u64 * 4;
+    let wind = if p.wind_mode == 1 {
+        (p.wind_slices * p.wind_ny * p.wind_nz * 3) as u64 * 4
+    } else {
+        0
+    };
+    let aero = p.aero_stride as u64 * 4;
+    let state = std::mem::size_of::<InstanceState>() as u64;
+    let largest = out.max(wind).max(aero).max(state).max(1);
+    (limit / largest).clamp(1, u32::MAX as u64) as u32
 }
 
 /// Loop iterations lavapipe (llvmpipe) runs inside one outermost shader loop before it
@@ -114,13 +141,37 @@ impl GpuStepper {
         states: &[InstanceState],
         aero: &[f32],
     ) -> Result<GpuStepper, GpuError> {
+        Self::with_chunk_limit(ctx, model, cases, states, aero, None)
+    }
+
+    /// As [`GpuStepper::new`], with at most `most` instances per chunk (else as many as the
+    /// device's storage-binding limit allows).
+    pub fn with_chunk_limit(
+        ctx: GpuContext,
+        model: &ModelData,
+        cases: &[CaseInput],
+        states: &[InstanceState],
+        aero: &[f32],
+        most: Option<u32>,
+    ) -> Result<GpuStepper, GpuError> {
         if model.fem_tower.is_some() {
             return Err(GpuError::Unsupported(
                 "the FEM tower (model.tower = \"fem\") runs on the CPU only".into(),
             ));
         }
+        let p = &model.params;
         let n = cases.len() as u32;
-        let out_len = (n as u64) * model.params.chunk_samples as u64 * N_CHANNELS as u64 * 4;
+        let limit = ctx.device.limits().max_storage_buffer_binding_size;
+        let per_chunk = instances_per_chunk(limit, p)
+            .min(most.unwrap_or(u32::MAX))
+            .max(1);
+        let per_out = p.chunk_samples as usize * N_CHANNELS;
+        let per_wind = if p.wind_mode == 1 {
+            (p.wind_slices * p.wind_ny * p.wind_nz * 3) as usize
+        } else {
+            0
+        };
+        let per_aero = p.aero_stride as usize;
         let source = super::shaders::step_source();
         let built = ctx.scoped("pipeline creation", || {
             let module = ctx
@@ -148,26 +199,6 @@ impl GpuStepper {
                 copy,
             );
             let polars = storage(&ctx, "polars", bytemuck::cast_slice(&model.polars), copy);
-            let cases_buf = storage(&ctx, "cases", bytemuck::cast_slice(cases), copy);
-            let states_buf = storage(&ctx, "states", bytemuck::cast_slice(states), copy);
-            let out_buf = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("outputs"),
-                size: out_len.max(4),
-                usage: wgpu::BufferUsages::STORAGE | copy,
-                mapped_at_creation: false,
-            });
-            let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("staging"),
-                size: out_len.max(states_buf.size()).max(4),
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
-            let dispatch_buf = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("dispatch"),
-                size: std::mem::size_of::<Dispatch>() as u64,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
             let no_tower = [crate::kernel::types::TowerNode {
                 d: 1.0,
                 ..Default::default()
@@ -182,75 +213,116 @@ impl GpuStepper {
                 }),
                 copy,
             );
-            let aero_buf = storage(
-                &ctx,
-                "aero",
-                bytemuck::cast_slice(if aero.is_empty() { &[0.0f32; 4] } else { aero }),
-                copy,
-            );
-            let p = &model.params;
-            let wind_len = if p.wind_mode == 1 {
-                n as u64 * (p.wind_slices * p.wind_ny * p.wind_nz * 3) as u64 * 4
-            } else {
-                0
-            };
-            let wind_buf = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("wind"),
-                size: wind_len.max(16),
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            let layout = pipeline.get_bind_group_layout(0);
+            let mut chunks = Vec::new();
+            let mut largest = 4u64;
+            let mut first = 0u32;
+            loop {
+                let m = per_chunk.min(n - first);
+                let range = first as usize..(first + m) as usize;
+                let cases_buf = storage(
+                    &ctx,
+                    "cases",
+                    bytemuck::cast_slice(&cases[range.clone()]),
+                    copy,
+                );
+                let states_buf = storage(
+                    &ctx,
+                    "states",
+                    bytemuck::cast_slice(&states[range.clone()]),
+                    copy,
+                );
+                let out_len = (range.len() * per_out * 4) as u64;
+                largest = largest.max(out_len).max(states_buf.size());
+                let out_buf = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("outputs"),
+                    size: out_len.max(4),
+                    usage: wgpu::BufferUsages::STORAGE | copy,
+                    mapped_at_creation: false,
+                });
+                let dispatch_buf = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("dispatch"),
+                    size: std::mem::size_of::<Dispatch>() as u64,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                let chunk_aero = if aero.is_empty() {
+                    &[0.0f32; 4][..]
+                } else {
+                    &aero[range.start * per_aero..range.end * per_aero]
+                };
+                let aero_buf = storage(&ctx, "aero", bytemuck::cast_slice(chunk_aero), copy);
+                let wind_buf = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("wind"),
+                    size: ((range.len() * per_wind * 4) as u64).max(16),
+                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                let entries: Vec<wgpu::BindGroupEntry> = [
+                    &params,
+                    &elements,
+                    &polars,
+                    &cases_buf,
+                    &states_buf,
+                    &out_buf,
+                    &dispatch_buf,
+                    &wind_buf,
+                    &tower,
+                    &aero_buf,
+                ]
+                .iter()
+                .enumerate()
+                .map(|(i, b)| wgpu::BindGroupEntry {
+                    binding: i as u32,
+                    resource: b.as_entire_binding(),
+                })
+                .collect();
+                let bind_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("step"),
+                    layout: &layout,
+                    entries: &entries,
+                });
+                chunks.push(Chunk {
+                    first,
+                    n: range.len() as u32,
+                    bind_group,
+                    dispatch_buf,
+                    states_buf,
+                    out_buf,
+                    wind_buf,
+                });
+                first += m;
+                if first >= n {
+                    break;
+                }
+            }
+            let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("staging"),
+                size: largest,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             });
-            let layout = pipeline.get_bind_group_layout(0);
-            let entries: Vec<wgpu::BindGroupEntry> = [
-                &params,
-                &elements,
-                &polars,
-                &cases_buf,
-                &states_buf,
-                &out_buf,
-                &dispatch_buf,
-                &wind_buf,
-                &tower,
-                &aero_buf,
-            ]
-            .iter()
-            .enumerate()
-            .map(|(i, b)| wgpu::BindGroupEntry {
-                binding: i as u32,
-                resource: b.as_entire_binding(),
-            })
-            .collect();
-            let bind_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("step"),
-                layout: &layout,
-                entries: &entries,
-            });
-            (
-                pipeline,
-                bind_group,
-                dispatch_buf,
-                states_buf,
-                out_buf,
-                staging,
-                wind_buf,
-            )
+            (pipeline, staging, chunks)
         })?;
-        let (pipeline, bind_group, dispatch_buf, states_buf, out_buf, staging, wind_buf) = built;
+        let (pipeline, staging, chunks) = built;
         let software = ctx.info.device_type == wgpu::DeviceType::Cpu;
         let max_steps = max_steps_per_dispatch(software, &model.params);
         Ok(GpuStepper {
             max_steps,
             ctx,
             pipeline,
-            bind_group,
-            dispatch_buf,
-            states_buf,
-            out_buf,
             staging,
-            wind_buf,
+            chunks,
             n_instances: n,
             decimation: model.params.decimation,
+            per_out,
+            per_wind,
         })
+    }
+
+    /// Chunks of instances (-).
+    pub fn chunks(&self) -> usize {
+        self.chunks.len()
     }
 
     /// Copies `len` bytes of `src` to the staging buffer and reads them back.
@@ -298,56 +370,71 @@ impl Stepper for GpuStepper {
 
     fn advance(&mut self, d: &Dispatch, wind: &[f32], out: &mut [f32]) -> Result<(), RunError> {
         let ctx = &self.ctx;
-        if !wind.is_empty() {
-            if std::mem::size_of_val(wind) as u64 > self.wind_buf.size() {
+        let gpu = |e: GpuError| RunError::Gpu(e.to_string());
+        for c in &self.chunks {
+            if wind.is_empty() {
+                break;
+            }
+            let part = &wind[(c.first as usize * self.per_wind).min(wind.len())
+                ..((c.first + c.n) as usize * self.per_wind).min(wind.len())];
+            if std::mem::size_of_val(part) as u64 > c.wind_buf.size() {
                 return Err(RunError::Gpu(format!(
                     "wind chunk of {} bytes exceeds the {}-byte wind buffer",
-                    std::mem::size_of_val(wind),
-                    self.wind_buf.size()
+                    std::mem::size_of_val(part),
+                    c.wind_buf.size()
                 )));
             }
             ctx.scoped("wind upload", || {
                 ctx.queue
-                    .write_buffer(&self.wind_buf, 0, bytemuck::cast_slice(wind));
+                    .write_buffer(&c.wind_buf, 0, bytemuck::cast_slice(part));
             })
-            .map_err(|e| RunError::Gpu(e.to_string()))?;
+            .map_err(gpu)?;
         }
-        let (x, y) = workgroups(self.n_instances);
         let per_dispatch = self.max_steps;
         let mut first = 0;
         while first < d.n_steps {
-            let sub = Dispatch {
-                step0: d.step0 + first,
-                n_steps: (d.n_steps - first).min(per_dispatch),
-                slot0: d.slot0 + first.div_ceil(self.decimation),
-                ..*d
-            };
-            ctx.scoped("dispatch", || {
-                ctx.queue
-                    .write_buffer(&self.dispatch_buf, 0, bytemuck::bytes_of(&sub));
-                let mut enc = ctx
-                    .device
-                    .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                        label: Some("step"),
-                    });
-                {
-                    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                        label: Some("step"),
-                        timestamp_writes: None,
-                    });
-                    pass.set_pipeline(&self.pipeline);
-                    pass.set_bind_group(0, &self.bind_group, &[]);
-                    pass.dispatch_workgroups(x, y, 1);
-                }
-                ctx.queue.submit([enc.finish()]);
-            })
-            .map_err(|e| RunError::Gpu(e.to_string()))?;
-            first += sub.n_steps;
+            let n_steps = (d.n_steps - first).min(per_dispatch);
+            for c in &self.chunks {
+                let sub = Dispatch {
+                    step0: d.step0 + first,
+                    n_steps,
+                    slot0: d.slot0 + first.div_ceil(self.decimation),
+                    n_instances: c.n,
+                    ..*d
+                };
+                let (x, y) = workgroups(c.n);
+                ctx.scoped("dispatch", || {
+                    ctx.queue
+                        .write_buffer(&c.dispatch_buf, 0, bytemuck::bytes_of(&sub));
+                    let mut enc =
+                        ctx.device
+                            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                                label: Some("step"),
+                            });
+                    {
+                        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                            label: Some("step"),
+                            timestamp_writes: None,
+                        });
+                        pass.set_pipeline(&self.pipeline);
+                        pass.set_bind_group(0, &c.bind_group, &[]);
+                        pass.dispatch_workgroups(x, y, 1);
+                    }
+                    ctx.queue.submit([enc.finish()]);
+                })
+                .map_err(gpu)?;
+            }
+            first += n_steps;
         }
         if d.record != 0 {
-            let len = std::mem::size_of_val(out) as u64;
-            self.read_back(&self.out_buf, len, bytemuck::cast_slice_mut(out))
-                .map_err(|e| RunError::Gpu(e.to_string()))?;
+            for c in &self.chunks {
+                let range =
+                    c.first as usize * self.per_out..(c.first + c.n) as usize * self.per_out;
+                let part = &mut out[range];
+                let len = std::mem::size_of_val(part) as u64;
+                self.read_back(&c.out_buf, len, bytemuck::cast_slice_mut(part))
+                    .map_err(gpu)?;
+            }
         } else {
             ctx.device
                 .poll(wgpu::PollType::wait_indefinitely())
@@ -358,9 +445,12 @@ impl Stepper for GpuStepper {
 
     fn states(&mut self) -> Result<Vec<InstanceState>, RunError> {
         let mut states = vec![InstanceState::default(); self.n_instances as usize];
-        let len = std::mem::size_of_val(states.as_slice()) as u64;
-        self.read_back(&self.states_buf, len, bytemuck::cast_slice_mut(&mut states))
-            .map_err(|e| RunError::Gpu(e.to_string()))?;
+        for c in &self.chunks {
+            let part = &mut states[c.first as usize..(c.first + c.n) as usize];
+            let len = std::mem::size_of_val(part) as u64;
+            self.read_back(&c.states_buf, len, bytemuck::cast_slice_mut(part))
+                .map_err(|e| RunError::Gpu(e.to_string()))?;
+        }
         Ok(states)
     }
 }

@@ -36,6 +36,11 @@ static GPU_LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
 /// Runs a prepared ensemble on the GPU; `None` (with a loud message) where there is no
 /// adapter, unless GALE_REQUIRE_GPU is set, in which case a missing adapter fails the test.
 pub fn run_gpu(prep: &Prepared, capture: bool) -> Option<RunOutput> {
+    run_gpu_chunked(prep, capture, None)
+}
+
+/// [`run_gpu`] with at most `most` instances per chunk of GPU buffers.
+pub fn run_gpu_chunked(prep: &Prepared, capture: bool, most: Option<u32>) -> Option<RunOutput> {
     let _one_at_a_time = GPU_LOCK.lock().unwrap_or_else(|e| e.into_inner());
     let ctx = match GpuContext::new() {
         Ok(c) => c,
@@ -49,14 +54,18 @@ pub fn run_gpu(prep: &Prepared, capture: bool) -> Option<RunOutput> {
             return None;
         }
     };
-    let mut s = GpuStepper::new(
+    let mut s = GpuStepper::with_chunk_limit(
         ctx,
         &prep.model,
         &prep.inputs,
         &prep.initial,
         &prep.initial_aero,
+        most,
     )
     .expect("GPU set-up");
+    if let Some(m) = most {
+        assert_eq!(s.chunks(), prep.cases.len().div_ceil(m as usize));
+    }
     Some(
         run(
             prep,
