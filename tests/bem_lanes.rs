@@ -1,8 +1,9 @@
 //! The CPU's batched BEM solve (`kernel::bem::solve_batch`, eight elements in vector lanes,
 //! with AVX2 where the CPU has it) against the one-element solve the shader twins: the same
 //! bits in every lane, for every element of the NREL 5-MW over inflows from parked to beyond
-//! cut-out, pitch from −10° to 35°, and the propeller-brake region. So the lanes change how
-//! many elements are solved at once, never a result.
+//! cut-out, pitch from −10° to 35°, and the propeller-brake region, in batches of mixed radii
+//! and in batches of outboard elements only (where the saturated hub loss is skipped). So the
+//! lanes change how many elements are solved at once, never a result.
 
 use gale::kernel::bem::{
     ElementInflow, ElementLanes, ElementSolution, LANES, solve_batch, solve_batch_portable,
@@ -37,12 +38,21 @@ fn batched_solve_gives_the_scalar_bits_in_every_lane() {
         state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
         (state >> 8) as f32 / (1u32 << 24) as f32
     };
+    // Outboard elements, whose hub-loss factor is saturated in every lane (its exp and acos
+    // are then skipped), fill every second batch.
+    let outboard: Vec<usize> = (0..n).filter(|&i| m.elements[i].r > 20.0).collect();
+    assert!(outboard.len() > 4);
     let mut cases = 0;
-    for _ in 0..400 {
+    for batch in 0..400 {
         let mut lanes = ElementLanes::<LANES>::one(&m.elements[0], &ElementInflow::default());
         let mut inputs = Vec::new();
         for l in 0..LANES {
-            let el = m.elements[(next() * n as f32) as usize % n];
+            let pick = (next() * n as f32) as usize % n;
+            let el = if batch % 2 == 0 {
+                m.elements[pick]
+            } else {
+                m.elements[outboard[pick % outboard.len()]]
+            };
             let inflow = ElementInflow {
                 vx: -5.0 + 35.0 * next(),
                 vy: -10.0 + 100.0 * next(),

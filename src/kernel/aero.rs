@@ -299,20 +299,26 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
         }
     }
     // The BEM solves of every element, LANES at a time (one element at a time in the shader;
-    // the values are the same).
-    let n_el = p.n_blades as usize * p.n_elements as usize;
+    // the values are the same). Lanes take the elements radius by radius across the blades,
+    // so that a batch's elements lie close together and a Prandtl factor saturated in all of
+    // them is skipped (`bem::prandtl`).
+    let nb = p.n_blades as usize;
+    let ne = p.n_elements as usize;
+    let n_el = nb * ne;
+    let slot = |k: usize| (k % nb) * ne + k / nb;
     let mut sols = [ElementSolution::default(); MAX_BLADES * MAX_ELEMENTS];
-    let mut j0 = 0usize;
-    while j0 < n_el {
-        let mut lanes = ElementLanes::<LANES>::one(&m.elements[0], &inflows[j0]);
+    let mut k0 = 0usize;
+    while k0 < n_el {
+        let mut lanes = ElementLanes::<LANES>::one(&m.elements[0], &inflows[slot(k0)]);
         for l in 0..LANES {
-            let j = (j0 + l).min(n_el - 1);
-            lanes.set(l, &m.elements[j % p.n_elements as usize], &inflows[j]);
+            let j = slot((k0 + l).min(n_el - 1));
+            lanes.set(l, &m.elements[j % ne], &inflows[j]);
         }
         let out = solve_batch(m.polars, half_b, p.r_tip, p.r_hub, p.rho, &lanes);
-        let n = LANES.min(n_el - j0);
-        sols[j0..j0 + n].copy_from_slice(&out[..n]);
-        j0 += LANES;
+        for (l, sol) in out.iter().enumerate().take(LANES.min(n_el - k0)) {
+            sols[slot(k0 + l)] = *sol;
+        }
+        k0 += LANES;
     }
     for b in 0..p.n_blades as usize {
         let psi = inp.azimuth + 2.0 * PI * b as f32 / p.n_blades as f32;

@@ -127,8 +127,21 @@ pub fn prandtl(half_b: f32, r: f32, r_tip: f32, r_hub: f32, sphi_abs: f32) -> f3
 fn prandtl_v<const L: usize>(half_b: f32, r: V<L>, r_tip: f32, r_hub: f32, sphi_abs: V<L>) -> V<L> {
     let ftip = half_b * (r_tip - r) / (r * sphi_abs);
     let fhub = half_b * (r - r_hub) / (r_hub * sphi_abs);
-    let f = loss_factor_v(ftip) * loss_factor_v(fhub);
+    let f = loss_factor_skip(ftip) * loss_factor_skip(fhub);
     f.max(V::splat(1e-6))
+}
+
+/// [`loss_factor_v`], without its `exp` and `acos` where every lane is saturated (beyond
+/// [`LOSS_SATURATED`]; a NaN lane counts as not saturated): the same bits, as the selection
+/// would give the saturated value in every lane.
+#[inline(always)]
+fn loss_factor_skip<const L: usize>(f: V<L>) -> V<L> {
+    let needed = f.test(V::splat(LOSS_SATURATED), |x, s| x <= s || x.is_nan());
+    if needed.any() {
+        loss_factor_v(f)
+    } else {
+        (2.0 / PI) * V::splat(std::f32::consts::FRAC_PI_2)
+    }
 }
 
 /// Loss exponent beyond which (2/π) acos(e^-f) is (2/π)·(π/2) in f32 exactly: e^-17 = 4.1e-8 is
