@@ -146,16 +146,22 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             y1[k] = y0[k] + dt / 6.0 * ksum[k];
             finite = finite && is_finite(y1[k]);
         }
-        if y1[0] >= 2.0 * PI {
-            y1[0] -= 2.0 * PI;
-        }
-        s = unpack(y1, s);
-        s.steps_done += 1u;
-        if !(finite && is_finite(s.pitch) && is_finite(s.gen_tq)) {
-            s.status = STATUS_NON_FINITE;
-        } else if s.omega > p.overspeed {
-            s.status = STATUS_OVERSPEED;
-        }
+        s = end_step(p, y1, finite, s);
     }
     states[inst] = s;
+}
+
+fn end_step(p: Params, y1_in: array<f32, 34>, finite: bool, s_in: InstanceState) -> InstanceState {
+    var y1 = y1_in;
+    if y1[0] >= 2.0 * PI {
+        y1[0] -= 2.0 * PI;
+    }
+    var s = unpack(y1, s_in);
+    s.steps_done += 1u;
+    if !(finite && is_finite(s.pitch) && is_finite(s.gen_tq)) {
+        s.status = STATUS_NON_FINITE;
+    } else if s.omega > p.overspeed {
+        s.status = STATUS_OVERSPEED;
+    }
+    return s;
 }

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{crossing_frequency, model, structural};
+use common::{crossing_frequency, model, step_alone, structural};
 use gale::kernel::dynamics::{N_STATE, pack};
 use gale::kernel::step::step_instance;
 use gale::kernel::types::{
@@ -17,19 +17,6 @@ use gale::model::ModelData;
 use gale::model::tower::StructureSettings;
 use gale::turbine::Turbine;
 use nalgebra::DVector;
-
-fn run(m: &ModelData, s: &mut InstanceState, steps: u32) -> Vec<f32> {
-    let mut out = vec![0.0f32; steps as usize * N_CHANNELS];
-    let d = Dispatch {
-        n_steps: steps,
-        record: 1,
-        n_instances: 1,
-        ..Dispatch::default()
-    };
-    let case = CaseInput::default();
-    step_instance(&m.buffers(), &case, &[], &mut [], s, &d, &mut out);
-    out
-}
 
 fn channel(out: &[f32], name: &str) -> Vec<f64> {
     let c = gale::model::channels::index_of(name).expect("channel");
@@ -123,7 +110,7 @@ fn parked_frequencies() {
         let mut signal = Vec::with_capacity(steps);
         for _ in 0..steps {
             signal.push((v.transpose() * &mass * coordinates(&m, &s))[(0, 0)]);
-            run(&m, &mut s, 1);
+            step_alone(&m, &mut s, 1);
         }
         let measured = crossing_frequency(&signal, dt, 9);
         eprintln!("{label:12} eigenvalue {f:.4} Hz, free decay {measured:.4} Hz");
@@ -362,7 +349,7 @@ fn gravity_gives_the_blade_weight_moment_once_per_revolution() {
         omega,
         ..InstanceState::default()
     };
-    let out = run(&m, &mut s, steps);
+    let out = step_alone(&m, &mut s, steps);
     let mx = channel(&out, "RootMxc1");
     let (lo, hi) = mx
         .iter()
@@ -433,7 +420,7 @@ fn flexible_blade_sags_as_the_fem_blade() {
         azimuth: std::f32::consts::FRAC_PI_2,
         ..InstanceState::default()
     };
-    let out = run(&m, &mut s, steps);
+    let out = step_alone(&m, &mut s, steps);
     let last = |name: &str| *channel(&out, name).last().unwrap();
     let (oop, ip) = (last("OoPDefl1"), last("IPDefl1"));
     // The FEM blade under the same weight, in the blade's axes (x along the coned blade's
@@ -555,7 +542,7 @@ fn spinning_blade_flaps_at_the_stiffened_frequency() {
     for j in 0..3 {
         s.bq[j] = (v[j] * scale) as f32;
     }
-    let out = run(&m, &mut s, steps);
+    let out = step_alone(&m, &mut s, steps);
     let f = crossing_frequency(&channel(&out, "OoPDefl1"), dt, 9);
     eprintln!(
         "flap 1 at 12.1 rpm: kernel {f:.4} Hz, 3-mode model {f_reduced:.4} Hz, full FEM {f_full:.4} Hz (parked {f_parked:.4} Hz)"

@@ -10,7 +10,6 @@ mod common;
 
 use gale::kernel::aero::RotorLoads;
 use gale::kernel::dynamics::modal_load;
-use gale::kernel::step::step_instance;
 use gale::kernel::types::{AERO_NONE, CaseInput, Dispatch, InstanceState, N_CHANNELS};
 use gale::model::fem_tower::FemState;
 use gale::model::tower::StructureSettings;
@@ -149,22 +148,7 @@ fn modal_free_decay(axis: usize, channel: &str) -> f64 {
     for i in 0..6 {
         s.q[i] = modal_load(&m.params, &loads, 0.0, i) / m.params.tower_modes[i].w2;
     }
-    let mut out = vec![0.0f32; steps as usize * N_CHANNELS];
-    let d = Dispatch {
-        n_steps: steps,
-        record: 1,
-        n_instances: 1,
-        ..Dispatch::default()
-    };
-    step_instance(
-        &m.buffers(),
-        &CaseInput::default(),
-        &[],
-        &mut [],
-        &mut s,
-        &d,
-        &mut out,
-    );
+    let out = common::step_alone(&m, &mut s, steps);
     let c = gale::model::channels::index_of(channel).expect("channel");
     let signal: Vec<f64> = out
         .iter()

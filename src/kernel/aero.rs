@@ -301,7 +301,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     // The BEM solves of every element, LANES at a time (one element at a time in the shader;
     // the values are the same). Lanes take the elements radius by radius across the blades,
     // so that a batch's elements lie close together and a Prandtl factor saturated in all of
-    // them is skipped (`bem::prandtl`).
+    // them is skipped (`bem::solve_batch`).
     let nb = p.n_blades as usize;
     let ne = p.n_elements as usize;
     let n_el = nb * ne;

@@ -14,7 +14,6 @@
     reason = "lane loops are what the compiler vectorizes"
 )]
 
-use super::clampf;
 use super::lanes::{M, V};
 use super::mathf::{acos_v, exp_v, sincos_v};
 use super::types::{BEM_BISECTIONS, BEM_ITERATIONS, Element, POLAR_SEARCH_STEPS, PolarRow};
@@ -30,15 +29,6 @@ pub const PHI_EPS: f32 = 1e-4;
 /// Smallest tangential speed used in the residual (m/s), so that a parked rotor stays finite.
 pub const VY_MIN: f32 = 1e-3;
 
-/// Lift and drag coefficients (-).
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Coeffs {
-    /// Lift coefficient (-).
-    pub cl: f32,
-    /// Drag coefficient (-).
-    pub cd: f32,
-}
-
 /// Where an angle of attack falls in a polar: the bracketing rows and the fraction between.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct PolarCell {
@@ -51,50 +41,13 @@ pub struct PolarCell {
 }
 
 /// Locates `alpha` (rad), wrapped into -π..π, in rows `start..start + len` by a fixed-step
-/// binary search. Every step reads its middle row and keeps or drops it by selection, so that
-/// lanes of the batched solve search in lockstep.
-#[inline(always)]
-pub fn polar_cell(polars: &[PolarRow], start: u32, len: u32, alpha_in: f32) -> PolarCell {
-    let mut alpha = alpha_in;
-    if alpha > PI {
-        alpha -= 2.0 * PI;
-    }
-    if alpha < -PI {
-        alpha += 2.0 * PI;
-    }
-    let last = polars.len().saturating_sub(1);
-    let row = |i: u32| polars[((start + i) as usize).min(last)];
-    let mut lo = 0u32;
-    let mut hi = len - 1;
-    for _ in 0..POLAR_SEARCH_STEPS {
-        let mid = (lo + hi) / 2;
-        let active = hi - lo > 1;
-        let below = row(mid).alpha <= alpha;
-        if active && below {
-            lo = mid;
-        }
-        if active && !below {
-            hi = mid;
-        }
-    }
-    let r0 = row(lo);
-    let r1 = row(hi);
+/// binary search: the one-lane case of [`polar_cell_v`].
+pub fn polar_cell(polars: &[PolarRow], start: u32, len: u32, alpha: f32) -> PolarCell {
+    let c = polar_cell_v::<1, false>(polars, &[start], &[len], V([alpha]));
     PolarCell {
-        lo: ((start + lo) as usize).min(last),
-        hi: ((start + hi) as usize).min(last),
-        t: clampf((alpha - r0.alpha) / (r1.alpha - r0.alpha), 0.0, 1.0),
-    }
-}
-
-/// Lift and drag of a polar at `alpha` (rad), linearly interpolated.
-#[inline(always)]
-pub fn polar_lookup(polars: &[PolarRow], start: u32, len: u32, alpha: f32) -> Coeffs {
-    let c = polar_cell(polars, start, len, alpha);
-    let r0 = polars[c.lo];
-    let r1 = polars[c.hi];
-    Coeffs {
-        cl: r0.cl + c.t * (r1.cl - r0.cl),
-        cd: r0.cd + c.t * (r1.cd - r0.cd),
+        lo: c.lo[0] as usize,
+        hi: c.hi[0] as usize,
+        t: c.t.0[0],
     }
 }
 
@@ -117,12 +70,7 @@ pub fn polar_row(polars: &[PolarRow], start: u32, len: u32, alpha: f32) -> Polar
     }
 }
 
-/// Prandtl tip and hub loss factor F (-), floored at 1e-6.
-pub fn prandtl(half_b: f32, r: f32, r_tip: f32, r_hub: f32, sphi_abs: f32) -> f32 {
-    prandtl_v(half_b, V([r]), r_tip, r_hub, V([sphi_abs])).0[0]
-}
-
-/// [`prandtl`] in every lane.
+/// Prandtl tip and hub loss factor F (-), floored at 1e-6, in every lane.
 #[inline(always)]
 fn prandtl_v<const L: usize>(half_b: f32, r: V<L>, r_tip: f32, r_hub: f32, sphi_abs: V<L>) -> V<L> {
     let ftip = half_b * (r_tip - r) / (r * sphi_abs);
@@ -149,12 +97,7 @@ fn loss_factor_skip<const L: usize>(f: V<L>) -> V<L> {
 /// `exp` and `acos_k` there, which changes no result.
 pub const LOSS_SATURATED: f32 = 17.0;
 
-/// One Prandtl loss factor (2/π) acos(e^-f) (-).
-pub fn loss_factor(f: f32) -> f32 {
-    loss_factor_v(V([f])).0[0]
-}
-
-/// [`loss_factor`] in every lane.
+/// One Prandtl loss factor (2/π) acos(e^-f) (-) in every lane.
 #[inline(always)]
 fn loss_factor_v<const L: usize>(f: V<L>) -> V<L> {
     let a = f
@@ -257,20 +200,27 @@ fn induction_v<const L: usize, const G: bool>(
     }
 }
 
-/// [`polar_lookup`] in every lane: `[cl, cd]`.
+/// [`PolarCell`] in every lane: the rows (at most the last of the table) and the fraction.
+struct PolarCellV<const L: usize> {
+    lo: [u32; L],
+    hi: [u32; L],
+    t: V<L>,
+}
+
+/// [`polar_cell`] in every lane: `alpha` (rad) wrapped into -π..π, then the fixed-step binary
+/// search with the lanes innermost, each step reading every lane's middle row and keeping or
+/// dropping it by selection, so that the lanes search in lockstep.
 #[inline(always)]
-fn polar_lookup_v<const L: usize, const G: bool>(
+fn polar_cell_v<const L: usize, const G: bool>(
     polars: &[PolarRow],
     start: &[u32; L],
     len: &[u32; L],
     alpha_in: V<L>,
-) -> [V<L>; 2] {
+) -> PolarCellV<L> {
     let mut alpha = alpha_in;
     alpha = alpha.gt(V::splat(PI)).select(alpha - 2.0 * PI, alpha);
     alpha = alpha.lt(V::splat(-PI)).select(alpha + 2.0 * PI, alpha);
     let last = polars.len().saturating_sub(1) as u32;
-    // The fixed-step search with the lanes innermost: each step reads every lane's middle row,
-    // then keeps or drops it.
     let mut lo = [0u32; L];
     let mut hi = [0u32; L];
     for l in 0..L {
@@ -295,20 +245,32 @@ fn polar_lookup_v<const L: usize, const G: bool>(
             }
         }
     }
-    let mut at0 = [0u32; L];
-    let mut at1 = [0u32; L];
     for l in 0..L {
-        at0[l] = (start[l] + lo[l]).min(last);
-        at1[l] = (start[l] + hi[l]).min(last);
+        lo[l] = (start[l] + lo[l]).min(last);
+        hi[l] = (start[l] + hi[l]).min(last);
     }
-    let field = |at: &[u32; L], f: usize| V(gather::<L, G>(polars, at, f));
-    let (a0, a1) = (field(&at0, 0), field(&at1, 0));
-    let (cl0, cl1) = (field(&at0, 1), field(&at1, 1));
-    let (cd0, cd1) = (field(&at0, 2), field(&at1, 2));
+    let a0 = V(gather::<L, G>(polars, &lo, 0));
+    let a1 = V(gather::<L, G>(polars, &hi, 0));
     let t = ((alpha - a0) / (a1 - a0))
         .max(V::splat(0.0))
         .min(V::splat(1.0));
-    [cl0 + t * (cl1 - cl0), cd0 + t * (cd1 - cd0)]
+    PolarCellV { lo, hi, t }
+}
+
+/// Lift and drag of a polar at `alpha` (rad), linearly interpolated, in every lane:
+/// `[cl, cd]`.
+#[inline(always)]
+fn polar_lookup_v<const L: usize, const G: bool>(
+    polars: &[PolarRow],
+    start: &[u32; L],
+    len: &[u32; L],
+    alpha: V<L>,
+) -> [V<L>; 2] {
+    let c = polar_cell_v::<L, G>(polars, start, len, alpha);
+    let field = |at: &[u32; L], f: usize| V(gather::<L, G>(polars, at, f));
+    let (cl0, cl1) = (field(&c.lo, 1), field(&c.hi, 1));
+    let (cd0, cd1) = (field(&c.lo, 2), field(&c.hi, 2));
+    [cl0 + c.t * (cl1 - cl0), cd0 + c.t * (cd1 - cd0)]
 }
 
 /// Column `field` (0 angle, 1 lift, 2 drag) of the polar rows `at` (each at most the last

@@ -17,14 +17,9 @@ use super::lanes::V;
 /// tan(π/8): above it, the argument is reduced by atan(t) = π/4 + atan((t − 1)/(t + 1)).
 const TAN_PI_8: f32 = 0.414_213_57;
 
-/// atan(t) (rad) for 0 ≤ t ≤ 1: reduced to |u| ≤ tan(π/8), then the Taylor series to u¹⁵
-/// (truncation below u¹⁷/17 < 2e-8); the coefficients are the f32 values of 1/(2k + 1), written
-/// as the same literals in the WGSL.
-pub fn atan_unit(t: f32) -> f32 {
-    atan_unit_v(V([t])).0[0]
-}
-
-/// [`atan_unit`] in every lane.
+/// atan(t) (rad) for 0 ≤ t ≤ 1 in every lane: reduced to |u| ≤ tan(π/8), then the Taylor series
+/// to u¹⁵ (truncation below u¹⁷/17 < 2e-8); the coefficients are the f32 values of 1/(2k + 1),
+/// written as the same literals in the WGSL's `atan_unit`.
 #[inline(always)]
 pub fn atan_unit_v<const L: usize>(t: V<L>) -> V<L> {
     let big = t.gt(V::splat(TAN_PI_8));

@@ -162,15 +162,22 @@ pub fn step_instance(
             y1[k] = y0[k] + dt / 6.0 * ksum[k];
             finite = finite && y1[k].is_finite();
         }
-        if y1[0] >= 2.0 * PI {
-            y1[0] -= 2.0 * PI;
-        }
-        unpack(&y1, s);
-        s.steps_done += 1;
-        if !(finite && s.pitch.is_finite() && s.gen_tq.is_finite()) {
-            s.status = STATUS_NON_FINITE;
-        } else if s.omega > p.overspeed {
-            s.status = STATUS_OVERSPEED;
-        }
+        end_step(p, &mut y1, finite, s);
+    }
+}
+
+/// Ends a step: the new state `y1` (azimuth wrapped into 0..2π) becomes the instance's, the
+/// step is counted, and the instance stops where a state is not finite (`finite` covers
+/// `y1`) or the rotor is beyond the overspeed limit.
+pub fn end_step(p: &Params, y1: &mut [f32; N_STATE], finite: bool, s: &mut InstanceState) {
+    if y1[0] >= 2.0 * PI {
+        y1[0] -= 2.0 * PI;
+    }
+    unpack(y1, s);
+    s.steps_done += 1;
+    if !(finite && s.pitch.is_finite() && s.gen_tq.is_finite()) {
+        s.status = STATUS_NON_FINITE;
+    } else if s.omega > p.overspeed {
+        s.status = STATUS_OVERSPEED;
     }
 }

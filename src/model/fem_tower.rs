@@ -13,8 +13,8 @@
 //! blade coordinates exactly (the constant part factored once, the azimuth-dependent part of
 //! rank at most 8 by the Woodbury identity).
 //!
-//! The FEM's highest modes (axial and local bending of short elements, hundreds of Hz) bound
-//! the RK4 step: [`FemTower::max_stable_dt`]. This is why the modal tower exists.
+//! The FEM's highest modes (axial and local bending of short elements, up to 3.9 kHz for the
+//! NREL 5-MW) bound the RK4 step: [`FemTower::max_stable_dt`]. This is why the modal tower exists.
 
 #![allow(
     clippy::needless_range_loop,
@@ -27,13 +27,11 @@ use super::ModelError;
 use super::channels::index_of;
 use super::tower::{GRAVITY, TowerData};
 use crate::kernel::aero::{Buffers, RotorLoads, node_drag};
-use crate::kernel::dynamics::{
-    Evaluation, N_STATE, blade_dof, finish, forces, modal_load, pack, unpack,
-};
-use crate::kernel::step::{field_time, rk4_stage, write_sample};
+use crate::kernel::dynamics::{Evaluation, N_STATE, blade_dof, finish, forces, modal_load, pack};
+use crate::kernel::step::{end_step, field_time, rk4_stage, write_sample};
 use crate::kernel::types::{
     AERO_TOWER_DRAG, CTRL_BASELINE, CaseInput, Dispatch, InstanceState, MAX_DOF, MAX_TOWER_MODES,
-    N_BLADE_DOF, N_CHANNELS, STATUS_NON_FINITE, STATUS_OK, STATUS_OVERSPEED, TowerMode, TowerNode,
+    N_BLADE_DOF, N_CHANNELS, STATUS_OK, TowerMode, TowerNode,
 };
 use crate::structure::turbine::{TOWER_ELEMENTS, TopMass, tower_fem};
 use crate::structure::{BeamFem, NODE_DOF, RX, RY, UX, UY, generalized_eigen};
@@ -54,6 +52,8 @@ pub struct FemTower {
     n_dof: usize,
     /// Stiffness over the free DOFs.
     k: DMatrix<f64>,
+    /// Its inverse (flexibility), for static deflections.
+    k_inv: DMatrix<f64>,
     /// Damping over the free DOFs.
     c: DMatrix<f64>,
     /// Inverse of the constant coupled mass matrix over the free DOFs, rotor and generator.
@@ -134,6 +134,16 @@ pub fn pseudo_modes(turbine: &Turbine) -> Result<(TowerData, BeamFem), ModelErro
     Ok((data, fem))
 }
 
+/// Row of kernel mass-matrix DOF `r` in the coupled FEM system: the top node's DOF for the six
+/// pseudo-modes, then rotor and generator after the `n` free DOFs.
+fn kernel_index(top: &[usize; 6], n: usize, r: usize) -> usize {
+    if r < MAX_TOWER_MODES {
+        top[r]
+    } else {
+        n + r - MAX_TOWER_MODES
+    }
+}
+
 impl FemTower {
     /// The FEM tower of `fem` coupled through the kernel mass matrix `mass` (over the six
     /// pseudo-modes, rotor and generator, from `tower::mass_matrix`), with the tower
@@ -164,13 +174,7 @@ impl FemTower {
         let c = &mphi * DMatrix::from_diagonal(&zeta_w) * mphi.transpose();
         let highest = eig.omega.iter().copied().fold(0.0, f64::max);
         let total = n + n_rigid;
-        let kernel_index = |r: usize| {
-            if r < MAX_TOWER_MODES {
-                top[r]
-            } else {
-                n + r - 6
-            }
-        };
+        let kernel_index = |r: usize| kernel_index(&top, n, r);
         let mut a0 = DMatrix::zeros(total, total);
         a0.view_mut((0, 0), (n, n)).copy_from(&fem.m);
         for r in 0..n_dof {
@@ -206,25 +210,27 @@ impl FemTower {
             }
         }
         let base = [&fem.m * &arm[0], &fem.m * &arm[1]];
-        let nodes_z = &fem.mesh.nodes;
         let drag_map = nodes
             .iter()
             .map(|node| {
-                let z = node.z as f64;
-                let k = nodes_z
-                    .partition_point(|x| *x <= z)
-                    .clamp(1, nodes_z.len() - 1);
-                let t = ((z - nodes_z[k - 1]) / (nodes_z[k] - nodes_z[k - 1])).clamp(0.0, 1.0);
+                let (k, t) = super::tower::bracket(&fem.mesh.nodes, node.z as f64);
                 let at = |node: usize| free_index(node * NODE_DOF + UX).unwrap_or(usize::MAX);
                 [(at(k - 1), 1.0 - t), (at(k), t)]
             })
             .collect();
         let highest_hz = highest / (2.0 * std::f64::consts::PI);
+        let k_inv = fem
+            .k
+            .clone()
+            .cholesky()
+            .ok_or_else(|| err("the FEM tower's stiffness is not positive definite".into()))?
+            .inverse();
         Ok(FemTower {
             n,
             top,
             n_dof,
             k: fem.k.clone(),
+            k_inv,
             c,
             a0_inv,
             w,
@@ -271,10 +277,7 @@ impl FemTower {
         for i in 0..MAX_TOWER_MODES {
             r[self.top[i]] += modal_load(m.p, loads, 0.0, i) as f64;
         }
-        match self.k.clone().cholesky() {
-            Some(ch) => ch.solve(&r),
-            None => DVector::zeros(self.n),
-        }
+        &self.k_inv * r
     }
 
     /// Evaluates the coupled equations at kernel state `y` (whose tower slots hold the top
@@ -299,19 +302,11 @@ impl FemTower {
         let nd = self.n_dof;
         let nbd = blade_dof(p);
         let total = self.n + nd - MAX_TOWER_MODES;
-        let kernel_index = |r: usize| {
-            if r < MAX_TOWER_MODES {
-                self.top[r]
-            } else {
-                self.n + r - MAX_TOWER_MODES
-            }
-        };
+        let kernel_index = |r: usize| kernel_index(&self.top, self.n, r);
         let mut r = DVector::zeros(total);
         let internal = -(&self.k * &st.x) - &self.c * &st.v;
         r.rows_mut(0, self.n).copy_from(&internal);
-        let mut drag = DVector::zeros(self.n);
-        self.add_drag(m, wind, x_t, wind_speed, &mut drag);
-        r.rows_mut(0, self.n).axpy(1.0, &drag, 1.0);
+        self.add_drag(m, wind, x_t, wind_speed, &mut r);
         let b = |row: usize, k: usize| fo.c.b[row][k] as f64;
         for row in 0..nd {
             let mut g = fo.f[row] as f64;
@@ -444,16 +439,7 @@ impl FemTower {
             st.v = &x0.v + kv * (dt as f64 / 6.0);
             finite = finite && st.x.iter().chain(st.v.iter()).all(|v| v.is_finite());
             self.top_into(st, &mut y1);
-            if y1[0] >= 2.0 * std::f32::consts::PI {
-                y1[0] -= 2.0 * std::f32::consts::PI;
-            }
-            unpack(&y1, s);
-            s.steps_done += 1;
-            if !(finite && s.pitch.is_finite() && s.gen_tq.is_finite()) {
-                s.status = STATUS_NON_FINITE;
-            } else if s.omega > p.overspeed {
-                s.status = STATUS_OVERSPEED;
-            }
+            end_step(p, &mut y1, finite, s);
         }
     }
 }

@@ -208,11 +208,16 @@ pub(crate) fn inertial_loads(fem: &BeamFem, phi: &[f64]) -> Vec<f64> {
 
 /// DOF `dof` of `phi` at height `z` (m), linear between FEM nodes.
 pub(crate) fn interpolate(nodes: &[f64], phi: &[f64], dof: usize, z: f64) -> f64 {
-    let n = nodes.len();
-    let k = nodes.partition_point(|x| *x <= z).clamp(1, n - 1);
-    let (a, b) = (nodes[k - 1], nodes[k]);
-    let t = ((z - a) / (b - a)).clamp(0.0, 1.0);
+    let (k, t) = bracket(nodes, z);
     phi[(k - 1) * NODE_DOF + dof] * (1.0 - t) + phi[k * NODE_DOF + dof] * t
+}
+
+/// The FEM nodes around height `z` (m): `(k, t)` with z between nodes k − 1 and k at fraction
+/// t (clamped to the tower).
+pub(crate) fn bracket(nodes: &[f64], z: f64) -> (usize, f64) {
+    let k = nodes.partition_point(|x| *x <= z).clamp(1, nodes.len() - 1);
+    let (a, b) = (nodes[k - 1], nodes[k]);
+    (k, ((z - a) / (b - a)).clamp(0.0, 1.0))
 }
 
 /// The coupled mass matrix over (tower modes, rotor, generator) for the settings: identity for

@@ -160,3 +160,30 @@ pub fn crossing_frequency(x: &[f64], dt: f64, least: usize) -> f64 {
     );
     (t.len() - 1) as f64 / (2.0 * (t[t.len() - 1] - t[0]))
 }
+
+/// `steps` steps of one instance `s` in still air on the CPU twin from step 0, every step
+/// recorded: `[sample][channel]`.
+pub fn step_alone(
+    m: &gale::model::ModelData,
+    s: &mut gale::kernel::types::InstanceState,
+    steps: u32,
+) -> Vec<f32> {
+    use gale::kernel::types::{CaseInput, Dispatch, N_CHANNELS};
+    let mut out = vec![0.0f32; steps as usize * N_CHANNELS];
+    let d = Dispatch {
+        n_steps: steps,
+        record: 1,
+        n_instances: 1,
+        ..Dispatch::default()
+    };
+    gale::kernel::step::step_instance(
+        &m.buffers(),
+        &CaseInput::default(),
+        &[],
+        &mut [],
+        s,
+        &d,
+        &mut out,
+    );
+    out
+}
