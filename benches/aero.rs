@@ -82,6 +82,7 @@ fn bench(c: &mut Criterion) {
                     vx: 11.0,
                     vy: 40.0,
                     theta: el.twist,
+                    hint: f32::NAN,
                 }),
             ))
         })

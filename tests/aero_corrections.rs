@@ -238,6 +238,7 @@ fn shear_gives_the_quasi_steady_once_per_revolution_root_moment() {
                     vx: vz as f32,
                     vy: omega * el.r,
                     theta: el.twist + s.pitch,
+                    hint: f32::NAN,
                 },
             );
             moment += sol.f_n as f64 * (el.r - p.r_hub) as f64 * el.dr as f64;
@@ -349,6 +350,7 @@ fn dynamic_wake_follows_the_filters_after_a_pitch_step() {
                     vx: v * cb,
                     vy: s.omega * el.r * cb,
                     theta: el.twist + s.pitch,
+                    hint: f32::NAN,
                 },
             );
             wake_time_constants(&p, sol.ind.a, el.r / p.r_tip, v)

@@ -1,5 +1,9 @@
-//! The fixed-budget BEM solve converges for every element of the NREL 5-MW at every wind
-//! speed 3–25 m/s, pitch 0–30° and rotor speed over and beyond the operating range.
+//! The BEM solve converges for every element of the NREL 5-MW at every wind speed 3–25 m/s,
+//! pitch 0–30° and rotor speed over and beyond the operating range: started cold, and started
+//! warm from hints near the root, just beyond the warm bracket and far off. (A solve stops at
+//! a step below `BEM_TOL` or after `BEM_ITERATIONS` steps.) A NaN angle fails the test. The
+//! residual has one root in (0, π/2) wherever it has one there (sign changes on a grid of
+//! 2,000 angles), so a warm start there cannot land on another root than the cold solve's.
 //!
 //! Reference: the same residual R(φ) (Ning 2014, eq. 19–20) solved by 60 bisection steps in
 //! the same bracket, i.e. to f32 resolution of φ, independently of the kernel's bisection and
@@ -35,6 +39,7 @@ fn converges_over_the_whole_operating_envelope() {
     let half_b = 0.5 * p.n_blades as f32;
     let mut worst = (0.0f32, String::new());
     let mut count = 0;
+    let mut multi = 0;
     for wind10 in (30..=250).step_by(10) {
         let wind = wind10 as f32 / 10.0;
         for pitch_deg in (0..=30).step_by(2) {
@@ -45,6 +50,7 @@ fn converges_over_the_whole_operating_envelope() {
                         vx: wind,
                         vy: omega * el.r,
                         theta: el.twist + (pitch_deg as f32).to_radians(),
+                        hint: f32::NAN,
                     };
                     let f = |phi| residual(el, &m.polars, half_b, p.r_tip, p.r_hub, &inflow, phi);
                     let brackets = [
@@ -60,23 +66,54 @@ fn converges_over_the_whole_operating_envelope() {
                         );
                     };
                     let reference = bisection(f, lo, hi);
-                    let sol =
-                        solve_element(el, &m.polars, half_b, p.r_tip, p.r_hub, p.rho, &inflow);
-                    let err = (sol.phi - reference).abs();
-                    count += 1;
-                    if err > worst.0 {
-                        worst = (
-                            err,
-                            format!(
-                                "{wind} m/s, {pitch_deg} deg, {rpm} rpm, r {} m: kernel {} reference {}",
-                                el.r, sol.phi, reference
-                            ),
+                    // Roots in the first bracket, by sign changes on a fine grid.
+                    let grid = 2000;
+                    let mut roots = 0;
+                    let mut last = f(PHI_EPS);
+                    for i in 1..=grid {
+                        let x = PHI_EPS + (0.5 * PI - 2.0 * PHI_EPS) * i as f32 / grid as f32;
+                        let r = f(x);
+                        if r * last < 0.0 {
+                            roots += 1;
+                        }
+                        last = r;
+                    }
+                    if roots > 1 {
+                        multi += 1;
+                        eprintln!(
+                            "{roots} roots: {wind} m/s, {pitch_deg} deg, {rpm} rpm, r {}",
+                            el.r
                         );
+                    }
+                    // Cold, then warm from hints inside the warm bracket (either side of the
+                    // root), just outside it (the lane falls back to a cold start) and far
+                    // off (in another of Ning's brackets where the root is in the first).
+                    for offset in [f32::NAN, 0.004, -0.009, 0.03, -0.6] {
+                        let inflow = ElementInflow {
+                            hint: reference + offset,
+                            ..inflow
+                        };
+                        let sol =
+                            solve_element(el, &m.polars, half_b, p.r_tip, p.r_hub, p.rho, &inflow);
+                        let err = (sol.phi - reference).abs();
+                        count += 1;
+                        if err > worst.0 || err.is_nan() {
+                            worst = (
+                                err,
+                                format!(
+                                    "{wind} m/s, {pitch_deg} deg, {rpm} rpm, r {} m, hint offset {offset}: kernel {} reference {}",
+                                    el.r, sol.phi, reference
+                                ),
+                            );
+                        }
                     }
                 }
             }
         }
     }
+    // A warm start inside (0, π/2) finds the cold solve's root where that root is the only
+    // one there: pinned here for the whole envelope.
+    assert_eq!(multi, 0, "cases with several roots in (0, π/2)");
     eprintln!(
         "{count} element solves; largest inflow-angle error {:.2e} rad at {}",
         worst.0, worst.1

@@ -2,8 +2,9 @@
 //! with AVX2 where the CPU has it) against the one-element solve the shader twins: the same
 //! bits in every lane, for every element of the NREL 5-MW over inflows from parked to beyond
 //! cut-out, pitch from −10° to 35°, and the propeller-brake region, in batches of mixed radii
-//! and in batches of outboard elements only (where the saturated hub loss is skipped). So the
-//! lanes change how many elements are solved at once, never a result.
+//! and in batches of outboard elements only (where the saturated hub loss is skipped), with
+//! cold, warm-started and failed-hint lanes mixed in one batch (each lane stops at its own
+//! step). So the lanes change how many elements are solved at once, never a result.
 
 use gale::kernel::bem::{
     ElementInflow, ElementLanes, ElementSolution, LANES, solve_batch, solve_batch_portable,
@@ -53,11 +54,23 @@ fn batched_solve_gives_the_scalar_bits_in_every_lane() {
             } else {
                 m.elements[outboard[pick % outboard.len()]]
             };
-            let inflow = ElementInflow {
+            let mut inflow = ElementInflow {
                 vx: -5.0 + 35.0 * next(),
                 vy: -10.0 + 100.0 * next(),
                 theta: el.twist + (-10.0 + 45.0 * next()).to_radians(),
+                hint: f32::NAN,
             };
+            // Lanes of every kind in one batch: cold, warm near the root (the usual case),
+            // and a hint far off (its bracket fails and the lane starts cold).
+            let pick_hint = next();
+            if pick_hint > 0.25 {
+                let cold = solve_element(&el, &m.polars, half_b, p.r_tip, p.r_hub, p.rho, &inflow);
+                inflow.hint = if pick_hint > 0.75 {
+                    -0.7 + 3.8 * next()
+                } else {
+                    cold.phi + 0.016 * (next() - 0.5)
+                };
+            }
             lanes.set(l, &el, &inflow);
             inputs.push((el, inflow));
         }

@@ -102,6 +102,11 @@ fn state_index(p: Params, abase: u32, part: u32, j: u32, k: u32) -> u32 {
     return abase + (part * n + j) * AERO_STATES + k;
 }
 
+// Keep in sync with kernel::aero::hint_index.
+fn hint_index(p: Params, abase: u32, j: u32) -> u32 {
+    return abase + 3u * p.n_blades * p.n_elements * AERO_STATES + j;
+}
+
 fn stage_update(p: Params, abase: u32, j: u32, stage: u32, dt: f32, k: array<f32, 5>) {
     for (var i = 0u; i < AERO_STATES; i++) {
         let y0 = aero[state_index(p, abase, 0u, j, i)];
@@ -188,7 +193,12 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
             let vx = dot3(rel, nrm) - vn;
             let vy = -dot3(rel, t) + vt;
             let theta = el.twist + inp.pitch;
-            let inflow = ElementInflow(vx, vy, theta);
+            let j = b * p.n_elements + e;
+            var hint = NO_HINT;
+            if p.aero_stride > 0u && stage != STAGE_INIT {
+                hint = aero[hint_index(p, abase, j)];
+            }
+            let inflow = ElementInflow(vx, vy, theta, hint);
             let sol = solve_element(el, half_b, p.r_tip, p.r_hub, p.rho, inflow);
             let rr = el.r / p.r_tip;
             var a = sol.ind.a;
@@ -196,7 +206,6 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
                 a *= skew_factor(p, sol.ind.a, w, ex, d, rr);
             }
             let wqs = vec2<f32>(a * vx, sol.ind.ap * vy);
-            let j = b * p.n_elements + e;
             var y = array<f32, 5>(0.0, 0.0, 0.0, 0.0, 0.0);
             if p.aero_stride > 0u {
                 for (var k = 0u; k < AERO_STATES; k++) {
@@ -221,6 +230,7 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
                 cl = dynamic_lift(row, f);
             }
             if p.aero_stride > 0u && stage != STAGE_READ {
+                aero[hint_index(p, abase, j)] = sol.phi;
                 var k = array<f32, 5>(0.0, 0.0, 0.0, 0.0, 0.0);
                 if dw {
                     let tau = wake_time_constants(p, sol.ind.a, rr, inp.wind_speed);

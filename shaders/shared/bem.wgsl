@@ -97,6 +97,7 @@ struct ElementInflow {
     vx: f32,
     vy: f32,
     theta: f32,
+    hint: f32,
 }
 
 fn induction(el: Element, half_b: f32, r_tip: f32, r_hub: f32, inflow: ElementInflow, phi: f32) -> Induction {
@@ -144,10 +145,26 @@ struct ElementSolution {
 }
 
 fn solve_element(el: Element, half_b: f32, r_tip: f32, r_hub: f32, rho: f32, inflow: ElementInflow) -> ElementSolution {
-    var lo = PHI_EPS;
-    var hi = 0.5 * PI - PHI_EPS;
+    let cold_lo = PHI_EPS;
+    let cold_hi = 0.5 * PI - PHI_EPS;
+    // Warm start from a hint in (0, pi/2): see kernel::bem::solve_lanes.
+    let h = inflow.hint;
+    let hinted = h > cold_lo && h < cold_hi;
+    var lo = cold_lo;
+    var hi = cold_hi;
+    if hinted {
+        lo = max(h - BEM_WARM_RAD, cold_lo);
+        hi = min(h + BEM_WARM_RAD, cold_hi);
+    }
     var flo = induction(el, half_b, r_tip, r_hub, inflow, lo);
     var fhi = induction(el, half_b, r_tip, r_hub, inflow, hi);
+    let warm = hinted && flo.residual * fhi.residual <= 0.0;
+    if hinted && !warm {
+        lo = cold_lo;
+        hi = cold_hi;
+        flo = induction(el, half_b, r_tip, r_hub, inflow, lo);
+        fhi = induction(el, half_b, r_tip, r_hub, inflow, hi);
+    }
     if flo.residual * fhi.residual > 0.0 {
         lo = -0.25 * PI;
         hi = -PHI_EPS;
@@ -162,20 +179,25 @@ fn solve_element(el: Element, half_b: f32, r_tip: f32, r_hub: f32, rho: f32, inf
     }
     var rlo = flo.residual;
     for (var it = 0u; it < BEM_ITERATIONS; it++) {
+        let bisect = !warm && it < BEM_BISECTIONS;
         let den = fhi.residual - rlo;
         var x = 0.5 * (lo + hi);
-        if it >= BEM_BISECTIONS && den != 0.0 {
+        if !bisect && den != 0.0 {
             x = hi - fhi.residual * (hi - lo) / den;
         }
         let fx = induction(el, half_b, r_tip, r_hub, inflow, x);
         if fx.residual * fhi.residual < 0.0 {
             lo = hi;
             rlo = fhi.residual;
-        } else if it >= BEM_BISECTIONS {
+        } else if !bisect {
             rlo *= 0.5;
         }
+        let step = abs(x - hi);
         hi = x;
         fhi = fx;
+        if step <= BEM_TOL {
+            break;
+        }
     }
     let ind = fhi;
     let u = inflow.vx * (1.0 - ind.a);

@@ -27,8 +27,8 @@ use super::mathf::atan2_k;
 use super::tower::tower_shadow;
 use super::types::{
     AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_NONE, AERO_SKEW, AERO_STATES, AERO_TOWER_SHADOW,
-    Element, MAX_BLADE_MODES, MAX_BLADES, MAX_ELEMENTS, MAX_TOWER_MODES, N_BLADE_DOF, Params,
-    PolarRow, SHEAR_LOG, SHEAR_POWER, TowerNode,
+    Element, MAX_BLADE_MODES, MAX_BLADES, MAX_ELEMENTS, MAX_TOWER_MODES, N_BLADE_DOF, NO_HINT,
+    Params, PolarRow, SHEAR_LOG, SHEAR_POWER, TowerNode,
 };
 use super::unsteady::{
     dynamic_lift, skew_factor, stall_derivative, wake_derivative, wake_time_constants,
@@ -220,6 +220,13 @@ pub fn state_index(p: &Params, part: usize, j: usize, k: usize) -> usize {
     (part * n + j) * AERO_STATES + k
 }
 
+/// Index of element `j`'s BEM hint, the inflow angle (rad) of its last solve in a step's
+/// stage, after the three parts of element states: the next solve starts from it
+/// (`bem::ElementInflow::hint`).
+pub fn hint_index(p: &Params, j: usize) -> usize {
+    3 * (p.n_blades * p.n_elements) as usize * AERO_STATES + j
+}
+
 /// Sums the element loads of every blade, reading and advancing the element states in `aero`
 /// (this instance's part of the aerodynamic-state buffer) as `inp.stage` says. In three
 /// passes, where the shader takes one element at a time through all three: every element's
@@ -295,7 +302,17 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             let theta = el.twist + inp.pitch;
             let j = b * p.n_elements as usize + e;
             wind_at[j] = w;
-            inflows[j] = ElementInflow { vx, vy, theta };
+            // The previous solve's angle, unless this is the first (a cold start).
+            let mut hint = NO_HINT;
+            if p.aero_stride > 0 && stage != STAGE_INIT {
+                hint = aero[hint_index(p, j)];
+            }
+            inflows[j] = ElementInflow {
+                vx,
+                vy,
+                theta,
+                hint,
+            };
         }
     }
     // The BEM solves of every element, LANES at a time (one element at a time in the shader;
@@ -331,7 +348,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             let arm = [el.r * fr.eb[0], el.r * fr.eb[1], el.r * fr.eb[2]];
             let j = b * p.n_elements as usize + e;
             let w = wind_at[j];
-            let ElementInflow { vx, vy, theta } = inflows[j];
+            let ElementInflow { vx, vy, theta, .. } = inflows[j];
             let sol = sols[j];
             let rr = el.r / p.r_tip;
             let mut a = sol.ind.a;
@@ -363,6 +380,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
                 cl = dynamic_lift(&row, f);
             }
             if p.aero_stride > 0 && stage != STAGE_READ {
+                aero[hint_index(p, j)] = sol.phi;
                 let mut k = [0.0f32; AERO_STATES];
                 if dw {
                     let tau = wake_time_constants(p, sol.ind.a, rr, inp.wind_speed);

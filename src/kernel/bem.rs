@@ -4,8 +4,9 @@
 //! blade element momentum equations with guaranteed convergence", Wind Energy 17):
 //! axial and tangential induction follow from φ in closed form, with Prandtl tip and hub
 //! loss and Buhl's high-induction correction, and one residual R(φ) is bracketed and solved.
-//! The solve takes a fixed [`BEM_ITERATIONS`] Illinois steps so GPU invocations stay in
-//! lockstep. Read this file next to the WGSL: same names, same order of operations. The CPU
+//! A cold solve bisects, then takes Illinois steps; a solve warm-started from the element's
+//! previous angle (its hint) takes Illinois steps at once in a narrow bracket around it. Either
+//! stops at a step below [`BEM_TOL`] or after [`BEM_ITERATIONS`]. Read this file next to the WGSL: same names, same order of operations. The CPU
 //! solves `L` elements at once in lanes (`lanes::V`, branches as selections, [`solve_batch`]);
 //! the one-lane case is the scalar function the shader twins.
 
@@ -16,7 +17,9 @@
 
 use super::lanes::{M, V};
 use super::mathf::{acos_v, exp_v, sincos_v};
-use super::types::{BEM_BISECTIONS, BEM_ITERATIONS, Element, POLAR_SEARCH_STEPS, PolarRow};
+use super::types::{
+    BEM_BISECTIONS, BEM_ITERATIONS, BEM_TOL, BEM_WARM_RAD, Element, POLAR_SEARCH_STEPS, PolarRow,
+};
 
 use std::f32::consts::PI;
 
@@ -130,6 +133,9 @@ pub struct ElementInflow {
     pub vy: f32,
     /// Twist plus pitch (rad).
     pub theta: f32,
+    /// Inflow angle of this element's previous solve (rad), where this one starts looking;
+    /// outside (0, π/2), e.g. [`NO_HINT`](super::types::NO_HINT) or NaN, for a cold start over Ning's brackets.
+    pub hint: f32,
 }
 
 /// Residual of Ning (2014), eq. 19 (momentum and empirical region, φ > 0) or eq. 20
@@ -334,6 +340,8 @@ pub struct ElementLanes<const L: usize> {
     pub vy: V<L>,
     /// Twist plus pitch (rad).
     pub theta: V<L>,
+    /// Inflow angle of the previous solve (rad); outside (0, π/2) for none.
+    pub hint: V<L>,
 }
 
 impl<const L: usize> ElementLanes<L> {
@@ -348,6 +356,7 @@ impl<const L: usize> ElementLanes<L> {
             vx: V::splat(inflow.vx),
             vy: V::splat(inflow.vy),
             theta: V::splat(inflow.theta),
+            hint: V::splat(inflow.hint),
         }
     }
 
@@ -361,6 +370,7 @@ impl<const L: usize> ElementLanes<L> {
         self.vx.0[l] = inflow.vx;
         self.vy.0[l] = inflow.vy;
         self.theta.0[l] = inflow.theta;
+        self.hint.0[l] = inflow.hint;
     }
 }
 
@@ -412,11 +422,13 @@ pub struct ElementSolution {
     pub f_t: f32,
 }
 
-/// Solves one element: picks the bracket of Ning (2014, section 2.3) whose ends have
-/// residuals of opposite sign, then takes [`BEM_ITERATIONS`] steps: [`BEM_BISECTIONS`]
-/// bisections, which shrink the bracket to where the residual is close to linear, then
-/// Illinois (modified regula falsi) steps. Illinois alone can stall on the steep residual
-/// near φ = 0 within a fixed budget.
+/// Solves one element. Warm, where `inflow.hint` lies in (0, π/2): the bracket of
+/// ±[`BEM_WARM_RAD`] around it (within (0, π/2)), if its ends' residuals differ in sign, and
+/// Illinois (modified regula falsi) steps from the start. Cold otherwise: the bracket of Ning
+/// (2014, section 2.3) whose ends have residuals of opposite sign, [`BEM_BISECTIONS`]
+/// bisections, which shrink it to where the residual is close to linear (Illinois alone can
+/// stall on the steep residual near φ = 0), then Illinois steps. Either stops after a step
+/// of at most [`BEM_TOL`], or after [`BEM_ITERATIONS`] steps.
 #[allow(clippy::too_many_arguments)]
 pub fn solve_element(
     el: &Element,
@@ -489,10 +501,27 @@ fn solve_lanes<const L: usize, const G: bool>(
 ) -> [ElementSolution; L] {
     let ind = |phi: V<L>| induction_v::<L, G>(polars, half_b, r_tip, r_hub, e, phi);
     let zero = V::splat(0.0);
-    let mut lo = V::splat(PHI_EPS);
-    let mut hi = V::splat(0.5 * PI - PHI_EPS);
+    let (cold_lo, cold_hi) = (V::splat(PHI_EPS), V::splat(0.5 * PI - PHI_EPS));
+    // A hint in Ning's first bracket (0, π/2), where the cold solve looks first, brackets the
+    // root by ±BEM_WARM_RAD inside it. A hint elsewhere is not used: the residual can have a
+    // root in the first bracket and another in the propeller-brake one, and the cold solve
+    // takes the first.
+    let h = e.hint;
+    let hinted = h.gt(cold_lo) & h.lt(cold_hi);
+    let mut lo = hinted.select((h - BEM_WARM_RAD).max(cold_lo), cold_lo);
+    let mut hi = hinted.select((h + BEM_WARM_RAD).min(cold_hi), cold_hi);
     let mut flo = ind(lo);
     let mut fhi = ind(hi);
+    let warm = hinted & (flo.residual * fhi.residual).le(zero);
+    // A hint whose bracket holds no sign change: that lane starts cold.
+    let retry = hinted & !warm;
+    if retry.any() {
+        let (glo, ghi) = (ind(cold_lo), ind(cold_hi));
+        lo = retry.select(cold_lo, lo);
+        hi = retry.select(cold_hi, hi);
+        flo = InductionV::select(retry, &glo, &flo);
+        fhi = InductionV::select(retry, &ghi, &fhi);
+    }
     for (blo, bhi) in [(-0.25 * PI, -PHI_EPS), (0.5 * PI + PHI_EPS, PI - PHI_EPS)] {
         let need = (flo.residual * fhi.residual).gt(zero);
         if !need.any() {
@@ -506,19 +535,33 @@ fn solve_lanes<const L: usize, const G: bool>(
         fhi = InductionV::select(need, &ghi, &fhi);
     }
     let mut rlo = flo.residual;
+    // Lanes whose last step was within BEM_TOL: they keep their values from then on, as the
+    // one-lane solve stops there, and the batch stops when every lane has.
+    let mut done = M([0; L]);
     for it in 0..BEM_ITERATIONS {
+        // Cold lanes bisect first; warm lanes start with Illinois steps.
+        let bisect = if it < BEM_BISECTIONS {
+            !warm
+        } else {
+            M([0; L])
+        };
         let den = fhi.residual - rlo;
-        let mut x = 0.5 * (lo + hi);
-        if it >= BEM_BISECTIONS {
-            x = den.ne(zero).select(hi - fhi.residual * (hi - lo) / den, x);
-        }
+        let mid = 0.5 * (lo + hi);
+        let secant = !bisect & den.ne(zero);
+        let x = secant.select(hi - fhi.residual * (hi - lo) / den, mid);
         let fx = ind(x);
+        let live = !done;
         let change = (fx.residual * fhi.residual).lt(zero);
-        lo = change.select(hi, lo);
-        let kept = if it >= BEM_BISECTIONS { rlo * 0.5 } else { rlo };
-        rlo = change.select(fhi.residual, kept);
-        hi = x;
-        fhi = fx;
+        let kept = bisect.select(rlo, rlo * 0.5);
+        lo = live.select(change.select(hi, lo), lo);
+        rlo = live.select(change.select(fhi.residual, kept), rlo);
+        let step = (x - hi).abs();
+        hi = live.select(x, hi);
+        fhi = InductionV::select(live, &fx, &fhi);
+        done = done | step.le(V::splat(BEM_TOL));
+        if done.all() {
+            break;
+        }
     }
     let u = e.vx * (1.0 - fhi.a);
     let v = e.vy * (1.0 + fhi.ap);

@@ -11,7 +11,7 @@
     reason = "lane loops are what the compiler vectorizes"
 )]
 
-use std::ops::{Add, Div, Mul, Neg, Sub};
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
 /// `L` f32 lanes.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -132,6 +132,16 @@ impl<const L: usize> M<L> {
         V(o)
     }
 
+    /// Every lane holds.
+    #[inline(always)]
+    pub fn all(self) -> bool {
+        let mut a = u32::MAX;
+        for l in 0..L {
+            a &= self.0[l];
+        }
+        a != 0
+    }
+
     /// Some lane holds.
     #[inline(always)]
     pub fn any(self) -> bool {
@@ -178,5 +188,35 @@ impl<const L: usize> Neg for V<L> {
     #[inline(always)]
     fn neg(self) -> V<L> {
         self.map(|x| -x)
+    }
+}
+
+macro_rules! mask_op {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl<const L: usize> $tr for M<L> {
+            type Output = M<L>;
+            #[inline(always)]
+            fn $f(self, b: M<L>) -> M<L> {
+                let mut o = [0u32; L];
+                for l in 0..L {
+                    o[l] = self.0[l] $op b.0[l];
+                }
+                M(o)
+            }
+        }
+    };
+}
+mask_op!(BitAnd, bitand, &);
+mask_op!(BitOr, bitor, |);
+
+impl<const L: usize> Not for M<L> {
+    type Output = M<L>;
+    #[inline(always)]
+    fn not(self) -> M<L> {
+        let mut o = [0u32; L];
+        for l in 0..L {
+            o[l] = !self.0[l];
+        }
+        M(o)
     }
 }

@@ -11,10 +11,20 @@ use bytemuck::{Pod, Zeroable};
 pub const MAX_POLAR_ROWS: usize = 257;
 /// Fixed number of bisection steps of the polar lookup (keeps GPU invocations in lockstep).
 pub const POLAR_SEARCH_STEPS: u32 = 8;
-/// Fixed number of iterations of the BEM inflow-angle solve (bisections, then Illinois).
-/// 20 iterations reach f32 resolution of the inflow angle for every element of the NREL 5-MW
-/// over 3–25 m/s and pitch 0–30° (`tests/bem_convergence.rs`).
+/// Most iterations of the BEM inflow-angle solve (bisections, then Illinois), which stops
+/// earlier at a step below [`BEM_TOL`]. 20 iterations reach f32 resolution of the inflow angle
+/// for every element of the NREL 5-MW over 3–25 m/s and pitch 0–30° from a cold start
+/// (`tests/bem_convergence.rs`).
 pub const BEM_ITERATIONS: u32 = 20;
+/// A BEM solve stops after a step of the inflow angle no larger than this (rad), or after
+/// [`BEM_ITERATIONS`] steps. WGSL twin: `BEM_TOL`.
+pub const BEM_TOL: f32 = 2e-7;
+/// Half-width of the bracket a warm-started BEM solve tries first around its hint, the
+/// element's previous inflow angle (rad). WGSL twin: `BEM_WARM_RAD`.
+pub const BEM_WARM_RAD: f32 = 0.01;
+/// A hint that starts a BEM solve cold (rad): any angle outside (0, π/2) does. WGSL twin:
+/// `NO_HINT`.
+pub const NO_HINT: f32 = -4.0;
 /// How many of the [`BEM_ITERATIONS`] are bisections before the Illinois steps: 6 shrink
 /// the bracket 64-fold, to 0.025 rad for the usual 0..π/2 bracket.
 pub const BEM_BISECTIONS: u32 = 6;
@@ -205,8 +215,9 @@ pub struct Params {
     pub ds_chords: f32,
     /// Pitt-Peters skewed-wake factor (-), 15π/32.
     pub skew_factor: f32,
-    /// Floats per instance in the aerodynamic-state buffer (-): 3 ·
-    /// `n_blades` · `n_elements` · `AERO_STATES` when a state-carrying correction is on, else 0.
+    /// Floats per instance in the aerodynamic-state buffer (-): (3 · `AERO_STATES` + 1) ·
+    /// `n_blades` · `n_elements` (three parts of element states, then one BEM hint per
+    /// element) when a state-carrying correction is on, else 0.
     pub aero_stride: u32,
     /// Tower modes in the coupled model, 0 for a rigid tower (-).
     pub n_tower_modes: u32,

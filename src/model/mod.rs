@@ -301,7 +301,9 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         flags &= !(AERO_TOWER_SHADOW | AERO_TOWER_DRAG);
     }
     let stride = if flags & (AERO_DYNAMIC_WAKE | AERO_DYNAMIC_STALL) != 0 {
-        3 * turbine.rotor.blades * turbine.elements.len() as u32 * AERO_STATES as u32
+        // Three parts of AERO_STATES per element, then one BEM hint per element
+        // (`kernel::aero::hint_index`).
+        (3 * AERO_STATES as u32 + 1) * turbine.rotor.blades * turbine.elements.len() as u32
     } else {
         0
     };
