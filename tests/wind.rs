@@ -427,3 +427,36 @@ fn circulant_embedding_is_exact_on_the_benchmark_grids() {
         );
     }
 }
+
+/// A generated field kept in its temporary file reads back chunk by chunk as it is in memory:
+/// chunks of any length from any slice, across tile boundaries and across the wrap from the
+/// last slice to the first (the field is periodic). And the generator's block of spectra
+/// changes no bit: blocks of one series and of every series give the same field.
+#[test]
+fn spilled_fields_read_back_in_chunks_and_blocks_change_no_bit() {
+    use gale::wind::generate_spilled;
+    use gale::wind::spill::TILE;
+    let s = spec(3, 2 * TILE + 22); // a short last tile
+    let whole = generate_spilled(&s, &[5], 1 << 30).unwrap().remove(0);
+    let single = generate_spilled(&s, &[5], 1).unwrap().remove(0);
+    let field = whole.load().unwrap();
+    assert_eq!(field, single.load().unwrap());
+    assert_eq!(field, generate(&s, &[5]).unwrap().remove(0).data);
+    let n = 9;
+    for (slice0, slices) in [(0, 1), (3, TILE), (TILE - 1, 2), (100, 90), (s.nt - 5, 12)] {
+        let mut out = Vec::new();
+        whole.read_slices(slice0, slices, &mut out).unwrap();
+        assert_eq!(out.len(), slices * n * 3);
+        for i in 0..slices {
+            let t = (slice0 + i) % s.nt;
+            for p in 0..n {
+                let v = field[t * n + p];
+                assert_eq!(
+                    &out[(i * n + p) * 3..(i * n + p) * 3 + 3],
+                    &v[..],
+                    "{slice0}+{i}"
+                );
+            }
+        }
+    }
+}

@@ -10,7 +10,7 @@ use crate::model::WindLayout;
 use crate::wind::bts::Bts;
 use crate::wind::field::WindError;
 use crate::wind::iec::{Kaimal, ntm_sigma1};
-use crate::wind::{FieldSpec, TurbulenceClass, generate};
+use crate::wind::{FieldSpec, SpilledField, TurbulenceClass, generate_spilled};
 
 /// Where the fields come from.
 #[derive(Clone, Debug)]
@@ -40,8 +40,15 @@ pub struct WindPlan {
     pub source: WindSource,
 }
 
-/// Velocities of one case's field, time major: index (it · nz + iz) · ny + iy.
-pub type FieldData = Arc<Vec<[f32; 3]>>;
+/// One case's field: the file's velocities in memory, time major (index (it · nz + iz) · ny
+/// + iy), or a generated field in a temporary file.
+#[derive(Clone, Debug)]
+pub enum FieldData {
+    /// In memory (a TurbSim file, shared by every case).
+    Memory(Arc<Vec<[f32; 3]>>),
+    /// Generated and kept on disk.
+    Spilled(Arc<SpilledField>),
+}
 
 impl WindPlan {
     /// A plan for generated fields covering `duration` (s) of simulation.
@@ -122,10 +129,11 @@ impl WindPlan {
     }
 
     /// The fields of `cases`, in their order. Generated fields are made per wind speed, all
-    /// seeds of it together; a case's field depends on its seed and wind speed only.
-    pub fn fields(&self, cases: &[Case]) -> Result<Vec<FieldData>, WindError> {
+    /// seeds of it together, into temporary files (`generate_spilled` with `block_bytes`); a
+    /// case's field depends on its seed and wind speed only.
+    pub fn fields(&self, cases: &[Case], block_bytes: usize) -> Result<Vec<FieldData>, WindError> {
         match &self.source {
-            WindSource::File(d) => Ok(vec![d.clone(); cases.len()]),
+            WindSource::File(d) => Ok(vec![FieldData::Memory(d.clone()); cases.len()]),
             WindSource::Generated { template, iref } => {
                 let mut by_speed: BTreeMap<u64, Vec<usize>> = BTreeMap::new();
                 for (i, c) in cases.iter().enumerate() {
@@ -139,8 +147,9 @@ impl WindPlan {
                         ..template.clone()
                     };
                     let seeds: Vec<u64> = idx.iter().map(|&i| cases[i].seed).collect();
-                    for (f, &i) in generate(&spec, &seeds)?.into_iter().zip(&idx) {
-                        out[i] = Some(Arc::new(f.data));
+                    let made = generate_spilled(&spec, &seeds, block_bytes)?;
+                    for (f, &i) in made.into_iter().zip(&idx) {
+                        out[i] = Some(FieldData::Spilled(Arc::new(f)));
                     }
                 }
                 Ok(out
@@ -159,22 +168,30 @@ impl WindPlan {
         slice0: usize,
         slices: usize,
         buf: &mut Vec<f32>,
-    ) {
+    ) -> Result<(), WindError> {
         let per_slice = (self.layout.ny * self.layout.nz) as usize;
         buf.clear();
         buf.reserve(fields.len() * slices * per_slice * 3);
         for f in fields {
-            for s in 0..slices {
-                let t = slice0 + s;
-                let t = if self.periodic {
-                    t % self.nt
-                } else {
-                    t.min(self.nt - 1)
-                };
-                for v in &f[t * per_slice..(t + 1) * per_slice] {
-                    buf.extend_from_slice(v);
+            match f {
+                FieldData::Spilled(s) => s.read_slices(slice0, slices, buf).map_err(|e| {
+                    WindError::Spill(format!("reading a generated field back: {e}"))
+                })?,
+                FieldData::Memory(d) => {
+                    for s in 0..slices {
+                        let t = slice0 + s;
+                        let t = if self.periodic {
+                            t % self.nt
+                        } else {
+                            t.min(self.nt - 1)
+                        };
+                        for v in &d[t * per_slice..(t + 1) * per_slice] {
+                            buf.extend_from_slice(v);
+                        }
+                    }
                 }
             }
         }
+        Ok(())
     }
 }

@@ -354,6 +354,9 @@ pub struct RunOptions {
     pub capture: bool,
     /// Keep the analysed samples of these cases only (indices into the prepared cases).
     pub capture_cases: Vec<usize>,
+    /// Bytes of spectra the turbulence generator holds at once (`wind::generate_spilled`);
+    /// 0 for its default, `wind::field::BLOCK_BYTES`.
+    pub field_block_bytes: usize,
 }
 
 struct ChannelAcc {
@@ -396,7 +399,13 @@ pub fn run(
     let mut series: Option<Vec<Vec<f32>>> = keep.iter().any(|k| *k).then(|| vec![Vec::new(); n]);
     let fields = match &prep.wind {
         Some(w) => w
-            .fields(&prep.cases)
+            .fields(
+                &prep.cases,
+                match opts.field_block_bytes {
+                    0 => crate::wind::field::BLOCK_BYTES,
+                    b => b,
+                },
+            )
             .map_err(|e| RunError::Incomplete(format!("turbulence generation: {e}")))?,
         None => Vec::new(),
     };
@@ -418,7 +427,8 @@ pub fn run(
         if let Some(w) = &prep.wind {
             let slice0 = (done as f64 * prep.spec.dt_s / w.layout.dt).floor() as usize;
             d.wind_slice0 = slice0 as u32;
-            w.fill_chunk(&fields, slice0, p.wind_slices as usize, &mut wind_buf);
+            w.fill_chunk(&fields, slice0, p.wind_slices as usize, &mut wind_buf)
+                .map_err(|e| RunError::Incomplete(format!("turbulence: {e}")))?;
         }
         stepper.advance(&d, &wind_buf, &mut out)?;
         if record {

@@ -255,6 +255,7 @@ pub fn run_sweep(
             RunOptions {
                 capture: false,
                 capture_cases: capture.clone(),
+                ..RunOptions::default()
             },
             &mut |p: Progress| {
                 let elapsed = start.elapsed().as_secs_f64();

@@ -34,6 +34,8 @@ use rustfft::FftPlanner;
 use rustfft::num_complex::Complex;
 
 use super::iec::Kaimal;
+use super::spill::{SpilledField, read_at, write_at};
+use std::fs::File;
 
 /// Coherence below which the points are treated as uncorrelated (-).
 pub const COHERENCE_CUTOFF: f64 = 1e-4;
@@ -49,6 +51,9 @@ pub enum WindError {
         /// What was expected.
         message: String,
     },
+    /// A temporary file of the generator could not be written or read.
+    #[error("turbulence spill: {0}")]
+    Spill(String),
 }
 
 /// Grid, time and turbulence of a field.
@@ -244,9 +249,48 @@ fn phase(rng: &mut ChaCha8Rng) -> Complex<f64> {
     Complex::from_polar(1.0, 2.0 * std::f64::consts::PI * x)
 }
 
-/// Generates one field per seed. Memory: the spectra of all seeds (16 bytes × 3 × points ×
-/// nt/2 each) plus the fields.
+/// Bytes of spectra the second pass of [`generate_spilled`] holds at once, whole series of
+/// f64 complex amplitudes: its default block (16 MiB).
+pub const BLOCK_BYTES: usize = 16 << 20;
+
+/// Frequencies the first pass of [`generate_spilled`] computes at once (-).
+const FREQ_BLOCK: usize = 128;
+
+fn spill_error(e: std::io::Error) -> WindError {
+    WindError::Spill(format!(
+        "a temporary file in {}: {e}",
+        std::env::temp_dir().display()
+    ))
+}
+
+/// Generates one field per seed, each in memory: [`generate_spilled`], read back.
 pub fn generate(spec: &FieldSpec, seeds: &[u64]) -> Result<Vec<TurbulentField>, WindError> {
+    let (y, z) = spec.grid();
+    generate_spilled(spec, seeds, BLOCK_BYTES)?
+        .iter()
+        .map(|f| {
+            Ok(TurbulentField {
+                spec: spec.clone(),
+                y: y.clone(),
+                z: z.clone(),
+                data: f.load().map_err(spill_error)?,
+            })
+        })
+        .collect()
+}
+
+/// Generates one field per seed into temporary files, in two passes whose memory does not
+/// grow with the duration. First, frequency by frequency ([`FREQ_BLOCK`] at a time), every
+/// seed's complex amplitudes of every series are written to a file of spectra per seed.
+/// Then, per seed, whole series are read back in blocks of at most `block_bytes` bytes of
+/// spectra, each inverse-transformed into its time series and written to the field's file
+/// ([`SpilledField`]). The amplitudes, and so the fields, are the same bits however the
+/// blocks fall.
+pub fn generate_spilled(
+    spec: &FieldSpec,
+    seeds: &[u64],
+    block_bytes: usize,
+) -> Result<Vec<SpilledField>, WindError> {
     spec.check()?;
     let (y, z) = spec.grid();
     let n = spec.ny * spec.nz;
@@ -259,98 +303,132 @@ pub fn generate(spec: &FieldSpec, seeds: &[u64]) -> Result<Vec<TurbulentField>, 
     let fft_y = planner.plan_fft_forward(my);
     let fft_z = planner.plan_fft_forward(mz);
     let ifft = planner.plan_fft_inverse(spec.nt);
-    // spectra[seed][k][point][freq], frequencies 1..nf-1 (DC and Nyquist are zero).
-    let per_freq: Vec<Vec<[Vec<Complex<f64>>; 3]>> = (1..nf)
-        .into_par_iter()
-        .map(|kf| {
-            let f = kf as f64 * df;
-            let amp: [f64; 3] = std::array::from_fn(|k| (spec.kaimal.psd(k, f) * df / 2.0).sqrt());
-            let coherent = spec.kaimal.coherence(r_min, f) >= COHERENCE_CUTOFF;
-            let emb = if coherent {
-                embedding(spec, f, fft_y.as_ref(), fft_z.as_ref())
-            } else {
-                None
-            };
-            let h = (coherent && emb.is_none()).then(|| {
-                // Only the few frequencies whose embedding is not exact build the full matrix.
-                factor(DMatrix::from_fn(n, n, |i, j| {
-                    if i == j {
-                        1.0
-                    } else {
-                        let (a, b) = (pts[i], pts[j]);
-                        let r = ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt();
-                        spec.kaimal.coherence(r, f)
-                    }
-                }))
-            });
-            seeds
-                .iter()
-                .map(|&s| {
-                    let mut rng = ChaCha8Rng::seed_from_u64(s);
-                    rng.set_stream(kf as u64);
-                    let mut out: [Vec<Complex<f64>>; 3] = Default::default();
-                    if let Some(sl) = &emb {
-                        let mut x: Vec<Complex<f64>> =
-                            sl.iter().map(|l| gaussian(&mut rng) * *l).collect();
-                        fft2(&mut x, my, mz, fft_y.as_ref(), fft_z.as_ref());
-                        out[0] = (0..n)
-                            .map(|p| x[(p / spec.ny) * my + p % spec.ny] * amp[0])
-                            .collect();
-                    }
-                    for (k, o) in out.iter_mut().enumerate() {
-                        if k == 0 && emb.is_some() {
-                            continue;
-                        }
-                        let e: Vec<Complex<f64>> = (0..n).map(|_| phase(&mut rng)).collect();
-                        *o = match (&h, k) {
-                            (Some(h), 0) => {
-                                let re = h * DVector::from_iterator(n, e.iter().map(|x| x.re));
-                                let im = h * DVector::from_iterator(n, e.iter().map(|x| x.im));
-                                (0..n)
-                                    .map(|i| Complex::new(re[i], im[i]) * amp[0])
-                                    .collect()
-                            }
-                            _ => e.iter().map(|x| x * amp[k]).collect(),
-                        };
-                    }
-                    out
-                })
-                .collect()
-        })
-        .collect();
-    let mut fields = Vec::with_capacity(seeds.len());
-    for (si, _) in seeds.iter().enumerate() {
-        let mut data = vec![[0.0f32; 3]; spec.nt * n];
-        let columns: Vec<(usize, usize, Vec<f64>)> = (0..3 * n)
-            .into_par_iter()
-            .map(|c| {
-                let (k, p) = (c / n, c % n);
-                let mut buf = vec![Complex::new(0.0, 0.0); spec.nt];
-                for kf in 1..nf {
-                    let zc = per_freq[kf - 1][si][k][p];
-                    buf[kf] = zc;
-                    buf[spec.nt - kf] = zc.conj();
+    let series = 3 * n;
+    // Spectra files: per frequency 1..nf-1 (DC and Nyquist are zero) a record of every
+    // series' amplitude, series c = k·n + p, as f64 (re, im).
+    let record = (series * 16) as u64;
+    let spectra: Vec<File> = seeds
+        .iter()
+        .map(|_| tempfile::tempfile().map_err(spill_error))
+        .collect::<Result<_, _>>()?;
+    let amplitudes = |kf: usize| -> Vec<[Vec<Complex<f64>>; 3]> {
+        let f = kf as f64 * df;
+        let amp: [f64; 3] = std::array::from_fn(|k| (spec.kaimal.psd(k, f) * df / 2.0).sqrt());
+        let coherent = spec.kaimal.coherence(r_min, f) >= COHERENCE_CUTOFF;
+        let emb = if coherent {
+            embedding(spec, f, fft_y.as_ref(), fft_z.as_ref())
+        } else {
+            None
+        };
+        let h = (coherent && emb.is_none()).then(|| {
+            // Only the few frequencies whose embedding is not exact build the full matrix.
+            factor(DMatrix::from_fn(n, n, |i, j| {
+                if i == j {
+                    1.0
+                } else {
+                    let (a, b) = (pts[i], pts[j]);
+                    let r = ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt();
+                    spec.kaimal.coherence(r, f)
                 }
-                ifft.process(&mut buf);
-                (k, p, buf.iter().map(|x| x.re).collect())
-            })
-            .collect();
-        for (k, p, x) in columns {
-            let mean = if k == 0 {
-                spec.kaimal.v_hub * (pts[p].1 / spec.hub_height_m).powf(spec.shear_exponent)
-            } else {
-                0.0
-            };
-            for (t, v) in x.iter().enumerate() {
-                data[t * n + p][k] = (mean + v) as f32;
-            }
-        }
-        fields.push(TurbulentField {
-            spec: spec.clone(),
-            y: y.clone(),
-            z: z.clone(),
-            data,
+            }))
         });
+        seeds
+            .iter()
+            .map(|&s| {
+                let mut rng = ChaCha8Rng::seed_from_u64(s);
+                rng.set_stream(kf as u64);
+                let mut out: [Vec<Complex<f64>>; 3] = Default::default();
+                if let Some(sl) = &emb {
+                    let mut x: Vec<Complex<f64>> =
+                        sl.iter().map(|l| gaussian(&mut rng) * *l).collect();
+                    fft2(&mut x, my, mz, fft_y.as_ref(), fft_z.as_ref());
+                    out[0] = (0..n)
+                        .map(|p| x[(p / spec.ny) * my + p % spec.ny] * amp[0])
+                        .collect();
+                }
+                for (k, o) in out.iter_mut().enumerate() {
+                    if k == 0 && emb.is_some() {
+                        continue;
+                    }
+                    let e: Vec<Complex<f64>> = (0..n).map(|_| phase(&mut rng)).collect();
+                    *o = match (&h, k) {
+                        (Some(h), 0) => {
+                            let re = h * DVector::from_iterator(n, e.iter().map(|x| x.re));
+                            let im = h * DVector::from_iterator(n, e.iter().map(|x| x.im));
+                            (0..n)
+                                .map(|i| Complex::new(re[i], im[i]) * amp[0])
+                                .collect()
+                        }
+                        _ => e.iter().map(|x| x * amp[k]).collect(),
+                    };
+                }
+                out
+            })
+            .collect()
+    };
+    let mut kf0 = 1;
+    while kf0 < nf {
+        let kf1 = (kf0 + FREQ_BLOCK).min(nf);
+        let block: Vec<Vec<[Vec<Complex<f64>>; 3]>> =
+            (kf0..kf1).into_par_iter().map(amplitudes).collect();
+        for (si, file) in spectra.iter().enumerate() {
+            let mut vals: Vec<f64> = Vec::with_capacity((kf1 - kf0) * series * 2);
+            for per_seed in &block {
+                for comp in &per_seed[si] {
+                    for z in comp {
+                        vals.extend_from_slice(&[z.re, z.im]);
+                    }
+                }
+            }
+            write_at(file, bytemuck::cast_slice(&vals), (kf0 - 1) as u64 * record)
+                .map_err(spill_error)?;
+        }
+        kf0 = kf1;
+    }
+    let per_block = (block_bytes / (16 * nf.max(1))).clamp(1, series);
+    let mut fields = Vec::with_capacity(seeds.len());
+    for file in &spectra {
+        let field = SpilledField::create(n, spec.nt).map_err(spill_error)?;
+        let mut c0 = 0;
+        while c0 < series {
+            let cb = per_block.min(series - c0);
+            // The block's amplitudes, frequency by frequency: [kf - 1][series in block].
+            let mut amps = vec![0.0f64; (nf - 1) * cb * 2];
+            for (r, chunk) in amps.chunks_exact_mut(cb * 2).enumerate() {
+                read_at(
+                    file,
+                    bytemuck::cast_slice_mut(chunk),
+                    r as u64 * record + (c0 * 16) as u64,
+                )
+                .map_err(spill_error)?;
+            }
+            let data: Vec<Vec<f32>> = (0..cb)
+                .into_par_iter()
+                .map(|i| {
+                    let c = c0 + i;
+                    let (k, p) = (c / n, c % n);
+                    let mut buf = vec![Complex::new(0.0, 0.0); spec.nt];
+                    for kf in 1..nf {
+                        let at = ((kf - 1) * cb + i) * 2;
+                        let zc = Complex::new(amps[at], amps[at + 1]);
+                        buf[kf] = zc;
+                        buf[spec.nt - kf] = zc.conj();
+                    }
+                    ifft.process(&mut buf);
+                    let mean = if k == 0 {
+                        spec.kaimal.v_hub * (pts[p].1 / spec.hub_height_m).powf(spec.shear_exponent)
+                    } else {
+                        0.0
+                    };
+                    buf.iter().map(|x| (mean + x.re) as f32).collect()
+                })
+                .collect();
+            field
+                .write_series(c0, &data.concat())
+                .map_err(spill_error)?;
+            c0 += cb;
+        }
+        fields.push(field);
     }
     Ok(fields)
 }

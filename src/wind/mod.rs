@@ -9,6 +9,8 @@ pub mod bts;
 pub mod field;
 pub mod gusts;
 pub mod iec;
+pub mod spill;
 
-pub use field::{FieldSpec, TurbulentField, generate};
+pub use field::{FieldSpec, TurbulentField, generate, generate_spilled};
 pub use iec::TurbulenceClass;
+pub use spill::SpilledField;
