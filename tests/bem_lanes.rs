@@ -4,7 +4,9 @@
 //! cut-out, pitch from −10° to 35°, and the propeller-brake region, in batches of mixed radii
 //! and in batches of outboard elements only (where the saturated hub loss is skipped), with
 //! cold, warm-started and failed-hint lanes mixed in one batch (each lane stops at its own
-//! step). So the lanes change how many elements are solved at once, never a result.
+//! step). The batch finds its polar cells through the bin index (`kernel::polar_index`), the
+//! one-element solve by the shader's binary search. So the lanes change how many elements are
+//! solved at once, never a result.
 
 use gale::kernel::bem::{
     ElementInflow, ElementLanes, ElementSolution, LANES, solve_batch, solve_batch_portable,
@@ -74,8 +76,9 @@ fn batched_solve_gives_the_scalar_bits_in_every_lane() {
             lanes.set(l, &el, &inflow);
             inputs.push((el, inflow));
         }
-        let fast = solve_batch(&m.polars, half_b, p.r_tip, p.r_hub, p.rho, &lanes);
-        let portable = solve_batch_portable(&m.polars, half_b, p.r_tip, p.r_hub, p.rho, &lanes);
+        let ix = &m.polar_index;
+        let fast = solve_batch(&m.polars, ix, half_b, p.r_tip, p.r_hub, p.rho, &lanes);
+        let portable = solve_batch_portable(&m.polars, ix, half_b, p.r_tip, p.r_hub, p.rho, &lanes);
         for (l, (el, inflow)) in inputs.iter().enumerate() {
             let one = solve_element(el, &m.polars, half_b, p.r_tip, p.r_hub, p.rho, inflow);
             assert_eq!(bits(&fast[l]), bits(&one), "lane {l}: {inflow:?}");
@@ -84,4 +87,55 @@ fn batched_solve_gives_the_scalar_bits_in_every_lane() {
         }
     }
     assert_eq!(cases, 400 * LANES);
+}
+
+/// The polar bin index finds the binary search's cell for every angle: every row's own angle,
+/// its f32 neighbours on either side, the midpoints between rows, angles beyond ±π (wrapped)
+/// and random angles, in every polar of the NREL 5-MW; the interpolated rows are the same bits.
+#[test]
+fn polar_index_finds_the_binary_search_cell() {
+    use gale::kernel::bem::{polar_row, polar_row_in};
+    let m = gale::model::build(
+        &gale::turbine::Turbine::nrel5mw(),
+        &gale::model::StepSettings::default(),
+    )
+    .expect("model");
+    let ix = &m.polar_index;
+    eprintln!("{} bins per polar, at most {} steps", ix.bins(), ix.steps());
+    assert!(ix.steps() <= 4, "{} steps", ix.steps());
+    let mut polars: Vec<(u32, u32)> = m
+        .elements
+        .iter()
+        .map(|e| (e.polar_start, e.polar_len))
+        .collect();
+    polars.dedup();
+    let mut state = 0x1234_5678u32;
+    let mut next = || {
+        state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        (state >> 8) as f32 / (1u32 << 24) as f32
+    };
+    let mut checked = 0;
+    for &(start, len) in &polars {
+        let rows = &m.polars[start as usize..(start + len) as usize];
+        let mut angles = Vec::new();
+        for (i, r) in rows.iter().enumerate() {
+            let a = r.alpha;
+            angles.extend([a, a.next_up(), a.next_down()]);
+            if i + 1 < rows.len() {
+                angles.push(0.5 * (a + rows[i + 1].alpha));
+            }
+        }
+        angles.extend([-3.2, 3.2, 6.0, -6.0, f32::NAN]);
+        angles.extend((0..2000).map(|_| -3.3 + 6.6 * next()));
+        for a in angles {
+            let want = polar_row(&m.polars, start, len, a);
+            let got = polar_row_in(&m.polars, Some(ix), start, len, a);
+            let bits = |r: &gale::kernel::types::PolarRow| {
+                [r.alpha, r.cl, r.cd, r.cm, r.f_st, r.cl_fs, r.cl_inv].map(f32::to_bits)
+            };
+            assert_eq!(bits(&got), bits(&want), "polar at {start}, alpha {a}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 10_000);
 }

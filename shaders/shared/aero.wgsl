@@ -51,9 +51,14 @@ fn shear_factor(p: Params, z: f32) -> f32 {
 }
 
 fn undisturbed_wind(p: Params, wbase: u32, pos: vec3<f32>, x_t: f32, v0: f32) -> vec3<f32> {
-    var u = vec3<f32>(v0 * shear_factor(p, pos.z), 0.0, 0.0);
+    var u: vec3<f32>;
     if p.wind_mode == 1u {
         u = field_wind(p, wbase, pos.y, pos.z, x_t);
+    } else {
+        u = vec3<f32>(v0 * shear_factor(p, pos.z), 0.0, 0.0);
+    }
+    if p.flow_v == 0.0 && p.flow_h == 0.0 {
+        return u;
     }
     let cv = cos(p.flow_v);
     let sv = sin(p.flow_v);

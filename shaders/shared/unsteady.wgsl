@@ -13,7 +13,8 @@ fn skew_factor(p: Params, a: f32, w: vec3<f32>, ex: vec3<f32>, d: vec3<f32>, rr:
     let gamma = atan2_k(mag, wx);
     let chi = clamp((0.6 * clamp(a, 0.0, 0.5) + 1.0) * gamma, 0.0, CHI_MAX);
     let cos_dw = (d.x * ip.x + d.y * ip.y + d.z * ip.z) / mag;
-    return 1.0 + p.skew_factor * rr * tan(0.5 * chi) * cos_dw;
+    let sc = sincos_k(0.5 * chi);
+    return 1.0 + p.skew_factor * rr * (sc.x / sc.y) * cos_dw;
 }
 
 fn wake_time_constants(p: Params, a: f32, rr: f32, v0: f32) -> vec2<f32> {

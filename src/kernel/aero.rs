@@ -21,9 +21,10 @@
     clippy::needless_range_loop,
     reason = "index loops kept comparable to the shader"
 )]
-use super::bem::{ElementInflow, ElementLanes, ElementSolution, LANES, polar_row, solve_batch};
+use super::bem::{ElementInflow, ElementLanes, ElementSolution, LANES, polar_row_in, solve_batch};
 use super::inflow::field_wind;
 use super::mathf::atan2_k;
+use super::polar_index::PolarIndex;
 use super::tower::tower_shadow;
 use super::types::{
     AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_NONE, AERO_SKEW, AERO_STATES, AERO_TOWER_SHADOW,
@@ -51,6 +52,8 @@ pub struct Buffers<'a> {
     pub elements: &'a [Element],
     /// Polar table.
     pub polars: &'a [PolarRow],
+    /// Bin index of the polar table (CPU only: the same cells as the binary search).
+    pub polar_index: &'a PolarIndex,
     /// Tower nodes, base to top.
     pub tower: &'a [TowerNode],
 }
@@ -137,9 +140,14 @@ pub fn shear_factor(p: &Params, z: f32) -> f32 {
 /// profile) or the case's hub-height speed times the shear profile, turned by the vertical and
 /// then the horizontal inflow angle.
 pub fn undisturbed_wind(p: &Params, wind: &[f32], pos: [f32; 3], x_t: f32, v0: f32) -> [f32; 3] {
-    let mut u = [v0 * shear_factor(p, pos[2]), 0.0, 0.0];
-    if p.wind_mode == 1 {
-        u = field_wind(p, wind, pos[1], pos[2], x_t);
+    let u = if p.wind_mode == 1 {
+        field_wind(p, wind, pos[1], pos[2], x_t)
+    } else {
+        [v0 * shear_factor(p, pos[2]), 0.0, 0.0]
+    };
+    // No inflow angles (the usual case): the turn below would be the identity.
+    if p.flow_v == 0.0 && p.flow_h == 0.0 {
+        return u;
     }
     let cv = p.flow_v.cos();
     let sv = p.flow_v.sin();
@@ -331,7 +339,15 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             let j = slot((k0 + l).min(n_el - 1));
             lanes.set(l, &m.elements[j % ne], &inflows[j]);
         }
-        let out = solve_batch(m.polars, half_b, p.r_tip, p.r_hub, p.rho, &lanes);
+        let out = solve_batch(
+            m.polars,
+            m.polar_index,
+            half_b,
+            p.r_tip,
+            p.r_hub,
+            p.rho,
+            &lanes,
+        );
         for (l, sol) in out.iter().enumerate().take(LANES.min(n_el - k0)) {
             sols[slot(k0 + l)] = *sol;
         }
@@ -370,7 +386,13 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             let v = vy + ind[1];
             let phi = atan2_k(u, v);
             let w2 = u * u + v * v;
-            let row = polar_row(m.polars, el.polar_start, el.polar_len, phi - theta);
+            let row = polar_row_in(
+                m.polars,
+                Some(m.polar_index),
+                el.polar_start,
+                el.polar_len,
+                phi - theta,
+            );
             let mut cl = row.cl;
             let mut f = row.f_st;
             if ds {

@@ -17,6 +17,7 @@
 
 use super::lanes::{M, V};
 use super::mathf::{acos_v, exp_v, sincos_v};
+use super::polar_index::PolarIndex;
 use super::types::{
     BEM_BISECTIONS, BEM_ITERATIONS, BEM_TOL, BEM_WARM_RAD, Element, POLAR_SEARCH_STEPS, PolarRow,
 };
@@ -46,7 +47,7 @@ pub struct PolarCell {
 /// Locates `alpha` (rad), wrapped into -π..π, in rows `start..start + len` by a fixed-step
 /// binary search: the one-lane case of [`polar_cell_v`].
 pub fn polar_cell(polars: &[PolarRow], start: u32, len: u32, alpha: f32) -> PolarCell {
-    let c = polar_cell_v::<1, false>(polars, &[start], &[len], V([alpha]));
+    let c = polar_cell_v::<1, false>(polars, None, &[start], &[len], V([alpha]));
     PolarCell {
         lo: c.lo[0] as usize,
         hi: c.hi[0] as usize,
@@ -57,10 +58,21 @@ pub fn polar_cell(polars: &[PolarRow], start: u32, len: u32, alpha: f32) -> Pola
 /// Every column of a polar at `alpha` (rad), linearly interpolated (the angle column is
 /// `alpha` wrapped as the lookup wraps it).
 pub fn polar_row(polars: &[PolarRow], start: u32, len: u32, alpha: f32) -> PolarRow {
-    let c = polar_cell(polars, start, len, alpha);
-    let r0 = polars[c.lo];
-    let r1 = polars[c.hi];
-    let t = c.t;
+    polar_row_in(polars, None, start, len, alpha)
+}
+
+/// [`polar_row`], the cell found through `index` where one is given (the same cell).
+pub fn polar_row_in(
+    polars: &[PolarRow],
+    index: Option<&PolarIndex>,
+    start: u32,
+    len: u32,
+    alpha: f32,
+) -> PolarRow {
+    let c = polar_cell_v::<1, false>(polars, index, &[start], &[len], V([alpha]));
+    let r0 = polars[c.lo[0] as usize];
+    let r1 = polars[c.hi[0] as usize];
+    let t = c.t.0[0];
     PolarRow {
         alpha: r0.alpha + t * (r1.alpha - r0.alpha),
         cl: r0.cl + t * (r1.cl - r0.cl),
@@ -151,7 +163,7 @@ pub fn induction(
     phi: f32,
 ) -> Induction {
     let e = ElementLanes::<1>::one(el, inflow);
-    induction_v::<1, false>(polars, half_b, r_tip, r_hub, &e, V([phi])).lane(0)
+    induction_v::<1, false>(polars, None, half_b, r_tip, r_hub, &e, V([phi])).lane(0)
 }
 
 /// The residual and its by-products in every lane of `e` at the angles `phi`: [`induction`]
@@ -159,6 +171,7 @@ pub fn induction(
 #[inline(always)]
 fn induction_v<const L: usize, const G: bool>(
     polars: &[PolarRow],
+    index: Option<&PolarIndex>,
     half_b: f32,
     r_tip: f32,
     r_hub: f32,
@@ -167,7 +180,8 @@ fn induction_v<const L: usize, const G: bool>(
 ) -> InductionV<L> {
     let zero = V::splat(0.0);
     let [sphi, cphi] = sincos_v(phi);
-    let [cl, cd] = polar_lookup_v::<L, G>(polars, &e.polar_start, &e.polar_len, phi - e.theta);
+    let [cl, cd] =
+        polar_lookup_v::<L, G>(polars, index, &e.polar_start, &e.polar_len, phi - e.theta);
     let cn = cl * cphi + cd * sphi;
     let ct = cl * sphi - cd * cphi;
     let sphi_abs = sphi.abs().max(V::splat(PHI_EPS));
@@ -213,12 +227,14 @@ struct PolarCellV<const L: usize> {
     t: V<L>,
 }
 
-/// [`polar_cell`] in every lane: `alpha` (rad) wrapped into -π..π, then the fixed-step binary
-/// search with the lanes innermost, each step reading every lane's middle row and keeping or
-/// dropping it by selection, so that the lanes search in lockstep.
+/// [`polar_cell`] in every lane: `alpha` (rad) wrapped into -π..π, then the cell found with
+/// the lanes innermost, each step reading every lane's candidate row and keeping or dropping
+/// it by selection, so that the lanes search in lockstep: by the fixed-step binary search (the
+/// shader's), or from the row of the angle's bin in `index` (the same cell, in fewer steps).
 #[inline(always)]
 fn polar_cell_v<const L: usize, const G: bool>(
     polars: &[PolarRow],
+    index: Option<&PolarIndex>,
     start: &[u32; L],
     len: &[u32; L],
     alpha_in: V<L>,
@@ -229,25 +245,46 @@ fn polar_cell_v<const L: usize, const G: bool>(
     let last = polars.len().saturating_sub(1) as u32;
     let mut lo = [0u32; L];
     let mut hi = [0u32; L];
-    for l in 0..L {
-        hi[l] = len[l] - 1;
-    }
-    for _ in 0..POLAR_SEARCH_STEPS {
-        let mut mid = [0u32; L];
-        let mut at = [0u32; L];
+    if let Some(ix) = index {
         for l in 0..L {
-            mid[l] = (lo[l] + hi[l]) / 2;
-            at[l] = (start[l] + mid[l]).min(last);
+            lo[l] = ix.first_row(start[l], ix.bin(alpha.0[l]));
         }
-        let row_alpha = gather::<L, G>(polars, &at, 0);
-        for l in 0..L {
-            let active = hi[l] - lo[l] > 1;
-            let below = row_alpha[l] <= alpha.0[l];
-            if active && below {
-                lo[l] = mid[l];
+        for _ in 0..ix.steps() {
+            let mut at = [0u32; L];
+            for l in 0..L {
+                at[l] = (start[l] + lo[l] + 1).min(last);
             }
-            if active && !below {
-                hi[l] = mid[l];
+            let row_alpha = gather::<L, G>(polars, &at, 0);
+            for l in 0..L {
+                if lo[l] + 2 < len[l] && row_alpha[l] <= alpha.0[l] {
+                    lo[l] += 1;
+                }
+            }
+        }
+        for l in 0..L {
+            hi[l] = lo[l] + 1;
+        }
+    } else {
+        for l in 0..L {
+            hi[l] = len[l] - 1;
+        }
+        for _ in 0..POLAR_SEARCH_STEPS {
+            let mut mid = [0u32; L];
+            let mut at = [0u32; L];
+            for l in 0..L {
+                mid[l] = (lo[l] + hi[l]) / 2;
+                at[l] = (start[l] + mid[l]).min(last);
+            }
+            let row_alpha = gather::<L, G>(polars, &at, 0);
+            for l in 0..L {
+                let active = hi[l] - lo[l] > 1;
+                let below = row_alpha[l] <= alpha.0[l];
+                if active && below {
+                    lo[l] = mid[l];
+                }
+                if active && !below {
+                    hi[l] = mid[l];
+                }
             }
         }
     }
@@ -268,11 +305,12 @@ fn polar_cell_v<const L: usize, const G: bool>(
 #[inline(always)]
 fn polar_lookup_v<const L: usize, const G: bool>(
     polars: &[PolarRow],
+    index: Option<&PolarIndex>,
     start: &[u32; L],
     len: &[u32; L],
     alpha: V<L>,
 ) -> [V<L>; 2] {
-    let c = polar_cell_v::<L, G>(polars, start, len, alpha);
+    let c = polar_cell_v::<L, G>(polars, index, start, len, alpha);
     let field = |at: &[u32; L], f: usize| V(gather::<L, G>(polars, at, f));
     let (cl0, cl1) = (field(&c.lo, 1), field(&c.hi, 1));
     let (cd0, cd1) = (field(&c.lo, 2), field(&c.hi, 2));
@@ -440,13 +478,14 @@ pub fn solve_element(
     inflow: &ElementInflow,
 ) -> ElementSolution {
     let e = ElementLanes::<1>::one(el, inflow);
-    solve_lanes::<1, false>(polars, half_b, r_tip, r_hub, rho, &e)[0]
+    solve_lanes::<1, false>(polars, None, half_b, r_tip, r_hub, rho, &e)[0]
 }
 
 /// [`solve_element`] for the [`LANES`] elements of `e` at once, with the same values lane by
 /// lane: on x86-64 with AVX2 (detected at run time) the lanes run in one vector register.
 pub fn solve_batch(
     polars: &[PolarRow],
+    index: &PolarIndex,
     half_b: f32,
     r_tip: f32,
     r_hub: f32,
@@ -456,22 +495,23 @@ pub fn solve_batch(
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2, checked just above.
-        return unsafe { solve_batch_avx2(polars, half_b, r_tip, r_hub, rho, e) };
+        return unsafe { solve_batch_avx2(polars, index, half_b, r_tip, r_hub, rho, e) };
     }
-    solve_batch_portable(polars, half_b, r_tip, r_hub, rho, e)
+    solve_batch_portable(polars, index, half_b, r_tip, r_hub, rho, e)
 }
 
 /// [`solve_batch`] as CPUs without AVX2 run it (no gather instruction; the compiler's own
 /// vector width), exposed so that a test can pin that both give the same bits.
 pub fn solve_batch_portable(
     polars: &[PolarRow],
+    index: &PolarIndex,
     half_b: f32,
     r_tip: f32,
     r_hub: f32,
     rho: f32,
     e: &ElementLanes<LANES>,
 ) -> [ElementSolution; LANES] {
-    solve_lanes::<LANES, false>(polars, half_b, r_tip, r_hub, rho, e)
+    solve_lanes::<LANES, false>(polars, Some(index), half_b, r_tip, r_hub, rho, e)
 }
 
 /// [`solve_lanes`] compiled for AVX2.
@@ -479,13 +519,14 @@ pub fn solve_batch_portable(
 #[target_feature(enable = "avx2")]
 fn solve_batch_avx2(
     polars: &[PolarRow],
+    index: &PolarIndex,
     half_b: f32,
     r_tip: f32,
     r_hub: f32,
     rho: f32,
     e: &ElementLanes<LANES>,
 ) -> [ElementSolution; LANES] {
-    solve_lanes::<LANES, true>(polars, half_b, r_tip, r_hub, rho, e)
+    solve_lanes::<LANES, true>(polars, Some(index), half_b, r_tip, r_hub, rho, e)
 }
 
 /// The solve of [`solve_element`] in `L` lanes: each lane takes the scalar path's steps (a
@@ -493,13 +534,14 @@ fn solve_batch_avx2(
 #[inline(always)]
 fn solve_lanes<const L: usize, const G: bool>(
     polars: &[PolarRow],
+    index: Option<&PolarIndex>,
     half_b: f32,
     r_tip: f32,
     r_hub: f32,
     rho: f32,
     e: &ElementLanes<L>,
 ) -> [ElementSolution; L] {
-    let ind = |phi: V<L>| induction_v::<L, G>(polars, half_b, r_tip, r_hub, e, phi);
+    let ind = |phi: V<L>| induction_v::<L, G>(polars, index, half_b, r_tip, r_hub, e, phi);
     let zero = V::splat(0.0);
     let (cold_lo, cold_hi) = (V::splat(PHI_EPS), V::splat(0.5 * PI - PHI_EPS));
     // A hint in Ning's first bracket (0, π/2), where the cold solve looks first, brackets the

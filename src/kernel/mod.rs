@@ -5,7 +5,9 @@
 //! `inflow` ↔ `shared/inflow.wgsl`, `mathf` ↔ `shared/mathf.wgsl`, `tower` ↔ `shared/tower.wgsl`, `unsteady` ↔
 //! `shared/unsteady.wgsl`, `aero` ↔ `shared/aero.wgsl`, `dynamics` ↔
 //! `shared/dynamics.wgsl`, `step` ↔ `step.wgsl`. Plain loops, f32, fixed-size work, no allocation: the two sides are
-//! meant to be read side by side and to compute the same function.
+//! meant to be read side by side and to compute the same function. `lanes` and
+//! `polar_index` are the CPU's alone: lanes of the BEM solve, and a faster polar search that
+//! finds the shader's cells.
 
 pub mod aero;
 pub mod bem;
@@ -14,6 +16,7 @@ pub mod dynamics;
 pub mod inflow;
 pub mod lanes;
 pub mod mathf;
+pub mod polar_index;
 pub mod step;
 pub mod tower;
 pub mod types;

@@ -20,7 +20,7 @@
 //!   interpolated static polar exactly when f = f_st.
 
 use super::clampf;
-use super::mathf::atan2_k;
+use super::mathf::{atan2_k, sincos_k};
 use super::types::{Params, PolarRow};
 
 /// Largest wake skew angle the correction takes (rad): tan(χ/2) stays finite.
@@ -39,7 +39,8 @@ pub fn skew_factor(p: &Params, a: f32, w: [f32; 3], ex: [f32; 3], d: [f32; 3], r
     let gamma = atan2_k(mag, wx);
     let chi = clampf((0.6 * clampf(a, 0.0, 0.5) + 1.0) * gamma, 0.0, CHI_MAX);
     let cos_dw = (d[0] * ip[0] + d[1] * ip[1] + d[2] * ip[2]) / mag;
-    1.0 + p.skew_factor * rr * (0.5 * chi).tan() * cos_dw
+    let [sh, ch] = sincos_k(0.5 * chi);
+    1.0 + p.skew_factor * rr * (sh / ch) * cos_dw
 }
 
 /// Time constants τ1 and τ2 (s) of the dynamic-wake filters for quasi-steady axial induction

@@ -163,6 +163,8 @@ pub struct ModelData {
     pub elements: Vec<Element>,
     /// All polars, one after another; elements point into it.
     pub polars: Vec<PolarRow>,
+    /// Bin index of `polars` for the CPU's polar search.
+    pub polar_index: crate::kernel::polar_index::PolarIndex,
     /// Tower nodes of the tower aerodynamics, base to top (empty without `[tower_aero]`).
     pub tower: Vec<TowerNode>,
     /// Labels of the kept tower modes, in order (`side-side 1` …).
@@ -181,6 +183,7 @@ impl ModelData {
             p: &self.params,
             elements: &self.elements,
             polars: &self.polars,
+            polar_index: &self.polar_index,
             tower: &self.tower,
         }
     }
@@ -445,10 +448,18 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         blade_modes: bdata.modes,
         mass0,
     };
+    let polar_index =
+        crate::kernel::polar_index::PolarIndex::new(&polars, &starts).map_err(|e| {
+            ModelError::Setting {
+                field: "airfoil alpha_deg",
+                message: format!("{e} in f32"),
+            }
+        })?;
     Ok(ModelData {
         params,
         elements,
         polars,
+        polar_index,
         tower,
         tower_labels: tdata.kinds,
         blade_labels: bdata.modal.map(|m| m.kinds).unwrap_or_default(),
