@@ -23,6 +23,7 @@
 )]
 use super::bem::{ElementInflow, ElementLanes, ElementSolution, LANES, polar_row_in, solve_batch};
 use super::inflow::field_wind;
+use super::lanes::V;
 use super::mathf::atan2_k;
 use super::polar_index::PolarIndex;
 use super::tower::tower_shadow;
@@ -32,7 +33,7 @@ use super::types::{
     Params, PolarRow, SHEAR_LOG, SHEAR_POWER, TowerNode,
 };
 use super::unsteady::{
-    dynamic_lift, skew_factor, stall_derivative, wake_derivative, wake_time_constants,
+    dynamic_lift, skew_factor_v, stall_derivative, wake_derivative, wake_time_constants,
 };
 
 use std::f32::consts::PI;
@@ -353,23 +354,50 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
         }
         k0 += LANES;
     }
+    // The skewed-wake factors of every element, LANES at a time (one at a time in the shader;
+    // the values are the same).
+    let mut skew = [1.0f32; MAX_BLADES * MAX_ELEMENTS];
+    if (p.aero_flags & AERO_SKEW) != 0 {
+        let d_of: [[f32; 3]; MAX_BLADES] = std::array::from_fn(|b| {
+            blade_frame(p, inp.azimuth + 2.0 * PI * b as f32 / p.n_blades as f32).d
+        });
+        let mut k0 = 0usize;
+        while k0 < n_el {
+            let zero = V::<LANES>::splat(0.0);
+            let (mut a, mut rr) = (zero, zero);
+            let (mut w, mut d) = ([zero; 3], [zero; 3]);
+            for l in 0..LANES {
+                let j = slot((k0 + l).min(n_el - 1));
+                a.0[l] = sols[j].ind.a;
+                rr.0[l] = m.elements[j % ne].r / p.r_tip;
+                for k in 0..3 {
+                    w[k].0[l] = wind_at[j][k];
+                    d[k].0[l] = d_of[j / ne][k];
+                }
+            }
+            let f = skew_factor_v(p, a, w, ex, d, rr);
+            for l in 0..LANES.min(n_el - k0) {
+                skew[slot(k0 + l)] = f.0[l];
+            }
+            k0 += LANES;
+        }
+    }
     for b in 0..p.n_blades as usize {
         let psi = inp.azimuth + 2.0 * PI * b as f32 / p.n_blades as f32;
         let fr = blade_frame(p, psi);
-        let (d, t, nrm) = (fr.d, fr.t, fr.nrm);
+        let (t, nrm) = (fr.t, fr.nrm);
         for e in 0..p.n_elements as usize {
             let el = m.elements[e];
             let [pn, pt] = mode_shapes_nt(&el, cpt, spt);
             let rp = el.r * cb;
             let arm = [el.r * fr.eb[0], el.r * fr.eb[1], el.r * fr.eb[2]];
             let j = b * p.n_elements as usize + e;
-            let w = wind_at[j];
             let ElementInflow { vx, vy, theta, .. } = inflows[j];
             let sol = sols[j];
             let rr = el.r / p.r_tip;
             let mut a = sol.ind.a;
             if (p.aero_flags & AERO_SKEW) != 0 {
-                a *= skew_factor(p, sol.ind.a, w, ex, d, rr);
+                a *= skew[j];
             }
             let wqs = [a * vx, sol.ind.ap * vy];
             let mut y = [0.0f32; AERO_STATES];

@@ -106,10 +106,8 @@ impl PolarIndex {
     /// The bin of `alpha` (rad, wrapped into -π..π), clamped to the bins (NaN: the first).
     #[inline(always)]
     pub fn bin(&self, alpha: f32) -> u32 {
-        ((alpha + PI) * self.scale)
-            .floor()
-            .max(0.0)
-            .min((self.bins - 1) as f32) as u32
+        // Truncation is the floor for the non-negative values it sees (and no libm call).
+        (((alpha + PI) * self.scale).max(0.0) as u32).min(self.bins - 1)
     }
 
     /// Steps up from a bin's row that reach the cell of any angle in the bin (-).

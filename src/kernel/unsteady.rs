@@ -20,7 +20,8 @@
 //!   interpolated static polar exactly when f = f_st.
 
 use super::clampf;
-use super::mathf::{atan2_k, sincos_k};
+use super::lanes::V;
+use super::mathf::{atan2_v, sincos_v};
 use super::types::{Params, PolarRow};
 
 /// Largest wake skew angle the correction takes (rad): tan(χ/2) stays finite.
@@ -28,19 +29,43 @@ pub const CHI_MAX: f32 = 1.4;
 
 /// Factor (-) on the axial induction `a` (-) of an element at radius fraction `rr` (-) whose
 /// blade points along the in-plane unit vector `d`, for the wind `w` (m/s) and the shaft axis
-/// `ex` (unit, downwind).
+/// `ex` (unit, downwind): the one-lane case of [`skew_factor_v`].
 pub fn skew_factor(p: &Params, a: f32, w: [f32; 3], ex: [f32; 3], d: [f32; 3], rr: f32) -> f32 {
+    let v = |x: f32| V([x]);
+    skew_factor_v(
+        p,
+        v(a),
+        [v(w[0]), v(w[1]), v(w[2])],
+        ex,
+        [v(d[0]), v(d[1]), v(d[2])],
+        v(rr),
+    )
+    .0[0]
+}
+
+/// [`skew_factor`] in every lane (the CPU computes every element's factor eight at a time):
+/// the same operations, the wind along the shaft axis returning 1 by selection.
+#[inline(always)]
+pub fn skew_factor_v<const L: usize>(
+    p: &Params,
+    a: V<L>,
+    w: [V<L>; 3],
+    ex: [f32; 3],
+    d: [V<L>; 3],
+    rr: V<L>,
+) -> V<L> {
     let wx = w[0] * ex[0] + w[1] * ex[1] + w[2] * ex[2];
     let ip = [w[0] - wx * ex[0], w[1] - wx * ex[1], w[2] - wx * ex[2]];
     let mag = (ip[0] * ip[0] + ip[1] * ip[1] + ip[2] * ip[2]).sqrt();
-    if mag < 1e-6 {
-        return 1.0;
-    }
-    let gamma = atan2_k(mag, wx);
-    let chi = clampf((0.6 * clampf(a, 0.0, 0.5) + 1.0) * gamma, 0.0, CHI_MAX);
+    let gamma = atan2_v(mag, wx);
+    let a_c = a.max(V::splat(0.0)).min(V::splat(0.5));
+    let chi = ((0.6 * a_c + 1.0) * gamma)
+        .max(V::splat(0.0))
+        .min(V::splat(CHI_MAX));
     let cos_dw = (d[0] * ip[0] + d[1] * ip[1] + d[2] * ip[2]) / mag;
-    let [sh, ch] = sincos_k(0.5 * chi);
-    1.0 + p.skew_factor * rr * (sh / ch) * cos_dw
+    let [sh, ch] = sincos_v(0.5 * chi);
+    let f = 1.0 + p.skew_factor * rr * (sh / ch) * cos_dw;
+    mag.lt(V::splat(1e-6)).select(V::splat(1.0), f)
 }
 
 /// Time constants τ1 and τ2 (s) of the dynamic-wake filters for quasi-steady axial induction
