@@ -21,10 +21,10 @@
     clippy::needless_range_loop,
     reason = "index loops kept comparable to the shader"
 )]
-use super::bem::{ElementInflow, ElementLanes, ElementSolution, LANES, polar_row_in, solve_batch};
+use super::bem::{ElementInflow, ElementLanes, ElementSolution, LANES, polar_rows_v, solve_batch};
 use super::inflow::field_wind;
 use super::lanes::V;
-use super::mathf::atan2_k;
+use super::mathf::atan2_v;
 use super::polar_index::PolarIndex;
 use super::tower::tower_shadow;
 use super::types::{
@@ -382,6 +382,54 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             k0 += LANES;
         }
     }
+    // The quasi-steady induced velocities and the inflow (u, v) the loads see (the filtered
+    // induction where the dynamic wake is on), then its angle and polar row, LANES at a time.
+    let mut wqs_of = [[0.0f32; 2]; MAX_BLADES * MAX_ELEMENTS];
+    let mut uv = [[0.0f32; 2]; MAX_BLADES * MAX_ELEMENTS];
+    for j in 0..n_el {
+        let ElementInflow { vx, vy, .. } = inflows[j];
+        let sol = sols[j];
+        let mut a = sol.ind.a;
+        if (p.aero_flags & AERO_SKEW) != 0 {
+            a *= skew[j];
+        }
+        let wqs = [a * vx, sol.ind.ap * vy];
+        let mut ind = wqs;
+        if dw && stage != STAGE_INIT {
+            ind = [0.0, 0.0];
+            if p.aero_stride > 0 {
+                ind = [
+                    aero[state_index(p, part, j, 2)],
+                    aero[state_index(p, part, j, 3)],
+                ];
+            }
+        }
+        wqs_of[j] = wqs;
+        uv[j] = [vx - ind[0], vy + ind[1]];
+    }
+    let mut phi_of = [0.0f32; MAX_BLADES * MAX_ELEMENTS];
+    let mut rows = [PolarRow::default(); MAX_BLADES * MAX_ELEMENTS];
+    let mut k0 = 0usize;
+    while k0 < n_el {
+        let zero = V::<LANES>::splat(0.0);
+        let (mut u, mut v, mut theta) = (zero, zero, zero);
+        let (mut start, mut len) = ([0u32; LANES], [0u32; LANES]);
+        for l in 0..LANES {
+            let j = (k0 + l).min(n_el - 1);
+            let el = &m.elements[j % ne];
+            u.0[l] = uv[j][0];
+            v.0[l] = uv[j][1];
+            theta.0[l] = inflows[j].theta;
+            start[l] = el.polar_start;
+            len[l] = el.polar_len;
+        }
+        let phi = atan2_v(u, v);
+        let r = polar_rows_v(m.polars, Some(m.polar_index), &start, &len, phi - theta);
+        let k = LANES.min(n_el - k0);
+        phi_of[k0..k0 + k].copy_from_slice(&phi.0[..k]);
+        rows[k0..k0 + k].copy_from_slice(&r[..k]);
+        k0 += LANES;
+    }
     for b in 0..p.n_blades as usize {
         let psi = inp.azimuth + 2.0 * PI * b as f32 / p.n_blades as f32;
         let fr = blade_frame(p, psi);
@@ -392,35 +440,19 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             let rp = el.r * cb;
             let arm = [el.r * fr.eb[0], el.r * fr.eb[1], el.r * fr.eb[2]];
             let j = b * p.n_elements as usize + e;
-            let ElementInflow { vx, vy, theta, .. } = inflows[j];
             let sol = sols[j];
             let rr = el.r / p.r_tip;
-            let mut a = sol.ind.a;
-            if (p.aero_flags & AERO_SKEW) != 0 {
-                a *= skew[j];
-            }
-            let wqs = [a * vx, sol.ind.ap * vy];
+            let wqs = wqs_of[j];
             let mut y = [0.0f32; AERO_STATES];
             if p.aero_stride > 0 {
                 for k in 0..AERO_STATES {
                     y[k] = aero[state_index(p, part, j, k)];
                 }
             }
-            let mut ind = wqs;
-            if dw && stage != STAGE_INIT {
-                ind = [y[2], y[3]];
-            }
-            let u = vx - ind[0];
-            let v = vy + ind[1];
-            let phi = atan2_k(u, v);
+            let [u, v] = uv[j];
+            let phi = phi_of[j];
             let w2 = u * u + v * v;
-            let row = polar_row_in(
-                m.polars,
-                Some(m.polar_index),
-                el.polar_start,
-                el.polar_len,
-                phi - theta,
-            );
+            let row = rows[j];
             let mut cl = row.cl;
             let mut f = row.f_st;
             if ds {

@@ -69,20 +69,33 @@ pub fn polar_row_in(
     len: u32,
     alpha: f32,
 ) -> PolarRow {
-    let c = polar_cell_v::<1, false>(polars, index, &[start], &[len], V([alpha]));
-    let r0 = polars[c.lo[0] as usize];
-    let r1 = polars[c.hi[0] as usize];
-    let t = c.t.0[0];
-    PolarRow {
-        alpha: r0.alpha + t * (r1.alpha - r0.alpha),
-        cl: r0.cl + t * (r1.cl - r0.cl),
-        cd: r0.cd + t * (r1.cd - r0.cd),
-        cm: r0.cm + t * (r1.cm - r0.cm),
-        f_st: r0.f_st + t * (r1.f_st - r0.f_st),
-        cl_fs: r0.cl_fs + t * (r1.cl_fs - r0.cl_fs),
-        cl_inv: r0.cl_inv + t * (r1.cl_inv - r0.cl_inv),
-        pad0: 0.0,
-    }
+    polar_rows_v::<1>(polars, index, &[start], &[len], V([alpha]))[0]
+}
+
+/// [`polar_row_in`] in every lane, each lane in its own polar (`start`, `len`).
+pub fn polar_rows_v<const L: usize>(
+    polars: &[PolarRow],
+    index: Option<&PolarIndex>,
+    start: &[u32; L],
+    len: &[u32; L],
+    alpha: V<L>,
+) -> [PolarRow; L] {
+    let c = polar_cell_v::<L, false>(polars, index, start, len, alpha);
+    std::array::from_fn(|l| {
+        let r0 = polars[c.lo[l] as usize];
+        let r1 = polars[c.hi[l] as usize];
+        let t = c.t.0[l];
+        PolarRow {
+            alpha: r0.alpha + t * (r1.alpha - r0.alpha),
+            cl: r0.cl + t * (r1.cl - r0.cl),
+            cd: r0.cd + t * (r1.cd - r0.cd),
+            cm: r0.cm + t * (r1.cm - r0.cm),
+            f_st: r0.f_st + t * (r1.f_st - r0.f_st),
+            cl_fs: r0.cl_fs + t * (r1.cl_fs - r0.cl_fs),
+            cl_inv: r0.cl_inv + t * (r1.cl_inv - r0.cl_inv),
+            pad0: 0.0,
+        }
+    })
 }
 
 /// Prandtl tip and hub loss factor F (-), floored at 1e-6, in every lane.

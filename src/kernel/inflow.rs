@@ -15,7 +15,8 @@ fn lerp(a: f32, b: f32, t: f32) -> f32 {
 /// Index and fraction of `x` on a grid of `n` ≥ 2 points, clamped as WGSL's `clamp` does.
 fn cell(x: f32, n: u32) -> (u32, f32) {
     let c = clampf(x, 0.0, (n - 1) as f32);
-    let i = (c.floor() as u32).min(n - 2);
+    // c ≥ 0 (NaN clamps to 0), where truncation is the shader's floor, without a libm call.
+    let i = (c as u32).min(n - 2);
     (i, c - i as f32)
 }
 
@@ -26,16 +27,20 @@ pub fn field_wind(p: &Params, wind: &[f32], y: f32, z: f32, x_t: f32) -> [f32; 3
     let (iy, ty) = cell((y - p.wind_y0) / p.wind_dy, p.wind_ny);
     let (iz, tz) = cell((z - p.wind_z0) / p.wind_dz, p.wind_nz);
     let (it, tt) = cell(x_t, p.wind_slices);
-    let ny = p.wind_ny;
-    let nz = p.wind_nz;
-    let at = |s: u32, j: u32, i: u32, k: u32| wind[(((s * nz + j) * ny + i) * 3 + k) as usize];
+    let ny = p.wind_ny as usize;
+    let nz = p.wind_nz as usize;
+    // The eight corners' values lie in one window of the buffer: `row` apart in height,
+    // `plane` apart in time (one bounds check instead of 24).
+    let (row, plane) = (3 * ny, 3 * ny * nz);
+    let base = ((it as usize * nz + iz as usize) * ny + iy as usize) * 3;
+    let win = &wind[base..base + plane + row + 6];
     let mut out = [0.0f32; 3];
-    for k in 0..3u32 {
-        let a0 = lerp(at(it, iz, iy, k), at(it, iz, iy + 1, k), ty);
-        let a1 = lerp(at(it, iz + 1, iy, k), at(it, iz + 1, iy + 1, k), ty);
-        let b0 = lerp(at(it + 1, iz, iy, k), at(it + 1, iz, iy + 1, k), ty);
-        let b1 = lerp(at(it + 1, iz + 1, iy, k), at(it + 1, iz + 1, iy + 1, k), ty);
-        out[k as usize] = lerp(lerp(a0, a1, tz), lerp(b0, b1, tz), tt);
+    for k in 0..3 {
+        let a0 = lerp(win[k], win[3 + k], ty);
+        let a1 = lerp(win[row + k], win[row + 3 + k], ty);
+        let b0 = lerp(win[plane + k], win[plane + 3 + k], ty);
+        let b1 = lerp(win[plane + row + k], win[plane + row + 3 + k], ty);
+        out[k] = lerp(lerp(a0, a1, tz), lerp(b0, b1, tz), tt);
     }
     out
 }
