@@ -24,7 +24,8 @@
 //! large aerodynamic, weight and inertial moments); with the BEM's own `sin`, `cos` and `exp`
 //! 1.955e-5, 7.0e-6 and 7.9e-6; with the BEM stopping at a step below 2e-7 rad and warm
 //! started from each element's previous angle, the skew correction's tan from `sincos_k` and
-//! the polar bin index on the CPU, 1.651e-5, 5.85e-6 and 1.583e-5 (the turbulent case's
+//! the polar bin index on the CPU, 1.651e-5, 5.85e-6 and 1.583e-5; with the warm bracket
+//! from the hint towards the root, 1.002e-5, 8.44e-6 and 1.481e-5 (the turbulent case's
 //! YawBrMyp: the GPU and the CPU may stop an element's solve a step apart). With rigid blades the steady ensemble's
 //! largest was 6.8e-6 (YawBrMyp). Before the twins, GPU `acos` in the Prandtl factor alone put
 //! 1.5e-4 into RootMxc1; a tower shadow cut off sharply at the tower top put 5.7e-4 into one

@@ -152,12 +152,22 @@ fn solve_element(el: Element, half_b: f32, r_tip: f32, r_hub: f32, rho: f32, inf
     let hinted = h > cold_lo && h < cold_hi;
     var lo = cold_lo;
     var hi = cold_hi;
+    var flo: Induction;
+    var fhi: Induction;
     if hinted {
-        lo = max(h - BEM_WARM_RAD, cold_lo);
-        hi = min(h + BEM_WARM_RAD, cold_hi);
+        // The hint, then a step towards the root as the residual's sign there says.
+        hi = h;
+        fhi = induction(el, half_b, r_tip, r_hub, inflow, hi);
+        if fhi.residual < 0.0 {
+            lo = min(h + BEM_WARM_RAD, cold_hi);
+        } else {
+            lo = max(h - BEM_WARM_RAD, cold_lo);
+        }
+        flo = induction(el, half_b, r_tip, r_hub, inflow, lo);
+    } else {
+        flo = induction(el, half_b, r_tip, r_hub, inflow, lo);
+        fhi = induction(el, half_b, r_tip, r_hub, inflow, hi);
     }
-    var flo = induction(el, half_b, r_tip, r_hub, inflow, lo);
-    var fhi = induction(el, half_b, r_tip, r_hub, inflow, hi);
     let warm = hinted && flo.residual * fhi.residual <= 0.0;
     if hinted && !warm {
         lo = cold_lo;

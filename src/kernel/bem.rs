@@ -473,9 +473,10 @@ pub struct ElementSolution {
     pub f_t: f32,
 }
 
-/// Solves one element. Warm, where `inflow.hint` lies in (0, π/2): the bracket of
-/// ±[`BEM_WARM_RAD`] around it (within (0, π/2)), if its ends' residuals differ in sign, and
-/// Illinois (modified regula falsi) steps from the start. Cold otherwise: the bracket of Ning
+/// Solves one element. Warm, where `inflow.hint` lies in (0, π/2): the bracket from the hint
+/// to a step of [`BEM_WARM_RAD`] towards the root as the residual's sign at the hint says
+/// (within (0, π/2)), if its ends' residuals differ in sign, and Illinois (modified regula
+/// falsi) steps from the start. Cold otherwise: the bracket of Ning
 /// (2014, section 2.3) whose ends have residuals of opposite sign, [`BEM_BISECTIONS`]
 /// bisections, which shrink it to where the residual is close to linear (Illinois alone can
 /// stall on the steep residual near φ = 0), then Illinois steps. Either stops after a step
@@ -558,15 +559,27 @@ fn solve_lanes<const L: usize, const G: bool>(
     let zero = V::splat(0.0);
     let (cold_lo, cold_hi) = (V::splat(PHI_EPS), V::splat(0.5 * PI - PHI_EPS));
     // A hint in Ning's first bracket (0, π/2), where the cold solve looks first, brackets the
-    // root by ±BEM_WARM_RAD inside it. A hint elsewhere is not used: the residual can have a
+    // root with a point BEM_WARM_RAD from it inside that bracket. A hint elsewhere is not used: the residual can have a
     // root in the first bracket and another in the propeller-brake one, and the cold solve
     // takes the first.
     let h = e.hint;
     let hinted = h.gt(cold_lo) & h.lt(cold_hi);
-    let mut lo = hinted.select((h - BEM_WARM_RAD).max(cold_lo), cold_lo);
-    let mut hi = hinted.select((h + BEM_WARM_RAD).min(cold_hi), cold_hi);
-    let mut flo = ind(lo);
-    let mut fhi = ind(hi);
+    // The hint first; then a step of BEM_WARM_RAD towards the root as the residual's sign at
+    // the hint says (it is negative below the root of (0, π/2) and positive above).
+    let x0 = hinted.select(h, cold_lo);
+    let f0 = ind(x0);
+    let up = f0.residual.lt(zero);
+    let toward = up.select(
+        (h + BEM_WARM_RAD).min(cold_hi),
+        (h - BEM_WARM_RAD).max(cold_lo),
+    );
+    let x1 = hinted.select(toward, cold_hi);
+    let f1 = ind(x1);
+    // Warm lanes keep the hint as the latest point (`hi`), cold lanes take Ning's bracket.
+    let mut lo = hinted.select(x1, x0);
+    let mut hi = hinted.select(x0, x1);
+    let mut flo = InductionV::select(hinted, &f1, &f0);
+    let mut fhi = InductionV::select(hinted, &f0, &f1);
     let warm = hinted & (flo.residual * fhi.residual).le(zero);
     // A hint whose bracket holds no sign change: that lane starts cold.
     let retry = hinted & !warm;

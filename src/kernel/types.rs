@@ -19,8 +19,8 @@ pub const BEM_ITERATIONS: u32 = 20;
 /// A BEM solve stops after a step of the inflow angle no larger than this (rad), or after
 /// [`BEM_ITERATIONS`] steps. WGSL twin: `BEM_TOL`.
 pub const BEM_TOL: f32 = 2e-7;
-/// Half-width of the bracket a warm-started BEM solve tries first around its hint, the
-/// element's previous inflow angle (rad). WGSL twin: `BEM_WARM_RAD`.
+/// Width of the bracket a warm-started BEM solve tries first: from its hint, the element's
+/// previous inflow angle, towards the root (rad). WGSL twin: `BEM_WARM_RAD`.
 pub const BEM_WARM_RAD: f32 = 0.01;
 /// A hint that starts a BEM solve cold (rad): any angle outside (0, π/2) does. WGSL twin:
 /// `NO_HINT`.
