@@ -227,7 +227,8 @@ fn simulate_and_steady_commands() {
 }
 
 /// `gale bench` reports its throughput as one JSON object with the documented keys, and the
-/// counts add up: instance-steps per second times wall time is instances times steps.
+/// counts add up: instance-steps per second times wall time is instances times steps, and the
+/// bytes streamed per instance-step are the decimated channels'.
 #[test]
 fn bench_reports_throughput() {
     let out = gale(&[
@@ -255,6 +256,9 @@ fn bench_reports_throughput() {
     assert!((rate * wall - 160.0).abs() < 1e-6 * 160.0);
     let sim = v["sim_s_per_wall_s"].as_f64().unwrap();
     assert!((sim - rate * 0.0125).abs() < 1e-9 * sim.max(1.0));
+    // Steady wind streams only the channels out: 26 channels × 4 bytes every 4th step.
+    assert_eq!(v["stream_bytes_per_instance_step"].as_f64(), Some(26.0));
+    assert!(v["flops_per_instance_step"].is_null());
     let bad = gale(&["bench", "--instances", "0"]);
     assert!(!bad.status.success());
 }

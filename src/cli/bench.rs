@@ -72,6 +72,16 @@ pub fn run_bench(args: &Args) -> Result<()> {
     let instance_steps = out.steps as f64 * prep.cases.len() as f64;
     let p = &prep.model.params;
     let element_stages = instance_steps * 4.0 * (p.n_blades * p.n_elements) as f64;
+    // What the runner streams through the stepper per instance and chunk of steps: the wind
+    // slices in (turbulent runs) and the decimated channels out.
+    let chunk_steps = (p.chunk_samples * p.decimation) as f64;
+    let wind_bytes = if p.wind_mode == 1 {
+        (p.wind_slices * p.wind_ny * p.wind_nz) as f64 * 12.0
+    } else {
+        0.0
+    };
+    let out_bytes = (p.chunk_samples as usize * gale::kernel::types::N_CHANNELS * 4) as f64;
+    let stream = (wind_bytes + out_bytes) / chunk_steps;
     let v = serde_json::json!({
         "backend": out.backend,
         "device": out.device,
@@ -86,6 +96,7 @@ pub fn run_bench(args: &Args) -> Result<()> {
         "blade_element_stages_per_s": element_stages / out.wall_s,
         "flops_per_instance_step": serde_json::Value::Null,
         "bytes_per_instance_step": serde_json::Value::Null,
+        "stream_bytes_per_instance_step": stream,
     });
     match args.format {
         Format::Json => println!("{v}"),
@@ -106,7 +117,10 @@ pub fn run_bench(args: &Args) -> Result<()> {
             println!("instance-steps/s   {:.0}", instance_steps / out.wall_s);
             println!("simulated s/s      {:.1}", out.sim_s / out.wall_s);
             println!("element-stages/s   {:.3e}", element_stages / out.wall_s);
-            println!("flops, bytes       not counted yet");
+            println!(
+                "streamed           {stream:.1} bytes per instance-step (wind in, channels out)"
+            );
+            println!("flops, bytes       not counted yet (kernel work per instance-step)");
         }
     }
     Ok(())
