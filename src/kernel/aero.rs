@@ -268,9 +268,12 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     let spt = inp.pitch.sin();
     let mut wind_at = [[0.0f32; 3]; MAX_BLADES * MAX_ELEMENTS];
     let mut inflows = [ElementInflow::default(); MAX_BLADES * MAX_ELEMENTS];
+    // Each blade's directions, for every pass below.
+    let frames: [BladeFrame; MAX_BLADES] = std::array::from_fn(|b| {
+        blade_frame(p, inp.azimuth + 2.0 * PI * b as f32 / p.n_blades as f32)
+    });
     for b in 0..p.n_blades as usize {
-        let psi = inp.azimuth + 2.0 * PI * b as f32 / p.n_blades as f32;
-        let fr = blade_frame(p, psi);
+        let fr = frames[b];
         let (t, eb, nrm) = (fr.t, fr.eb, fr.nrm);
         for e in 0..p.n_elements as usize {
             let el = m.elements[e];
@@ -358,9 +361,6 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     // the values are the same).
     let mut skew = [1.0f32; MAX_BLADES * MAX_ELEMENTS];
     if (p.aero_flags & AERO_SKEW) != 0 {
-        let d_of: [[f32; 3]; MAX_BLADES] = std::array::from_fn(|b| {
-            blade_frame(p, inp.azimuth + 2.0 * PI * b as f32 / p.n_blades as f32).d
-        });
         let mut k0 = 0usize;
         while k0 < n_el {
             let zero = V::<LANES>::splat(0.0);
@@ -372,7 +372,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
                 rr.0[l] = m.elements[j % ne].r / p.r_tip;
                 for k in 0..3 {
                     w[k].0[l] = wind_at[j][k];
-                    d[k].0[l] = d_of[j / ne][k];
+                    d[k].0[l] = frames[j / ne].d[k];
                 }
             }
             let f = skew_factor_v(p, a, w, ex, d, rr);
@@ -431,8 +431,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
         k0 += LANES;
     }
     for b in 0..p.n_blades as usize {
-        let psi = inp.azimuth + 2.0 * PI * b as f32 / p.n_blades as f32;
-        let fr = blade_frame(p, psi);
+        let fr = frames[b];
         let (t, nrm) = (fr.t, fr.nrm);
         for e in 0..p.n_elements as usize {
             let el = m.elements[e];

@@ -559,9 +559,9 @@ fn solve_lanes<const L: usize, const G: bool>(
     let zero = V::splat(0.0);
     let (cold_lo, cold_hi) = (V::splat(PHI_EPS), V::splat(0.5 * PI - PHI_EPS));
     // A hint in Ning's first bracket (0, π/2), where the cold solve looks first, brackets the
-    // root with a point BEM_WARM_RAD from it inside that bracket. A hint elsewhere is not used: the residual can have a
-    // root in the first bracket and another in the propeller-brake one, and the cold solve
-    // takes the first.
+    // root with a point BEM_WARM_RAD from it inside that bracket. A hint elsewhere is not
+    // used: the residual can have a root in the first bracket and another in the
+    // propeller-brake one, and the cold solve takes the first.
     let h = e.hint;
     let hinted = h.gt(cold_lo) & h.lt(cold_hi);
     // The hint first; then a step of BEM_WARM_RAD towards the root as the residual's sign at

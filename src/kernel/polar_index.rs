@@ -96,9 +96,12 @@ impl PolarIndex {
                     row += 1;
                 }
                 index.first.push(row);
-                let in_bin = bin_of.iter().filter(|&&x| x == b).count() as u32;
-                index.steps = index.steps.max(in_bin);
             }
+            let mut in_bin = vec![0u32; bins as usize];
+            for &b in &bin_of {
+                in_bin[b as usize] += 1;
+            }
+            index.steps = index.steps.max(in_bin.into_iter().max().unwrap_or(0));
         }
         index
     }

@@ -402,9 +402,10 @@ pub fn generate_spilled(
                 )
                 .map_err(spill_error)?;
             }
-            let data: Vec<Vec<f32>> = (0..cb)
-                .into_par_iter()
-                .map(|i| {
+            let mut data = vec![0.0f32; cb * spec.nt];
+            data.par_chunks_mut(spec.nt)
+                .enumerate()
+                .for_each(|(i, out)| {
                     let c = c0 + i;
                     let (k, p) = (c / n, c % n);
                     let mut buf = vec![Complex::new(0.0, 0.0); spec.nt];
@@ -420,12 +421,11 @@ pub fn generate_spilled(
                     } else {
                         0.0
                     };
-                    buf.iter().map(|x| (mean + x.re) as f32).collect()
-                })
-                .collect();
-            field
-                .write_series(c0, &data.concat())
-                .map_err(spill_error)?;
+                    for (o, x) in out.iter_mut().zip(&buf) {
+                        *o = (mean + x.re) as f32;
+                    }
+                });
+            field.write_series(c0, &data).map_err(spill_error)?;
             c0 += cb;
         }
         fields.push(field);

@@ -73,16 +73,6 @@ impl SpilledField {
         Ok(SpilledField { file, points, nt })
     }
 
-    /// Grid points (-).
-    pub fn points(&self) -> usize {
-        self.points
-    }
-
-    /// Slices (-).
-    pub fn nt(&self) -> usize {
-        self.nt
-    }
-
     fn tile_len(&self, tile: usize) -> usize {
         TILE.min(self.nt - tile * TILE)
     }
