@@ -168,6 +168,32 @@ fn gpu_chunks_of_instances_change_no_result() {
     }
 }
 
+/// The turbulent ensemble (eight chunks of steps) with one chunk of steps in flight and with
+/// three, in chunks of at most 4 instances: the same bits as with the default ring of two.
+/// The ring changes which wind and staging buffers a chunk of steps uses and when the CPU
+/// reads its outputs, never what is computed.
+#[test]
+fn gpu_ring_depth_changes_no_result() {
+    let prep = common::prepared(TURBULENT);
+    let chunk_steps = prep.model.params.chunk_samples * prep.model.params.decimation;
+    assert!(prep.spec.analysed_steps() >= 4 * chunk_steps as u64);
+    let Some(two) = common::run_gpu(&prep, true) else {
+        return;
+    };
+    for ring in [1, 3] {
+        let opts = gale::gpu::GpuOptions {
+            ring,
+            most_per_chunk: Some(4),
+            ..Default::default()
+        };
+        let other = common::run_gpu_with(&prep, true, opts).expect("GPU");
+        assert_eq!(two.timeseries, other.timeseries, "ring of {ring}");
+        for (a, b) in two.results.iter().zip(&other.results) {
+            assert_eq!(a, b, "ring of {ring}");
+        }
+    }
+}
+
 fn compare(spec: &str, tag: &str) {
     let prep = common::prepared(spec);
     let cpu = common::run_cpu(&prep, true);

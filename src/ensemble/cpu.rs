@@ -20,6 +20,10 @@ pub struct CpuStepper {
     aero: Vec<f32>,
     /// The FEM tower's DOFs of every instance (empty without a FEM tower).
     fem: Vec<FemState>,
+    /// Samples of the submitted chunk, `[instance][sample][channel]`.
+    out: Vec<f32>,
+    /// Whether a submitted chunk awaits collection, and whether it recorded.
+    pending: Option<bool>,
 }
 
 impl CpuStepper {
@@ -42,6 +46,8 @@ impl CpuStepper {
             states,
             aero,
             fem,
+            out: Vec::new(),
+            pending: None,
         }
     }
 }
@@ -60,10 +66,19 @@ impl Stepper for CpuStepper {
         format!("CPU, {} rayon threads{fem}", rayon::current_num_threads())
     }
 
-    fn advance(&mut self, d: &Dispatch, wind: &[f32], out: &mut [f32]) -> Result<(), RunError> {
+    /// Steps the chunk at once (the CPU has nothing to overlap it with: the rainflow
+    /// counting uses the same cores).
+    fn submit(&mut self, d: &Dispatch, wind: &[f32]) -> Result<(), RunError> {
+        if self.pending.is_some() {
+            return Err(RunError::Incomplete(
+                "the CPU stepper holds one chunk of steps; collect it first".into(),
+            ));
+        }
         let m = &self.model;
         let p = &m.params;
         let per = p.chunk_samples as usize * N_CHANNELS;
+        self.out.resize(per * self.states.len(), 0.0);
+        let out = &mut self.out;
         let per_wind = if p.wind_mode == 1 {
             (p.wind_slices * p.wind_ny * p.wind_nz * 3) as usize
         } else {
@@ -100,7 +115,21 @@ impl Stepper for CpuStepper {
                 step_instance(&buffers, c, wind_of(i), a, s, d, o)
             }),
         }
+        self.pending = Some(d.record != 0);
         Ok(())
+    }
+
+    fn collect(&mut self, out: &mut [f32]) -> Result<(), RunError> {
+        match self.pending.take() {
+            Some(true) => {
+                out.copy_from_slice(&self.out);
+                Ok(())
+            }
+            Some(false) => Ok(()),
+            None => Err(RunError::Incomplete(
+                "collect without a submitted chunk of steps".into(),
+            )),
+        }
     }
 
     fn states(&mut self) -> Result<Vec<InstanceState>, RunError> {

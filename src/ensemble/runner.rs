@@ -42,26 +42,69 @@ pub enum RunError {
     Incomplete(String),
 }
 
-/// Advances all instances of an ensemble in lockstep.
+/// Advances all instances of an ensemble in lockstep, one chunk of steps at a time. A
+/// stepper may hold up to [`Stepper::depth`] submitted chunks before the runner collects the
+/// oldest, so that a GPU steps one chunk while the CPU counts the cycles of the one before.
 pub trait Stepper {
     /// `cpu` or `gpu`.
     fn backend(&self) -> &'static str;
     /// Human-readable device name.
     fn device(&self) -> String;
-    /// Takes `d.n_steps` steps of every instance; when `d.record` is set, writes the samples
-    /// to `out`, laid out `[instance][sample][channel]` with `chunk_samples` samples per
-    /// instance. `wind` holds the field slices of this chunk for every instance (see
-    /// `kernel::inflow`), empty in steady mode.
-    fn advance(&mut self, d: &Dispatch, wind: &[f32], out: &mut [f32]) -> Result<(), RunError>;
-    /// The current instance states.
+    /// Chunks of steps that may be submitted and not yet collected (-), at least 1.
+    fn depth(&self) -> usize {
+        1
+    }
+    /// Starts `d.n_steps` steps of every instance, after those of the chunks submitted
+    /// before. `wind` holds the field slices of this chunk for every instance (see
+    /// `kernel::inflow`), empty in steady mode; the stepper copies what it needs before it
+    /// returns.
+    fn submit(&mut self, d: &Dispatch, wind: &[f32]) -> Result<(), RunError>;
+    /// Waits for the oldest submitted chunk not yet collected. When it records, writes its
+    /// samples to `out`, laid out `[instance][sample][channel]` with `chunk_samples` samples
+    /// per instance; otherwise leaves `out` alone.
+    fn collect(&mut self, out: &mut [f32]) -> Result<(), RunError>;
+    /// [`Stepper::submit`] and [`Stepper::collect`] of one chunk, with none in flight.
+    fn advance(&mut self, d: &Dispatch, wind: &[f32], out: &mut [f32]) -> Result<(), RunError> {
+        self.submit(d, wind)?;
+        self.collect(out)
+    }
+    /// The current instance states, once every submitted chunk is collected.
     fn states(&mut self) -> Result<Vec<InstanceState>, RunError>;
 }
 
 /// Most output samples per instance per chunk: 100 samples (5 s at 20 Hz) keep the output
 /// buffer at 3.6 kB per instance while one readback still covers many steps.
 pub const MAX_CHUNK_SAMPLES: u32 = 100;
-/// Largest output buffer (bytes): the storage-binding limit of the devices we target.
+/// Largest output or wind buffer of one instance (bytes): the storage-binding limit of the
+/// devices we target. The GPU stepper puts as many instances in one chunk of buffers as fit
+/// the device's own limit.
 pub const MAX_OUTPUT_BYTES: u64 = 128 << 20;
+/// Most host bytes of one chunk of steps: the outputs and the wind slices of all instances
+/// together.
+pub const MAX_HOST_CHUNK_BYTES: u64 = 1 << 30;
+
+/// Samples per instance per chunk of steps: [`MAX_CHUNK_SAMPLES`], fewer where one
+/// instance's outputs or wind would exceed [`MAX_OUTPUT_BYTES`] or all instances' together
+/// [`MAX_HOST_CHUNK_BYTES`]. The device's binding limit is met by chunks of instances, not
+/// by shorter chunks of steps.
+fn chunk_samples(spec: &Spec, wind: Option<&super::inflow::WindPlan>, n: usize) -> u32 {
+    let bytes = |samples: u32| {
+        let out = (samples as usize * N_CHANNELS * 4) as u64;
+        let wind = wind.map_or(0, |w| {
+            let steps = samples as u64 * spec.decimation as u64;
+            w.layout.slices(steps, spec.dt_s) as u64 * (w.layout.ny * w.layout.nz) as u64 * 12
+        });
+        (out.max(wind), (out + wind) * n as u64)
+    };
+    let mut samples = MAX_CHUNK_SAMPLES;
+    while samples > 1 && {
+        let (one, all) = bytes(samples);
+        one > MAX_OUTPUT_BYTES || all > MAX_HOST_CHUNK_BYTES
+    } {
+        samples -= 1;
+    }
+    samples
+}
 
 /// A spec expanded into everything a stepper needs.
 #[derive(Clone, Debug)]
@@ -133,22 +176,7 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
     };
     let turbine = Turbine::load(&turbine_ref)?;
     let wind = wind_plan(spec, origin, &turbine)?;
-    let per_sample = (N_CHANNELS * 4 * cases.len()) as u64;
-    let mut chunk_samples =
-        (MAX_OUTPUT_BYTES / per_sample).clamp(1, MAX_CHUNK_SAMPLES as u64) as u32;
-    if let Some(w) = &wind {
-        // The wind buffer of a chunk must fit the same binding limit.
-        let per_slice = (w.layout.ny * w.layout.nz) as u64 * 12 * cases.len() as u64;
-        while chunk_samples > 1
-            && w.layout
-                .slices(chunk_samples as u64 * spec.decimation as u64, spec.dt_s)
-                as u64
-                * per_slice
-                > MAX_OUTPUT_BYTES
-        {
-            chunk_samples -= 1;
-        }
-    }
+    let chunk_samples = chunk_samples(spec, wind.as_ref(), cases.len());
     let settings = StepSettings {
         dt: spec.dt_s,
         controller_dt: spec.controller_dt(),
@@ -412,25 +440,37 @@ pub fn run(
     let mut wind_buf: Vec<f32> = Vec::new();
     let mut non_finite = vec![false; n];
     let start = Instant::now();
+    let depth = stepper.depth().max(1);
+    // Submitted chunks not yet collected, oldest first: (records, steps).
+    let mut pending = std::collections::VecDeque::new();
+    let mut submitted = 0u64;
     let mut done = 0u64;
     while done < total {
-        let record = done >= transient;
-        let end = if record { total } else { transient };
-        let steps = (end - done).min(chunk_steps);
-        let mut d = Dispatch {
-            step0: done as u32,
-            n_steps: steps as u32,
-            record: record as u32,
-            n_instances: n as u32,
-            ..Dispatch::default()
-        };
-        if let Some(w) = &prep.wind {
-            let slice0 = (done as f64 * prep.spec.dt_s / w.layout.dt).floor() as usize;
-            d.wind_slice0 = slice0 as u32;
-            w.fill_chunk(&fields, slice0, p.wind_slices as usize, &mut wind_buf)
-                .map_err(|e| RunError::Incomplete(format!("turbulence: {e}")))?;
+        while pending.len() < depth && submitted < total {
+            let record = submitted >= transient;
+            let end = if record { total } else { transient };
+            let steps = (end - submitted).min(chunk_steps);
+            let mut d = Dispatch {
+                step0: submitted as u32,
+                n_steps: steps as u32,
+                record: record as u32,
+                n_instances: n as u32,
+                ..Dispatch::default()
+            };
+            if let Some(w) = &prep.wind {
+                let slice0 = (submitted as f64 * prep.spec.dt_s / w.layout.dt).floor() as usize;
+                d.wind_slice0 = slice0 as u32;
+                w.fill_chunk(&fields, slice0, p.wind_slices as usize, &mut wind_buf)
+                    .map_err(|e| RunError::Incomplete(format!("turbulence: {e}")))?;
+            }
+            stepper.submit(&d, &wind_buf)?;
+            pending.push_back((record, steps));
+            submitted += steps;
         }
-        stepper.advance(&d, &wind_buf, &mut out)?;
+        let Some((record, steps)) = pending.pop_front() else {
+            break;
+        };
+        stepper.collect(&mut out)?;
         if record {
             let samples = steps.div_ceil(p.decimation as u64) as usize;
             let feed = |((acc, o), bad): ((&mut Vec<ChannelAcc>, &[f32]), &mut bool)| {

@@ -4,7 +4,7 @@
 pub mod shaders;
 pub mod step;
 
-pub use step::GpuStepper;
+pub use step::{GpuOptions, GpuStepper};
 
 /// Environment variable that makes GPU tests mandatory: where it is set (to anything but
 /// `0`), a missing adapter fails GPU tests instead of skipping them.

@@ -1,6 +1,13 @@
 //! The step stage on the GPU: buffers, pipeline, dispatch and readback for
-//! `shaders/step.wgsl`. Turbine data and polars are uploaded once; each chunk of steps is
-//! one dispatch followed, when it records, by one readback of the output buffer.
+//! `shaders/step.wgsl`. Turbine data and polars are uploaded once. Each chunk of steps is
+//! submitted without waiting: its wind goes into one buffer of a ring, its dispatches are
+//! queued, and its decimated channels are copied into one staging buffer of a ring and
+//! mapped; the runner collects a chunk only after it has submitted the next, so the GPU
+//! steps chunk k + 1 while the CPU uploads the wind of chunk k + 2 and counts the cycles of
+//! chunk k.
+
+use std::collections::VecDeque;
+use std::sync::mpsc;
 
 use wgpu::util::DeviceExt;
 
@@ -14,12 +21,39 @@ use super::{GpuContext, GpuError};
 pub const WORKGROUP_SIZE: u32 = 64;
 /// Most workgroups per dispatch dimension (WebGPU limit); larger dispatches go 2-D.
 pub const MAX_WORKGROUPS_PER_DIM: u32 = 65_535;
+/// Chunks of steps in flight by default: two, so that one is stepped while the other's
+/// outputs are read and the next one's wind is uploaded.
+pub const RING_DEPTH: usize = 2;
+
+/// How a [`GpuStepper`] lays out its work.
+#[derive(Clone, Debug)]
+pub struct GpuOptions {
+    /// At most this many instances per chunk of buffers (else as many as the device's
+    /// storage-binding limit allows).
+    pub most_per_chunk: Option<u32>,
+    /// Chunks of steps in flight (wind buffers and staging buffers in the ring), at least 1.
+    pub ring: usize,
+    /// The shader module to run instead of `shaders/step.wgsl` (e.g. the instrumented one of
+    /// [`super::count`]), and the extra storage buffer it binds at binding 10, if any.
+    pub module: Option<(naga::Module, Option<u64>)>,
+}
+
+impl Default for GpuOptions {
+    fn default() -> Self {
+        GpuOptions {
+            most_per_chunk: None,
+            ring: RING_DEPTH,
+            module: None,
+        }
+    }
+}
 
 /// Instances stepped on the GPU, in chunks of instances whose buffers each fit the device's
 /// storage-binding limit; every chunk runs the same pipeline on its own buffers.
 pub struct GpuStepper {
     ctx: GpuContext,
     pipeline: wgpu::ComputePipeline,
+    /// Staging buffer of the state readback.
     staging: wgpu::Buffer,
     chunks: Vec<Chunk>,
     n_instances: u32,
@@ -29,17 +63,37 @@ pub struct GpuStepper {
     per_out: usize,
     /// Wind floats per instance per chunk of steps.
     per_wind: usize,
+    /// Ring slot of the next submitted chunk of steps.
+    next_slot: usize,
+    ring: usize,
+    /// Submitted chunks of steps not yet collected, oldest first.
+    in_flight: VecDeque<InFlight>,
+    /// The extra buffer of an instrumented module (binding 10).
+    extra: Option<wgpu::Buffer>,
 }
 
 /// The buffers of one chunk of instances: instances `first..first + n` of the ensemble.
 struct Chunk {
     first: u32,
     n: u32,
-    bind_group: wgpu::BindGroup,
+    /// One bind group per ring slot (they differ in the wind buffer).
+    bind_groups: Vec<wgpu::BindGroup>,
     dispatch_buf: wgpu::Buffer,
     states_buf: wgpu::Buffer,
     out_buf: wgpu::Buffer,
-    wind_buf: wgpu::Buffer,
+    /// One wind buffer per ring slot.
+    wind_bufs: Vec<wgpu::Buffer>,
+    /// One staging buffer of the outputs per ring slot.
+    out_staging: Vec<wgpu::Buffer>,
+}
+
+/// A submitted chunk of steps.
+struct InFlight {
+    slot: usize,
+    submission: Option<wgpu::SubmissionIndex>,
+    /// One receiver per chunk of instances for the mapping of its staging buffer (empty when
+    /// the chunk does not record).
+    maps: Vec<mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>>,
 }
 
 /// Instances per chunk: the most whose largest per-instance buffer (outputs, wind, element
@@ -56,7 +110,6 @@ pub fn instances_per_chunk(limit: u64, p: &crate::kernel::types::Params) -> u32 
     let largest = out.max(wind).max(aero).max(state).max(1);
     (limit / largest).clamp(1, u32::MAX as u64) as u32
 }
-
 /// Loop iterations lavapipe (llvmpipe) runs inside one outermost shader loop before it
 /// silently ends the loop (Mesa gallivm's loop limiter, 65,535), less a margin.
 pub const LAVAPIPE_LOOP_BUDGET: u32 = 60_000;
@@ -132,6 +185,24 @@ fn storage(
         })
 }
 
+fn plain(ctx: &GpuContext, label: &str, size: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
+    ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: size.max(16),
+        usage,
+        mapped_at_creation: false,
+    })
+}
+
+/// The buffers shared by every chunk of instances.
+struct Shared<'a> {
+    params: &'a wgpu::Buffer,
+    elements: &'a wgpu::Buffer,
+    polars: &'a wgpu::Buffer,
+    tower: &'a wgpu::Buffer,
+    extra: Option<&'a wgpu::Buffer>,
+}
+
 impl GpuStepper {
     /// Uploads the model and the instances and builds the pipeline.
     pub fn new(
@@ -141,7 +212,7 @@ impl GpuStepper {
         states: &[InstanceState],
         aero: &[f32],
     ) -> Result<GpuStepper, GpuError> {
-        Self::with_chunk_limit(ctx, model, cases, states, aero, None)
+        Self::with_options(ctx, model, cases, states, aero, GpuOptions::default())
     }
 
     /// As [`GpuStepper::new`], with at most `most` instances per chunk (else as many as the
@@ -154,6 +225,22 @@ impl GpuStepper {
         aero: &[f32],
         most: Option<u32>,
     ) -> Result<GpuStepper, GpuError> {
+        let opts = GpuOptions {
+            most_per_chunk: most,
+            ..GpuOptions::default()
+        };
+        Self::with_options(ctx, model, cases, states, aero, opts)
+    }
+
+    /// As [`GpuStepper::new`], laid out by `opts`.
+    pub fn with_options(
+        ctx: GpuContext,
+        model: &ModelData,
+        cases: &[CaseInput],
+        states: &[InstanceState],
+        aero: &[f32],
+        opts: GpuOptions,
+    ) -> Result<GpuStepper, GpuError> {
         if model.fem_tower.is_some() {
             return Err(GpuError::Unsupported(
                 "the FEM tower (model.tower = \"fem\") runs on the CPU only".into(),
@@ -161,9 +248,10 @@ impl GpuStepper {
         }
         let p = &model.params;
         let n = cases.len() as u32;
+        let ring = opts.ring.max(1);
         let limit = ctx.device.limits().max_storage_buffer_binding_size;
         let per_chunk = instances_per_chunk(limit, p)
-            .min(most.unwrap_or(u32::MAX))
+            .min(opts.most_per_chunk.unwrap_or(u32::MAX))
             .max(1);
         let per_out = p.chunk_samples as usize * N_CHANNELS;
         let per_wind = if p.wind_mode == 1 {
@@ -172,13 +260,19 @@ impl GpuStepper {
             0
         };
         let per_aero = p.aero_stride as usize;
-        let source = super::shaders::step_source();
+        let (module, extra_len) = match opts.module {
+            Some((m, len)) => (wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(m)), len),
+            None => (
+                wgpu::ShaderSource::Wgsl(super::shaders::step_source().into()),
+                None,
+            ),
+        };
         let built = ctx.scoped("pipeline creation", || {
             let module = ctx
                 .device
                 .create_shader_module(wgpu::ShaderModuleDescriptor {
                     label: Some("step.wgsl"),
-                    source: wgpu::ShaderSource::Wgsl(source.into()),
+                    source: module,
                 });
             let pipeline = ctx
                 .device
@@ -213,98 +307,61 @@ impl GpuStepper {
                 }),
                 copy,
             );
+            let extra = extra_len.map(|len| {
+                plain(
+                    &ctx,
+                    "instrumentation counters",
+                    len,
+                    wgpu::BufferUsages::STORAGE | copy,
+                )
+            });
+            let shared = Shared {
+                params: &params,
+                elements: &elements,
+                polars: &polars,
+                tower: &tower,
+                extra: extra.as_ref(),
+            };
             let layout = pipeline.get_bind_group_layout(0);
             let mut chunks = Vec::new();
-            let mut largest = 4u64;
+            let mut largest = 16u64;
             let mut first = 0u32;
             loop {
                 let m = per_chunk.min(n - first);
                 let range = first as usize..(first + m) as usize;
-                let cases_buf = storage(
-                    &ctx,
-                    "cases",
-                    bytemuck::cast_slice(&cases[range.clone()]),
-                    copy,
-                );
-                let states_buf = storage(
-                    &ctx,
-                    "states",
-                    bytemuck::cast_slice(&states[range.clone()]),
-                    copy,
-                );
-                let out_len = (range.len() * per_out * 4) as u64;
-                largest = largest.max(out_len).max(states_buf.size());
-                let out_buf = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("outputs"),
-                    size: out_len.max(4),
-                    usage: wgpu::BufferUsages::STORAGE | copy,
-                    mapped_at_creation: false,
-                });
-                let dispatch_buf = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("dispatch"),
-                    size: std::mem::size_of::<Dispatch>() as u64,
-                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                    mapped_at_creation: false,
-                });
                 let chunk_aero = if aero.is_empty() {
                     &[0.0f32; 4][..]
                 } else {
                     &aero[range.start * per_aero..range.end * per_aero]
                 };
-                let aero_buf = storage(&ctx, "aero", bytemuck::cast_slice(chunk_aero), copy);
-                let wind_buf = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("wind"),
-                    size: ((range.len() * per_wind * 4) as u64).max(16),
-                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-                    mapped_at_creation: false,
-                });
-                let entries: Vec<wgpu::BindGroupEntry> = [
-                    &params,
-                    &elements,
-                    &polars,
-                    &cases_buf,
-                    &states_buf,
-                    &out_buf,
-                    &dispatch_buf,
-                    &wind_buf,
-                    &tower,
-                    &aero_buf,
-                ]
-                .iter()
-                .enumerate()
-                .map(|(i, b)| wgpu::BindGroupEntry {
-                    binding: i as u32,
-                    resource: b.as_entire_binding(),
-                })
-                .collect();
-                let bind_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("step"),
-                    layout: &layout,
-                    entries: &entries,
-                });
-                chunks.push(Chunk {
+                let c = Self::chunk(
+                    &ctx,
+                    &layout,
+                    &shared,
+                    ring,
                     first,
-                    n: range.len() as u32,
-                    bind_group,
-                    dispatch_buf,
-                    states_buf,
-                    out_buf,
-                    wind_buf,
-                });
+                    (&cases[range.clone()], &states[range.clone()], chunk_aero),
+                    (per_out, per_wind),
+                );
+                largest = largest.max(c.states_buf.size());
+                chunks.push(c);
                 first += m;
                 if first >= n {
                     break;
                 }
             }
-            let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("staging"),
-                size: largest,
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
-            (pipeline, staging, chunks)
+            if let Some(e) = &extra {
+                largest = largest.max(e.size());
+            }
+            let staging = plain(
+                &ctx,
+                "staging",
+                largest,
+                wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            );
+            (pipeline, staging, chunks, extra)
         })?;
-        let (pipeline, staging, chunks) = built;
+        let (pipeline, staging, chunks, extra) = built;
         let software = ctx.info.device_type == wgpu::DeviceType::Cpu;
         let max_steps = max_steps_per_dispatch(software, &model.params);
         Ok(GpuStepper {
@@ -317,7 +374,98 @@ impl GpuStepper {
             decimation: model.params.decimation,
             per_out,
             per_wind,
+            next_slot: 0,
+            ring,
+            in_flight: VecDeque::new(),
+            extra,
         })
+    }
+
+    /// The buffers and bind groups of the chunk of instances from `first` with these cases,
+    /// states and element states.
+    fn chunk(
+        ctx: &GpuContext,
+        layout: &wgpu::BindGroupLayout,
+        shared: &Shared,
+        ring: usize,
+        first: u32,
+        (cases, states, aero): (&[CaseInput], &[InstanceState], &[f32]),
+        (per_out, per_wind): (usize, usize),
+    ) -> Chunk {
+        let copy = wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST;
+        let n = cases.len();
+        let cases_buf = storage(ctx, "cases", bytemuck::cast_slice(cases), copy);
+        let states_buf = storage(ctx, "states", bytemuck::cast_slice(states), copy);
+        let out_len = (n * per_out * 4) as u64;
+        let out_buf = plain(ctx, "outputs", out_len, wgpu::BufferUsages::STORAGE | copy);
+        let dispatch_buf = plain(
+            ctx,
+            "dispatch",
+            std::mem::size_of::<Dispatch>() as u64,
+            wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        );
+        let aero_buf = storage(ctx, "aero", bytemuck::cast_slice(aero), copy);
+        let wind_bufs: Vec<wgpu::Buffer> = (0..ring)
+            .map(|_| {
+                plain(
+                    ctx,
+                    "wind",
+                    (n * per_wind * 4) as u64,
+                    wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                )
+            })
+            .collect();
+        let out_staging = (0..ring)
+            .map(|_| {
+                plain(
+                    ctx,
+                    "output staging",
+                    out_len,
+                    wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                )
+            })
+            .collect();
+        let bind_groups = wind_bufs
+            .iter()
+            .map(|wind_buf| {
+                let mut buffers = vec![
+                    shared.params,
+                    shared.elements,
+                    shared.polars,
+                    &cases_buf,
+                    &states_buf,
+                    &out_buf,
+                    &dispatch_buf,
+                    wind_buf,
+                    shared.tower,
+                    &aero_buf,
+                ];
+                buffers.extend(shared.extra);
+                let entries: Vec<wgpu::BindGroupEntry> = buffers
+                    .iter()
+                    .enumerate()
+                    .map(|(i, b)| wgpu::BindGroupEntry {
+                        binding: i as u32,
+                        resource: b.as_entire_binding(),
+                    })
+                    .collect();
+                ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("step"),
+                    layout,
+                    entries: &entries,
+                })
+            })
+            .collect();
+        Chunk {
+            first,
+            n: n as u32,
+            bind_groups,
+            dispatch_buf,
+            states_buf,
+            out_buf,
+            wind_bufs,
+            out_staging,
+        }
     }
 
     /// Chunks of instances (-).
@@ -325,7 +473,7 @@ impl GpuStepper {
         self.chunks.len()
     }
 
-    /// Copies `len` bytes of `src` to the staging buffer and reads them back.
+    /// Copies `len` bytes of `src` to the state staging buffer and reads them back.
     fn read_back(&self, src: &wgpu::Buffer, len: u64, dst: &mut [u8]) -> Result<(), GpuError> {
         let ctx = &self.ctx;
         ctx.scoped("readback copy", || {
@@ -338,7 +486,7 @@ impl GpuStepper {
             ctx.queue.submit([enc.finish()]);
         })?;
         let slice = self.staging.slice(..len);
-        let (tx, rx) = std::sync::mpsc::channel();
+        let (tx, rx) = mpsc::channel();
         slice.map_async(wgpu::MapMode::Read, move |r| {
             let _ = tx.send(r);
         });
@@ -357,6 +505,44 @@ impl GpuStepper {
         self.staging.unmap();
         Ok(())
     }
+
+    /// The extra buffer of an instrumented module (binding 10), read back as `u32`s; `None`
+    /// for the plain module.
+    pub fn extra_words(&mut self) -> Result<Option<Vec<u32>>, GpuError> {
+        let Some(e) = &self.extra else {
+            return Ok(None);
+        };
+        let mut words = vec![0u32; (e.size() / 4) as usize];
+        self.read_back(e, e.size(), bytemuck::cast_slice_mut(&mut words))?;
+        Ok(Some(words))
+    }
+
+    /// Uploads this chunk's wind into the wind buffers of ring slot `slot`.
+    fn upload_wind(&self, slot: usize, wind: &[f32]) -> Result<(), RunError> {
+        for c in &self.chunks {
+            if wind.is_empty() {
+                break;
+            }
+            let part = &wind[(c.first as usize * self.per_wind).min(wind.len())
+                ..((c.first + c.n) as usize * self.per_wind).min(wind.len())];
+            let buf = &c.wind_bufs[slot];
+            if std::mem::size_of_val(part) as u64 > buf.size() {
+                return Err(RunError::Gpu(format!(
+                    "wind chunk of {} bytes exceeds the {}-byte wind buffer",
+                    std::mem::size_of_val(part),
+                    buf.size()
+                )));
+            }
+            self.ctx
+                .scoped("wind upload", || {
+                    self.ctx
+                        .queue
+                        .write_buffer(buf, 0, bytemuck::cast_slice(part));
+                })
+                .map_err(|e| RunError::Gpu(e.to_string()))?;
+        }
+        Ok(())
+    }
 }
 
 impl Stepper for GpuStepper {
@@ -368,77 +554,118 @@ impl Stepper for GpuStepper {
         self.ctx.device_name()
     }
 
-    fn advance(&mut self, d: &Dispatch, wind: &[f32], out: &mut [f32]) -> Result<(), RunError> {
-        let ctx = &self.ctx;
+    fn depth(&self) -> usize {
+        self.ring
+    }
+
+    fn submit(&mut self, d: &Dispatch, wind: &[f32]) -> Result<(), RunError> {
         let gpu = |e: GpuError| RunError::Gpu(e.to_string());
-        for c in &self.chunks {
-            if wind.is_empty() {
-                break;
-            }
-            let part = &wind[(c.first as usize * self.per_wind).min(wind.len())
-                ..((c.first + c.n) as usize * self.per_wind).min(wind.len())];
-            if std::mem::size_of_val(part) as u64 > c.wind_buf.size() {
-                return Err(RunError::Gpu(format!(
-                    "wind chunk of {} bytes exceeds the {}-byte wind buffer",
-                    std::mem::size_of_val(part),
-                    c.wind_buf.size()
-                )));
-            }
-            ctx.scoped("wind upload", || {
-                ctx.queue
-                    .write_buffer(&c.wind_buf, 0, bytemuck::cast_slice(part));
-            })
-            .map_err(gpu)?;
+        if self.in_flight.len() >= self.ring {
+            return Err(RunError::Gpu(format!(
+                "{} chunks of steps submitted and not collected; the ring holds {}",
+                self.in_flight.len(),
+                self.ring
+            )));
         }
+        let slot = self.next_slot;
+        self.next_slot = (slot + 1) % self.ring;
+        self.upload_wind(slot, wind)?;
+        let ctx = &self.ctx;
         let per_dispatch = self.max_steps;
         let mut first = 0;
+        let mut submission = None;
         while first < d.n_steps {
             let n_steps = (d.n_steps - first).min(per_dispatch);
-            for c in &self.chunks {
-                let sub = Dispatch {
-                    step0: d.step0 + first,
-                    n_steps,
-                    slot0: d.slot0 + first.div_ceil(self.decimation),
-                    n_instances: c.n,
-                    ..*d
-                };
-                let (x, y) = workgroups(c.n);
+            let last = first + n_steps >= d.n_steps;
+            submission = Some(
                 ctx.scoped("dispatch", || {
-                    ctx.queue
-                        .write_buffer(&c.dispatch_buf, 0, bytemuck::bytes_of(&sub));
                     let mut enc =
                         ctx.device
                             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                                 label: Some("step"),
                             });
-                    {
+                    for c in &self.chunks {
+                        let sub = Dispatch {
+                            step0: d.step0 + first,
+                            n_steps,
+                            slot0: d.slot0 + first.div_ceil(self.decimation),
+                            n_instances: c.n,
+                            ..*d
+                        };
+                        ctx.queue
+                            .write_buffer(&c.dispatch_buf, 0, bytemuck::bytes_of(&sub));
+                        let (x, y) = workgroups(c.n);
                         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
                             label: Some("step"),
                             timestamp_writes: None,
                         });
                         pass.set_pipeline(&self.pipeline);
-                        pass.set_bind_group(0, &c.bind_group, &[]);
+                        pass.set_bind_group(0, &c.bind_groups[slot], &[]);
                         pass.dispatch_workgroups(x, y, 1);
                     }
-                    ctx.queue.submit([enc.finish()]);
+                    if last && d.record != 0 {
+                        for c in &self.chunks {
+                            let len = c.n as u64 * self.per_out as u64 * 4;
+                            enc.copy_buffer_to_buffer(&c.out_buf, 0, &c.out_staging[slot], 0, len);
+                        }
+                    }
+                    ctx.queue.submit([enc.finish()])
                 })
-                .map_err(gpu)?;
-            }
+                .map_err(gpu)?,
+            );
             first += n_steps;
         }
+        let mut maps = Vec::new();
         if d.record != 0 {
             for c in &self.chunks {
+                let len = c.n as u64 * self.per_out as u64 * 4;
+                let (tx, rx) = mpsc::channel();
+                c.out_staging[slot]
+                    .slice(..len)
+                    .map_async(wgpu::MapMode::Read, move |r| {
+                        let _ = tx.send(r);
+                    });
+                maps.push(rx);
+            }
+        }
+        self.in_flight.push_back(InFlight {
+            slot,
+            submission,
+            maps,
+        });
+        Ok(())
+    }
+
+    fn collect(&mut self, out: &mut [f32]) -> Result<(), RunError> {
+        let read = |e: String| RunError::Gpu(GpuError::Readback(e).to_string());
+        let Some(f) = self.in_flight.pop_front() else {
+            return Err(RunError::Gpu(
+                "collect without a submitted chunk of steps".into(),
+            ));
+        };
+        self.ctx
+            .device
+            .poll(wgpu::PollType::Wait {
+                submission_index: f.submission,
+                timeout: None,
+            })
+            .map_err(|e| read(e.to_string()))?;
+        for (c, rx) in self.chunks.iter().zip(&f.maps) {
+            rx.recv()
+                .map_err(|e| read(e.to_string()))?
+                .map_err(|e| read(e.to_string()))?;
+            let len = c.n as u64 * self.per_out as u64 * 4;
+            let staging = &c.out_staging[f.slot];
+            {
+                let view = staging
+                    .slice(..len)
+                    .get_mapped_range()
+                    .map_err(|e| read(e.to_string()))?;
                 let range =
                     c.first as usize * self.per_out..(c.first + c.n) as usize * self.per_out;
-                let part = &mut out[range];
-                let len = std::mem::size_of_val(part) as u64;
-                self.read_back(&c.out_buf, len, bytemuck::cast_slice_mut(part))
-                    .map_err(gpu)?;
+                bytemuck::cast_slice_mut(&mut out[range]).copy_from_slice(&view);
             }
-        } else {
-            ctx.device
-                .poll(wgpu::PollType::wait_indefinitely())
-                .map_err(|e| RunError::Gpu(e.to_string()))?;
+            staging.unmap();
         }
         Ok(())
     }

@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use gale::ensemble::{CpuStepper, Prepared, RunOptions, RunOutput, Spec, prepare, run};
-use gale::gpu::{GpuContext, GpuStepper, gpu_required};
+use gale::gpu::{GpuContext, GpuOptions, GpuStepper, gpu_required};
 
 /// Parses an inline spec.
 pub fn spec(text: &str) -> Spec {
@@ -41,6 +41,16 @@ pub fn run_gpu(prep: &Prepared, capture: bool) -> Option<RunOutput> {
 
 /// [`run_gpu`] with at most `most` instances per chunk of GPU buffers.
 pub fn run_gpu_chunked(prep: &Prepared, capture: bool, most: Option<u32>) -> Option<RunOutput> {
+    let opts = GpuOptions {
+        most_per_chunk: most,
+        ..GpuOptions::default()
+    };
+    run_gpu_with(prep, capture, opts)
+}
+
+/// [`run_gpu`] with the stepper laid out by `opts`.
+pub fn run_gpu_with(prep: &Prepared, capture: bool, opts: GpuOptions) -> Option<RunOutput> {
+    let most = opts.most_per_chunk;
     let _one_at_a_time = GPU_LOCK.lock().unwrap_or_else(|e| e.into_inner());
     let ctx = match GpuContext::new() {
         Ok(c) => c,
@@ -54,13 +64,13 @@ pub fn run_gpu_chunked(prep: &Prepared, capture: bool, most: Option<u32>) -> Opt
             return None;
         }
     };
-    let mut s = GpuStepper::with_chunk_limit(
+    let mut s = GpuStepper::with_options(
         ctx,
         &prep.model,
         &prep.inputs,
         &prep.initial,
         &prep.initial_aero,
-        most,
+        opts,
     )
     .expect("GPU set-up");
     if let Some(m) = most {
