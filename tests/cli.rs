@@ -263,6 +263,62 @@ fn bench_reports_throughput() {
     assert!(!bad.status.success());
 }
 
+/// `gale bench --count` reports the kernel's work per instance-step as counted by the
+/// instrumented kernel (`tests/op_counts.rs` checks the counting rules), and the parts add up.
+/// Rigid blades drop the blade modes' equations, so they must count fewer flops than modal.
+#[test]
+fn bench_counts_the_kernel_work() {
+    let count = |blades: &str| {
+        let out = gale(&[
+            "bench",
+            "--backend",
+            "cpu",
+            "--instances",
+            "2",
+            "--steps",
+            "8",
+            "--blades",
+            blades,
+            "--count",
+            "--count-steps",
+            "8",
+            "--format",
+            "json",
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        if !out.status.success() && err.contains("GPU adapter") && !gale::gpu::gpu_required() {
+            eprintln!("\n*** SKIPPING GPU TEST: {err} ***\n");
+            return None;
+        }
+        assert!(out.status.success(), "{err}");
+        Some(serde_json::from_slice::<serde_json::Value>(&out.stdout).expect("JSON"))
+    };
+    let Some(modal) = count("modal") else {
+        return;
+    };
+    let f = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{k}: {v}"));
+    let parts = f(&modal, "bytes_read_shared_per_instance_step")
+        + f(&modal, "bytes_read_own_per_instance_step")
+        + f(&modal, "bytes_written_per_instance_step");
+    assert!((f(&modal, "bytes_per_instance_step") - parts).abs() <= 1e-9 * parts);
+    assert!(
+        f(&modal, "flops_per_instance_step") > f(&modal, "special_functions_per_instance_step")
+    );
+    assert!(
+        modal["count_method"]
+            .as_str()
+            .unwrap()
+            .contains("2 instances x 8 steps")
+    );
+    let rigid = count("rigid").expect("an adapter");
+    assert!(
+        f(&rigid, "flops_per_instance_step") < f(&modal, "flops_per_instance_step"),
+        "rigid {} modal {}",
+        rigid["flops_per_instance_step"],
+        modal["flops_per_instance_step"]
+    );
+}
+
 /// `gale simulate --tower fem` runs the FEM tower on the CPU at a step within its limit and
 /// writes the time series; at the modal tower's 0.0125 s it is refused with the limit named.
 #[test]

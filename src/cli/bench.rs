@@ -34,17 +34,22 @@ pub struct Args {
     /// Blade model: `modal` (three modes per blade, the default) or `rigid`.
     #[arg(long, default_value = "modal")]
     pub blades: String,
+    /// Also count the kernel's floating-point operations and bytes per instance-step: the
+    /// same ensemble runs `--count-steps` steps through the instrumented WGSL kernel
+    /// (`gpu::count`) on the GPU adapter (lavapipe will do; its first compile of the
+    /// instrumented kernel takes about 1.5 min on 2 cores, cached afterwards).
+    #[arg(long)]
+    pub count: bool,
+    /// Steps per instance of the counting run (-).
+    #[arg(long, default_value_t = 80)]
+    pub count_steps: u64,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
 }
 
-/// Runs `gale bench`.
-pub fn run_bench(args: &Args) -> Result<()> {
-    if args.instances == 0 || args.instances > 1_000_000 || args.steps == 0 {
-        bail!("--instances must be 1..=1000000 and --steps at least 1");
-    }
-    let dt = 0.0125;
+/// The spec of the bench ensemble: `instances` wind speeds over 5–24 m/s, `steps` steps.
+fn bench_spec(args: &Args, steps: u64, dt: f64) -> Result<Spec> {
     let speeds: Vec<String> = (0..args.instances)
         .map(|i| {
             let f = if args.instances > 1 {
@@ -58,13 +63,25 @@ pub fn run_bench(args: &Args) -> Result<()> {
     let mut text = format!(
         "name = \"bench\"\nwind_speeds = [{}]\nduration_s = {}\ntransient_s = 0.0\ndt_s = {dt}\ndecimation = 4\n",
         speeds.join(", "),
-        args.steps as f64 * dt
+        steps as f64 * dt
     );
     if args.turbulent {
         text += "turbulence_class = \"B\"\n";
     }
     text += &format!("[model]\nblades = \"{}\"\n", args.blades);
-    let spec = Spec::parse(&text, "<gale bench>")?;
+    Ok(Spec::parse(&text, "<gale bench>")?)
+}
+
+/// Runs `gale bench`.
+pub fn run_bench(args: &Args) -> Result<()> {
+    if args.instances == 0 || args.instances > 1_000_000 || args.steps == 0 {
+        bail!("--instances must be 1..=1000000 and --steps at least 1");
+    }
+    if args.count && args.count_steps == 0 {
+        bail!("--count-steps must be at least 1");
+    }
+    let dt = 0.0125;
+    let spec = bench_spec(args, args.steps, dt)?;
     let prep = prepare(&spec, "<gale bench>")?;
     let mut note = |m: &str| eprintln!("gale: {m}");
     let mut stepper = make_stepper(args.backend, &prep, &mut note)?;
@@ -82,6 +99,26 @@ pub fn run_bench(args: &Args) -> Result<()> {
     };
     let out_bytes = (p.chunk_samples as usize * gale::kernel::types::N_CHANNELS * 4) as f64;
     let stream = (wind_bytes + out_bytes) / chunk_steps;
+    let counted = if args.count {
+        let prep = prepare(&bench_spec(args, args.count_steps, dt)?, "<gale bench>")?;
+        let ctx = gale::gpu::GpuContext::new().map_err(|e| {
+            anyhow::anyhow!("--count runs the instrumented kernel on a GPU adapter: {e}")
+        })?;
+        Some(gale::gpu::count::measure(ctx, &prep)?)
+    } else {
+        None
+    };
+    let rate = instance_steps / out.wall_s;
+    let peak = (out.backend == "gpu")
+        .then(|| gale::gpu::count::device_peak(&out.device))
+        .flatten();
+    let of_peak = match (&counted, peak) {
+        (Some(c), Some((flops, bw))) => Some((
+            c.flops * rate / flops,
+            (c.bytes_read_instance + c.bytes_written) * rate / bw,
+        )),
+        _ => None,
+    };
     let v = serde_json::json!({
         "backend": out.backend,
         "device": out.device,
@@ -94,9 +131,23 @@ pub fn run_bench(args: &Args) -> Result<()> {
         "instance_steps_per_s": instance_steps / out.wall_s,
         "sim_s_per_wall_s": out.sim_s / out.wall_s,
         "blade_element_stages_per_s": element_stages / out.wall_s,
-        "flops_per_instance_step": serde_json::Value::Null,
-        "bytes_per_instance_step": serde_json::Value::Null,
+        "flops_per_instance_step": counted.as_ref().map(|c| c.flops),
+        "special_functions_per_instance_step": counted.as_ref().map(|c| c.special),
+        "bytes_per_instance_step": counted
+            .as_ref()
+            .map(|c| c.bytes_read_shared + c.bytes_read_instance + c.bytes_written),
+        "bytes_read_shared_per_instance_step": counted.as_ref().map(|c| c.bytes_read_shared),
+        "bytes_read_own_per_instance_step": counted.as_ref().map(|c| c.bytes_read_instance),
+        "bytes_written_per_instance_step": counted.as_ref().map(|c| c.bytes_written),
+        "count_method": counted.as_ref().map(|c| format!(
+            "instrumented WGSL step kernel (gale::gpu::count) on {}, mean over {} instances x {} steps",
+            c.device, c.instances, c.steps
+        )),
         "stream_bytes_per_instance_step": stream,
+        "device_peak_flops": peak.map(|p| p.0),
+        "device_peak_bytes_per_s": peak.map(|p| p.1),
+        "fraction_of_peak_flops": of_peak.map(|f| f.0),
+        "fraction_of_peak_bandwidth": of_peak.map(|f| f.1),
     });
     match args.format {
         Format::Json => println!("{v}"),
@@ -120,7 +171,33 @@ pub fn run_bench(args: &Args) -> Result<()> {
             println!(
                 "streamed           {stream:.1} bytes per instance-step (wind in, channels out)"
             );
-            println!("flops, bytes       not counted yet (kernel work per instance-step)");
+            match &counted {
+                Some(c) => {
+                    println!(
+                        "kernel work        {:.0} flops ({:.0} special functions) per instance-step",
+                        c.flops, c.special
+                    );
+                    println!(
+                        "kernel traffic     {:.0} bytes read from shared data, {:.0} from the instance's own, {:.0} written per instance-step",
+                        c.bytes_read_shared, c.bytes_read_instance, c.bytes_written
+                    );
+                    println!(
+                        "counted            instrumented WGSL kernel on {}, {} instances x {} steps",
+                        c.device, c.instances, c.steps
+                    );
+                }
+                None => println!("kernel work        not counted (add --count)"),
+            }
+            match (peak, of_peak) {
+                (Some((f, b)), Some((ff, fb))) => println!(
+                    "of device peak     {:.2} % of {:.1} TFLOPS, {:.2} % of {:.2} TB/s (the instance's own bytes; shared data assumed cached)",
+                    100.0 * ff,
+                    f / 1e12,
+                    100.0 * fb,
+                    b / 1e12
+                ),
+                _ => println!("of device peak     unknown for this device"),
+            }
         }
     }
     Ok(())

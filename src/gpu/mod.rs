@@ -1,6 +1,7 @@
 //! GPU set-up: instance, adapter and device through wgpu, and the pipelines that step
 //! ensembles on it.
 
+pub mod count;
 pub mod shaders;
 pub mod step;
 

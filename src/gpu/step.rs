@@ -24,6 +24,10 @@ pub const MAX_WORKGROUPS_PER_DIM: u32 = 65_535;
 /// Chunks of steps in flight by default: two, so that one is stepped while the other's
 /// outputs are read and the next one's wind is uploaded.
 pub const RING_DEPTH: usize = 2;
+/// Most steps per dispatch of the instrumented kernel, whose counters are `u32` per
+/// dispatch: about 2.5e5 flops and 4.9e5 bytes read per step (`tests/op_counts.rs`) keep
+/// 1,000 steps well below 2³².
+pub const COUNTED_STEPS_PER_DISPATCH: u32 = 1_000;
 
 /// How a [`GpuStepper`] lays out its work.
 #[derive(Clone, Debug)]
@@ -33,9 +37,10 @@ pub struct GpuOptions {
     pub most_per_chunk: Option<u32>,
     /// Chunks of steps in flight (wind buffers and staging buffers in the ring), at least 1.
     pub ring: usize,
-    /// The shader module to run instead of `shaders/step.wgsl` (e.g. the instrumented one of
-    /// [`super::count`]), and the extra storage buffer it binds at binding 10, if any.
-    pub module: Option<(naga::Module, Option<u64>)>,
+    /// The instrumented step module of [`super::count::counted_step_module`] to run instead
+    /// of `shaders/step.wgsl`; each chunk of instances then binds its counters at binding 10
+    /// ([`GpuStepper::op_counts`] reads them).
+    pub counted: Option<naga::Module>,
 }
 
 impl Default for GpuOptions {
@@ -43,7 +48,7 @@ impl Default for GpuOptions {
         GpuOptions {
             most_per_chunk: None,
             ring: RING_DEPTH,
-            module: None,
+            counted: None,
         }
     }
 }
@@ -68,8 +73,6 @@ pub struct GpuStepper {
     ring: usize,
     /// Submitted chunks of steps not yet collected, oldest first.
     in_flight: VecDeque<InFlight>,
-    /// The extra buffer of an instrumented module (binding 10).
-    extra: Option<wgpu::Buffer>,
 }
 
 /// The buffers of one chunk of instances: instances `first..first + n` of the ensemble.
@@ -85,6 +88,8 @@ struct Chunk {
     wind_bufs: Vec<wgpu::Buffer>,
     /// One staging buffer of the outputs per ring slot.
     out_staging: Vec<wgpu::Buffer>,
+    /// The operation counters of an instrumented module (binding 10).
+    counters: Option<wgpu::Buffer>,
 }
 
 /// A submitted chunk of steps.
@@ -200,7 +205,8 @@ struct Shared<'a> {
     elements: &'a wgpu::Buffer,
     polars: &'a wgpu::Buffer,
     tower: &'a wgpu::Buffer,
-    extra: Option<&'a wgpu::Buffer>,
+    /// Whether the module is instrumented (each chunk binds counters at binding 10).
+    counted: bool,
 }
 
 impl GpuStepper {
@@ -260,12 +266,10 @@ impl GpuStepper {
             0
         };
         let per_aero = p.aero_stride as usize;
-        let (module, extra_len) = match opts.module {
-            Some((m, len)) => (wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(m)), len),
-            None => (
-                wgpu::ShaderSource::Wgsl(super::shaders::step_source().into()),
-                None,
-            ),
+        let counted = opts.counted.is_some();
+        let module = match opts.counted {
+            Some(m) => wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(m)),
+            None => wgpu::ShaderSource::Wgsl(super::shaders::step_source().into()),
         };
         let built = ctx.scoped("pipeline creation", || {
             let module = ctx
@@ -307,20 +311,12 @@ impl GpuStepper {
                 }),
                 copy,
             );
-            let extra = extra_len.map(|len| {
-                plain(
-                    &ctx,
-                    "instrumentation counters",
-                    len,
-                    wgpu::BufferUsages::STORAGE | copy,
-                )
-            });
             let shared = Shared {
                 params: &params,
                 elements: &elements,
                 polars: &polars,
                 tower: &tower,
-                extra: extra.as_ref(),
+                counted,
             };
             let layout = pipeline.get_bind_group_layout(0);
             let mut chunks = Vec::new();
@@ -344,14 +340,14 @@ impl GpuStepper {
                     (per_out, per_wind),
                 );
                 largest = largest.max(c.states_buf.size());
+                if let Some(k) = &c.counters {
+                    largest = largest.max(k.size());
+                }
                 chunks.push(c);
                 first += m;
                 if first >= n {
                     break;
                 }
-            }
-            if let Some(e) = &extra {
-                largest = largest.max(e.size());
             }
             let staging = plain(
                 &ctx,
@@ -359,11 +355,16 @@ impl GpuStepper {
                 largest,
                 wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             );
-            (pipeline, staging, chunks, extra)
+            (pipeline, staging, chunks)
         })?;
-        let (pipeline, staging, chunks, extra) = built;
+        let (pipeline, staging, chunks) = built;
         let software = ctx.info.device_type == wgpu::DeviceType::Cpu;
-        let max_steps = max_steps_per_dispatch(software, &model.params);
+        let mut max_steps = max_steps_per_dispatch(software, &model.params);
+        if counted {
+            // The instrumented kernel's private counters are u32 per dispatch.
+            let d = model.params.decimation;
+            max_steps = max_steps.min((COUNTED_STEPS_PER_DISPATCH / d * d).max(d));
+        }
         Ok(GpuStepper {
             max_steps,
             ctx,
@@ -377,7 +378,6 @@ impl GpuStepper {
             next_slot: 0,
             ring,
             in_flight: VecDeque::new(),
-            extra,
         })
     }
 
@@ -415,6 +415,10 @@ impl GpuStepper {
                 )
             })
             .collect();
+        let counters = shared.counted.then(|| {
+            let words = n * super::count::WORDS_PER_INSTANCE;
+            storage(ctx, "operation counters", &vec![0u8; words * 4], copy)
+        });
         let out_staging = (0..ring)
             .map(|_| {
                 plain(
@@ -440,7 +444,7 @@ impl GpuStepper {
                     shared.tower,
                     &aero_buf,
                 ];
-                buffers.extend(shared.extra);
+                buffers.extend(counters.as_ref());
                 let entries: Vec<wgpu::BindGroupEntry> = buffers
                     .iter()
                     .enumerate()
@@ -465,6 +469,7 @@ impl GpuStepper {
             out_buf,
             wind_bufs,
             out_staging,
+            counters,
         }
     }
 
@@ -506,15 +511,19 @@ impl GpuStepper {
         Ok(())
     }
 
-    /// The extra buffer of an instrumented module (binding 10), read back as `u32`s; `None`
-    /// for the plain module.
-    pub fn extra_words(&mut self) -> Result<Option<Vec<u32>>, GpuError> {
-        let Some(e) = &self.extra else {
-            return Ok(None);
-        };
-        let mut words = vec![0u32; (e.size() / 4) as usize];
-        self.read_back(e, e.size(), bytemuck::cast_slice_mut(&mut words))?;
-        Ok(Some(words))
+    /// What every instance executed so far, counted by the instrumented module
+    /// ([`super::count`]); `None` for the plain module.
+    pub fn op_counts(&mut self) -> Result<Option<Vec<super::count::OpCounts>>, GpuError> {
+        let mut words = Vec::new();
+        for c in &self.chunks {
+            let Some(k) = &c.counters else {
+                return Ok(None);
+            };
+            let mut part = vec![0u32; (k.size() / 4) as usize];
+            self.read_back(k, k.size(), bytemuck::cast_slice_mut(&mut part))?;
+            words.extend(part);
+        }
+        Ok(Some(super::count::decode(&words)))
     }
 
     /// Uploads this chunk's wind into the wind buffers of ring slot `slot`.
