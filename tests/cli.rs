@@ -254,6 +254,9 @@ fn bench_reports_throughput() {
     let rate = v["instance_steps_per_s"].as_f64().unwrap();
     let wall = v["wall_s"].as_f64().unwrap();
     assert!((rate * wall - 160.0).abs() < 1e-6 * 160.0);
+    // The wall time splits into waiting on the stepper and host work.
+    let (wait, host) = (v["wait_s"].as_f64().unwrap(), v["host_s"].as_f64().unwrap());
+    assert!(wait >= 0.0 && host >= 0.0 && (wait + host - wall).abs() < 1e-9 * wall.max(1.0));
     let sim = v["sim_s_per_wall_s"].as_f64().unwrap();
     assert!((sim - rate * 0.0125).abs() < 1e-9 * sim.max(1.0));
     // Steady wind streams only the channels out: 26 channels × 4 bytes every 4th step.

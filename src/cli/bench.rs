@@ -128,6 +128,8 @@ pub fn run_bench(args: &Args) -> Result<()> {
         "turbulent": args.turbulent,
         "blades": args.blades,
         "wall_s": out.wall_s,
+        "wait_s": out.wait_s,
+        "host_s": out.host_s,
         "instance_steps_per_s": instance_steps / out.wall_s,
         "sim_s_per_wall_s": out.sim_s / out.wall_s,
         "blade_element_stages_per_s": element_stages / out.wall_s,
@@ -164,7 +166,10 @@ pub fn run_bench(args: &Args) -> Result<()> {
                 }
             );
             println!("blades             {}", args.blades);
-            println!("wall time          {:.3} s", out.wall_s);
+            println!(
+                "wall time          {:.3} s ({:.3} s waiting on the stepper, {:.3} s host work)",
+                out.wall_s, out.wait_s, out.host_s
+            );
             println!("instance-steps/s   {:.0}", instance_steps / out.wall_s);
             println!("simulated s/s      {:.1}", out.sim_s / out.wall_s);
             println!("element-stages/s   {:.3e}", element_stages / out.wall_s);

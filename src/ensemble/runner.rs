@@ -369,6 +369,14 @@ pub struct RunOutput {
     pub wall_s: f64,
     /// Simulated seconds of all instances, transient included (s).
     pub sim_s: f64,
+    /// Wall time the runner spent waiting in [`Stepper::collect`] (s). On a GPU with chunks
+    /// in flight this is time the CPU had nothing to do; where it is near zero while the
+    /// host work below is large, the GPU waited on the CPU instead.
+    pub wait_s: f64,
+    /// Wall time of the host work between collections (s): turbulence slices read and
+    /// uploaded, steps submitted, samples fed to the statistics and rainflow counts. On the
+    /// CPU stepper the stepping itself is in `submit` and counted here.
+    pub host_s: f64,
     /// With [`RunOptions::capture`] or [`RunOptions::capture_cases`]: every analysed sample,
     /// `[case][sample][channel]` (empty for cases not captured).
     pub timeseries: Option<Vec<Vec<f32>>>,
@@ -445,6 +453,7 @@ pub fn run(
     let mut pending = std::collections::VecDeque::new();
     let mut submitted = 0u64;
     let mut done = 0u64;
+    let mut wait_s = 0.0;
     while done < total {
         while pending.len() < depth && submitted < total {
             let record = submitted >= transient;
@@ -470,7 +479,9 @@ pub fn run(
         let Some((record, steps)) = pending.pop_front() else {
             break;
         };
+        let t = Instant::now();
         stepper.collect(&mut out)?;
+        wait_s += t.elapsed().as_secs_f64();
         if record {
             let samples = steps.div_ceil(p.decimation as u64) as usize;
             let feed = |((acc, o), bad): ((&mut Vec<ChannelAcc>, &[f32]), &mut bool)| {
@@ -554,6 +565,8 @@ pub fn run(
         steps: total,
         wall_s,
         sim_s: n as f64 * total as f64 * prep.spec.dt_s,
+        wait_s,
+        host_s: wall_s - wait_s,
         timeseries: series,
     })
 }
