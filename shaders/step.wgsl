@@ -82,6 +82,7 @@ fn field_time(p: Params, d: Dispatch, step: u32, frac: f32) -> f32 {
     return (f32(step) * p.dt + frac * p.dt) / p.wind_dt - f32(d.wind_slice0);
 }
 
+// BEGIN entry point: one invocation per instance (left out of the workgroup-per-instance stage).
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let inst = gid.x + gid.y * nwg.x * WORKGROUP_SIZE;
@@ -150,6 +151,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     }
     states[inst] = s;
 }
+// END entry point
 
 fn end_step(p: Params, y1_in: array<f32, 34>, finite: bool, s_in: InstanceState) -> InstanceState {
     var y1 = y1_in;

@@ -2,7 +2,7 @@
 //! on the CPU, saying so.
 
 use crate::ensemble::{CpuStepper, Prepared, RunError, Stepper};
-use crate::gpu::{GpuContext, GpuStepper};
+use crate::gpu::{GpuContext, GpuOptions, GpuStepper, Mapping};
 
 /// Which backend the user asked for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -21,6 +21,16 @@ pub fn make_stepper(
     choice: BackendChoice,
     prep: &Prepared,
     note: &mut dyn FnMut(&str),
+) -> Result<Box<dyn Stepper>, RunError> {
+    make_stepper_mapped(choice, prep, note, Mapping::Auto)
+}
+
+/// [`make_stepper`] with the GPU's instance-to-invocation mapping `mapping`.
+pub fn make_stepper_mapped(
+    choice: BackendChoice,
+    prep: &Prepared,
+    note: &mut dyn FnMut(&str),
+    mapping: Mapping,
 ) -> Result<Box<dyn Stepper>, RunError> {
     let cpu = || {
         Box::new(CpuStepper::new(
@@ -43,12 +53,17 @@ pub fn make_stepper(
         return Ok(cpu());
     }
     match GpuContext::new().and_then(|ctx| {
-        GpuStepper::new(
+        let opts = GpuOptions {
+            mapping,
+            ..GpuOptions::default()
+        };
+        GpuStepper::with_options(
             ctx,
             &prep.model,
             &prep.inputs,
             &prep.initial,
             &prep.initial_aero,
+            opts,
         )
     }) {
         Ok(g) => Ok(Box::new(g)),

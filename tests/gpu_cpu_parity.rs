@@ -42,6 +42,8 @@
 
 mod common;
 
+use gale::ensemble::RunOutput;
+
 use gale::model::channels::CHANNELS;
 
 const SPEC: &str = r#"
@@ -194,15 +196,86 @@ fn gpu_ring_depth_changes_no_result() {
     }
 }
 
+/// A short turbulent ensemble with every correction, a sample every step. One workgroup per
+/// instance (the blade elements across its invocations, their loads added in element order)
+/// computes the function of one invocation per instance; the compiler may fuse multiply-adds
+/// differently in the two kernels (SPIR-V allows it), so the bound is the GPU-CPU parity's
+/// (measured: 3.1e-6 of scale, YawBrMyp). The measured choice gives the bits of the mapping it chose:
+/// its calibration dispatches leave no trace (the initial states are restored). Short because
+/// lavapipe runs the workgroup mapping about 26 times slower (47 against 1,216
+/// instance-steps/s, `gale bench --backend gpu --instances 8 --steps 80 --mapping ...`).
+#[test]
+fn gpu_mappings_compute_the_same_function() {
+    use gale::gpu::{GpuOptions, Mapping};
+    let text = TURBULENT
+        .replace("seeds = 3", "seeds = 1")
+        .replace("duration_s = 20.0", "duration_s = 0.5")
+        .replace("decimation = 2", "decimation = 1");
+    let prep = common::prepared(&text);
+    assert_eq!(prep.cases.len(), 2);
+    let with = |mapping| GpuOptions {
+        mapping,
+        ..GpuOptions::default()
+    };
+    let Some((one, _)) = common::run_gpu_mapped(&prep, with(Mapping::PerInstance)) else {
+        return;
+    };
+    let ts = one.timeseries.as_ref().unwrap();
+    assert!(
+        ts.iter()
+            .all(|t| !t.is_empty() && t.iter().all(|x| x.is_finite()))
+    );
+    let (group, m) = common::run_gpu_mapped(&prep, with(Mapping::PerWorkgroup)).expect("GPU");
+    assert_eq!(m, Mapping::PerWorkgroup);
+    let diff = difference(&one, &group, ("invocation", "workgroup"));
+    eprintln!(
+        "largest difference between the mappings: {:.3e} of scale at {}",
+        diff.worst, diff.what
+    );
+    assert!(diff.worst <= REL_TOL, "{:.3e} at {}", diff.worst, diff.what);
+    let (measured, chosen) = common::run_gpu_mapped(&prep, with(Mapping::Measure)).expect("GPU");
+    let same = if chosen == Mapping::PerWorkgroup {
+        &group
+    } else {
+        &one
+    };
+    assert_eq!(
+        same.timeseries, measured.timeseries,
+        "measured, chose {chosen:?}"
+    );
+    for (a, b) in same.results.iter().zip(&measured.results) {
+        assert_eq!(a, b);
+    }
+}
+
 fn compare(spec: &str, tag: &str) {
     let prep = common::prepared(spec);
     let cpu = common::run_cpu(&prep, true);
     let Some(gpu) = common::run_gpu(&prep, true) else {
         return;
     };
+    let diff = difference(&cpu, &gpu, ("cpu", "gpu"));
+    eprintln!(
+        "{tag}: largest GPU-CPU difference: {:.3e} of scale at {}",
+        diff.worst, diff.what
+    );
+    if diff.worst > REL_TOL {
+        let a = dump(&format!("{tag}-cpu"), cpu.timeseries.as_ref().unwrap());
+        let b = dump(&format!("{tag}-gpu"), gpu.timeseries.as_ref().unwrap());
+        panic!(
+            "GPU and CPU differ by {:.3e} of the channel scale (tolerance {REL_TOL:e}) at {}; series in {a} and {b}",
+            diff.worst, diff.what
+        );
+    }
+}
+
+/// The largest difference of two runs of the same ensemble over every sample, statistic and
+/// DEL of every channel and case, relative to the channel's largest magnitude in run `a`;
+/// the statuses must agree.
+fn difference(ra: &RunOutput, rb: &RunOutput, (la, lb): (&str, &str)) -> Diff {
     let (cs, gs) = (
-        cpu.timeseries.as_ref().unwrap(),
-        gpu.timeseries.as_ref().unwrap(),
+        ra.timeseries.as_ref().unwrap(),
+        rb.timeseries.as_ref().unwrap(),
     );
     let nch = CHANNELS.len();
     let mut diff = Diff {
@@ -231,14 +304,14 @@ fn compare(spec: &str, tag: &str) {
                     diff = Diff {
                         worst: d,
                         what: format!(
-                            "case {case} {} sample {k}: cpu {a} gpu {b}",
+                            "case {case} {} sample {k}: {la} {a} {lb} {b}",
                             CHANNELS[ch].name
                         ),
                     };
                 }
             }
-            let rc = &cpu.results[case].channels[ch];
-            let rg = &gpu.results[case].channels[ch];
+            let rc = &ra.results[case].channels[ch];
+            let rg = &rb.results[case].channels[ch];
             let stats = [
                 ("mean", rc.stats.mean(), rg.stats.mean()),
                 ("std", rc.stats.std(), rg.stats.std()),
@@ -251,23 +324,15 @@ fn compare(spec: &str, tag: &str) {
                 if d > diff.worst {
                     diff = Diff {
                         worst: d,
-                        what: format!("case {case} {} {name}: cpu {a} gpu {b}", CHANNELS[ch].name),
+                        what: format!(
+                            "case {case} {} {name}: {la} {a} {lb} {b}",
+                            CHANNELS[ch].name
+                        ),
                     };
                 }
             }
         }
-        assert_eq!(cpu.results[case].status, gpu.results[case].status);
+        assert_eq!(ra.results[case].status, rb.results[case].status);
     }
-    eprintln!(
-        "{tag}: largest GPU-CPU difference: {:.3e} of scale at {}",
-        diff.worst, diff.what
-    );
-    if diff.worst > REL_TOL {
-        let a = dump(&format!("{tag}-cpu"), cs);
-        let b = dump(&format!("{tag}-gpu"), gs);
-        panic!(
-            "GPU and CPU differ by {:.3e} of the channel scale (tolerance {REL_TOL:e}) at {}; series in {a} and {b}",
-            diff.worst, diff.what
-        );
-    }
+    diff
 }

@@ -134,159 +134,231 @@ fn stage_update(p: Params, abase: u32, j: u32, stage: u32, dt: f32, k: array<f32
     }
 }
 
-fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads {
-    let half_b = 0.5 * f32(p.n_blades);
+// What a rotor evaluation shares across its elements.
+struct RotorSetup {
+    half_b: f32,
+    cb: f32,
+    ex: vec3<f32>,
+    hub: vec3<f32>,
+    dw: bool,
+    ds: bool,
+    part: u32,
+    cpt: f32,
+    spt: f32,
+}
+
+// One element's share of the rotor loads, added in element order by `add_element`.
+struct ElementLoads {
+    thrust: f32,
+    torque: f32,
+    fe: vec3<f32>,
+    mo: vec3<f32>,
+    mxc: f32,
+    myc: f32,
+    bf: array<f32, 3>,
+}
+
+fn rotor_setup(p: Params, inp: RotorInput) -> RotorSetup {
     let st = sin(p.tilt);
     let ct = cos(p.tilt);
-    let cb = cos(p.precone);
-    let ex = vec3<f32>(ct, 0.0, -st);
-    let hub = vec3<f32>(-p.overhang * ct + inp.hub_disp.x, inp.hub_disp.y, p.hub_height + inp.hub_disp.z);
-    let dw = (p.aero_flags & AERO_DYNAMIC_WAKE) != 0u;
-    let ds = (p.aero_flags & AERO_DYNAMIC_STALL) != 0u;
-    let stage = inp.stage;
     var part = 1u;
-    if stage == 0u || stage >= STAGE_READ {
+    if inp.stage == 0u || inp.stage >= STAGE_READ {
         part = 0u;
     }
-    var loads = RotorLoads(0.0, 0.0, array<f32, 3>(), array<f32, 3>(), vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 0.0, 0.0), array<f32, 9>());
+    return RotorSetup(
+        0.5 * f32(p.n_blades),
+        cos(p.precone),
+        vec3<f32>(ct, 0.0, -st),
+        vec3<f32>(-p.overhang * ct + inp.hub_disp.x, inp.hub_disp.y, p.hub_height + inp.hub_disp.z),
+        (p.aero_flags & AERO_DYNAMIC_WAKE) != 0u,
+        (p.aero_flags & AERO_DYNAMIC_STALL) != 0u,
+        part,
+        cos(inp.pitch),
+        sin(inp.pitch),
+    );
+}
+
+fn blade_frame_of(p: Params, inp: RotorInput, b: u32) -> BladeFrame {
+    let psi = inp.azimuth + 2.0 * PI * f32(b) / f32(p.n_blades);
+    return blade_frame(p, psi);
+}
+
+// Element e of blade b in frame fr: its inflow, BEM solve and element-state update (written
+// to the aero buffer), and its share of the loads.
+fn element_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput, su: RotorSetup, fr: BladeFrame, b: u32, e: u32) -> ElementLoads {
+    let half_b = su.half_b;
+    let cb = su.cb;
+    let ex = su.ex;
+    let hub = su.hub;
+    let dw = su.dw;
+    let ds = su.ds;
+    let part = su.part;
+    let cpt = su.cpt;
+    let spt = su.spt;
+    let stage = inp.stage;
+    let d = fr.d;
+    let t = fr.t;
+    let eb = fr.eb;
+    let nrm = fr.nrm;
+    let el = elements[e];
+    var pn = array<f32, 3>();
+    var pt = array<f32, 3>();
+    var dn = 0.0;
+    var dtn = 0.0;
+    var vn = 0.0;
+    var vt = 0.0;
+    for (var jm = 0u; jm < MAX_BLADE_MODES; jm++) {
+        pn[jm] = el.phi_x[jm] * cpt - el.phi_y[jm] * spt;
+        pt[jm] = el.phi_x[jm] * spt + el.phi_y[jm] * cpt;
+        let k = b * MAX_BLADE_MODES + jm;
+        dn += inp.blade_q[k] * pn[jm];
+        dtn += inp.blade_q[k] * pt[jm];
+        vn += inp.blade_qd[k] * pn[jm];
+        vt += inp.blade_qd[k] * pt[jm];
+    }
+    let pos = vec3<f32>(
+        hub.x + el.r * eb.x + dn * nrm.x + dtn * t.x,
+        hub.y + el.r * eb.y + dn * nrm.y + dtn * t.y,
+        hub.z + el.r * eb.z + dn * nrm.z + dtn * t.z,
+    );
+    let rp = el.r * cb;
+    var w = undisturbed_wind(p, wbase, pos, inp.x_t, inp.wind_speed);
+    if (p.aero_flags & AERO_TOWER_SHADOW) != 0u {
+        w = tower_shadow(p, pos, w);
+    }
+    let arm = vec3<f32>(el.r * eb.x, el.r * eb.y, el.r * eb.z);
+    let spin = cross3(inp.hub_omega, arm);
+    let rel = vec3<f32>(
+        w.x - inp.omega * rp * t.x - inp.hub_vel.x - spin.x,
+        w.y - inp.omega * rp * t.y - inp.hub_vel.y - spin.y,
+        w.z - inp.omega * rp * t.z - inp.hub_vel.z - spin.z,
+    );
+    let vx = dot3(rel, nrm) - vn;
+    let vy = -dot3(rel, t) + vt;
+    let theta = el.twist + inp.pitch;
+    let j = b * p.n_elements + e;
+    var hint = NO_HINT;
+    if p.aero_stride > 0u && stage != STAGE_INIT {
+        hint = aero[hint_index(p, abase, j)];
+    }
+    let inflow = ElementInflow(vx, vy, theta, hint);
+    let sol = solve_element(el, half_b, p.r_tip, p.r_hub, p.rho, inflow);
+    let rr = el.r / p.r_tip;
+    var a = sol.ind.a;
+    if (p.aero_flags & AERO_SKEW) != 0u {
+        a *= skew_factor(p, sol.ind.a, w, ex, d, rr);
+    }
+    let wqs = vec2<f32>(a * vx, sol.ind.ap * vy);
+    var y = array<f32, 5>(0.0, 0.0, 0.0, 0.0, 0.0);
+    if p.aero_stride > 0u {
+        for (var k = 0u; k < AERO_STATES; k++) {
+            y[k] = aero[state_index(p, abase, part, j, k)];
+        }
+    }
+    var ind = wqs;
+    if dw && stage != STAGE_INIT {
+        ind = vec2<f32>(y[2], y[3]);
+    }
+    let u = vx - ind.x;
+    let v = vy + ind.y;
+    let phi = atan2_k(u, v);
+    let w2 = u * u + v * v;
+    let row = polar_row(el.polar_start, el.polar_len, phi - theta);
+    var cl = row.cl;
+    var f = row.f_st;
+    if ds {
+        if stage != STAGE_INIT {
+            f = y[4];
+        }
+        cl = dynamic_lift(row, f);
+    }
+    if p.aero_stride > 0u && stage != STAGE_READ {
+        aero[hint_index(p, abase, j)] = sol.phi;
+        var k = array<f32, 5>(0.0, 0.0, 0.0, 0.0, 0.0);
+        if dw {
+            let tau = wake_time_constants(p, sol.ind.a, rr, inp.wind_speed);
+            let kw = wake_derivative(p, y, wqs, tau);
+            k[0] = kw.x;
+            k[1] = kw.y;
+            k[2] = kw.z;
+            k[3] = kw.w;
+        }
+        if ds {
+            k[4] = stall_derivative(p, f, row.f_st, el.chord, sqrt(w2));
+        }
+        if stage == STAGE_INIT {
+            let eq = array<f32, 5>(
+                (1.0 - p.dw_k) * wqs.x,
+                (1.0 - p.dw_k) * wqs.y,
+                wqs.x,
+                wqs.y,
+                row.f_st,
+            );
+            for (var kk = 0u; kk < AERO_STATES; kk++) {
+                aero[state_index(p, abase, 0u, j, kk)] = eq[kk];
+                aero[state_index(p, abase, 1u, j, kk)] = eq[kk];
+                aero[state_index(p, abase, 2u, j, kk)] = 0.0;
+            }
+        } else {
+            stage_update(p, abase, j, stage, inp.dt, k);
+        }
+    }
+    let sphi = sin(phi);
+    let cphi = cos(phi);
+    let q = 0.5 * p.rho * w2 * el.chord;
+    let f_n = q * (cl * cphi + row.cd * sphi);
+    let f_t = q * (cl * sphi - row.cd * cphi);
+    let fe = vec3<f32>(
+        (f_n * nrm.x + f_t * t.x) * el.dr,
+        (f_n * nrm.y + f_t * t.y) * el.dr,
+        (f_n * nrm.z + f_t * t.z) * el.dr,
+    );
+    var bf = array<f32, 3>();
+    for (var jm = 0u; jm < MAX_BLADE_MODES; jm++) {
+        bf[jm] = (f_n * pn[jm] + f_t * pt[jm]) * el.dr;
+    }
+    return ElementLoads(
+        f_n * cb * el.dr,
+        f_t * rp * el.dr,
+        fe,
+        cross3(arm, fe),
+        f_t * (el.r - p.r_hub) * el.dr,
+        f_n * (el.r - p.r_hub) * el.dr,
+        bf,
+    );
+}
+
+// Adds element c of blade b to the rotor loads (the order of the sums is the element order).
+fn add_element(loads_in: RotorLoads, b: u32, c: ElementLoads) -> RotorLoads {
+    var loads = loads_in;
+    loads.thrust += c.thrust;
+    loads.torque += c.torque;
+    for (var k = 0u; k < 3u; k++) {
+        loads.force[k] += c.fe[k];
+        loads.moment[k] += c.mo[k];
+    }
+    loads.root_mxc[b] += c.mxc;
+    loads.root_myc[b] += c.myc;
+    for (var jm = 0u; jm < MAX_BLADE_MODES; jm++) {
+        loads.blade_force[b * MAX_BLADE_MODES + jm] += c.bf[jm];
+    }
+    return loads;
+}
+
+fn no_rotor_loads() -> RotorLoads {
+    return RotorLoads(0.0, 0.0, array<f32, 3>(), array<f32, 3>(), vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 0.0, 0.0), array<f32, 9>());
+}
+
+fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads {
+    var loads = no_rotor_loads();
     if (p.aero_flags & AERO_NONE) != 0u {
         return loads;
     }
-    let cpt = cos(inp.pitch);
-    let spt = sin(inp.pitch);
+    let su = rotor_setup(p, inp);
     for (var b = 0u; b < p.n_blades; b++) {
-        let psi = inp.azimuth + 2.0 * PI * f32(b) / f32(p.n_blades);
-        let fr = blade_frame(p, psi);
-        let d = fr.d;
-        let t = fr.t;
-        let eb = fr.eb;
-        let nrm = fr.nrm;
+        let fr = blade_frame_of(p, inp, b);
         for (var e = 0u; e < p.n_elements; e++) {
-            let el = elements[e];
-            var pn = array<f32, 3>();
-            var pt = array<f32, 3>();
-            var dn = 0.0;
-            var dtn = 0.0;
-            var vn = 0.0;
-            var vt = 0.0;
-            for (var jm = 0u; jm < MAX_BLADE_MODES; jm++) {
-                pn[jm] = el.phi_x[jm] * cpt - el.phi_y[jm] * spt;
-                pt[jm] = el.phi_x[jm] * spt + el.phi_y[jm] * cpt;
-                let k = b * MAX_BLADE_MODES + jm;
-                dn += inp.blade_q[k] * pn[jm];
-                dtn += inp.blade_q[k] * pt[jm];
-                vn += inp.blade_qd[k] * pn[jm];
-                vt += inp.blade_qd[k] * pt[jm];
-            }
-            let pos = vec3<f32>(
-                hub.x + el.r * eb.x + dn * nrm.x + dtn * t.x,
-                hub.y + el.r * eb.y + dn * nrm.y + dtn * t.y,
-                hub.z + el.r * eb.z + dn * nrm.z + dtn * t.z,
-            );
-            let rp = el.r * cb;
-            var w = undisturbed_wind(p, wbase, pos, inp.x_t, inp.wind_speed);
-            if (p.aero_flags & AERO_TOWER_SHADOW) != 0u {
-                w = tower_shadow(p, pos, w);
-            }
-            let arm = vec3<f32>(el.r * eb.x, el.r * eb.y, el.r * eb.z);
-            let spin = cross3(inp.hub_omega, arm);
-            let rel = vec3<f32>(
-                w.x - inp.omega * rp * t.x - inp.hub_vel.x - spin.x,
-                w.y - inp.omega * rp * t.y - inp.hub_vel.y - spin.y,
-                w.z - inp.omega * rp * t.z - inp.hub_vel.z - spin.z,
-            );
-            let vx = dot3(rel, nrm) - vn;
-            let vy = -dot3(rel, t) + vt;
-            let theta = el.twist + inp.pitch;
-            let j = b * p.n_elements + e;
-            var hint = NO_HINT;
-            if p.aero_stride > 0u && stage != STAGE_INIT {
-                hint = aero[hint_index(p, abase, j)];
-            }
-            let inflow = ElementInflow(vx, vy, theta, hint);
-            let sol = solve_element(el, half_b, p.r_tip, p.r_hub, p.rho, inflow);
-            let rr = el.r / p.r_tip;
-            var a = sol.ind.a;
-            if (p.aero_flags & AERO_SKEW) != 0u {
-                a *= skew_factor(p, sol.ind.a, w, ex, d, rr);
-            }
-            let wqs = vec2<f32>(a * vx, sol.ind.ap * vy);
-            var y = array<f32, 5>(0.0, 0.0, 0.0, 0.0, 0.0);
-            if p.aero_stride > 0u {
-                for (var k = 0u; k < AERO_STATES; k++) {
-                    y[k] = aero[state_index(p, abase, part, j, k)];
-                }
-            }
-            var ind = wqs;
-            if dw && stage != STAGE_INIT {
-                ind = vec2<f32>(y[2], y[3]);
-            }
-            let u = vx - ind.x;
-            let v = vy + ind.y;
-            let phi = atan2_k(u, v);
-            let w2 = u * u + v * v;
-            let row = polar_row(el.polar_start, el.polar_len, phi - theta);
-            var cl = row.cl;
-            var f = row.f_st;
-            if ds {
-                if stage != STAGE_INIT {
-                    f = y[4];
-                }
-                cl = dynamic_lift(row, f);
-            }
-            if p.aero_stride > 0u && stage != STAGE_READ {
-                aero[hint_index(p, abase, j)] = sol.phi;
-                var k = array<f32, 5>(0.0, 0.0, 0.0, 0.0, 0.0);
-                if dw {
-                    let tau = wake_time_constants(p, sol.ind.a, rr, inp.wind_speed);
-                    let kw = wake_derivative(p, y, wqs, tau);
-                    k[0] = kw.x;
-                    k[1] = kw.y;
-                    k[2] = kw.z;
-                    k[3] = kw.w;
-                }
-                if ds {
-                    k[4] = stall_derivative(p, f, row.f_st, el.chord, sqrt(w2));
-                }
-                if stage == STAGE_INIT {
-                    let eq = array<f32, 5>(
-                        (1.0 - p.dw_k) * wqs.x,
-                        (1.0 - p.dw_k) * wqs.y,
-                        wqs.x,
-                        wqs.y,
-                        row.f_st,
-                    );
-                    for (var kk = 0u; kk < AERO_STATES; kk++) {
-                        aero[state_index(p, abase, 0u, j, kk)] = eq[kk];
-                        aero[state_index(p, abase, 1u, j, kk)] = eq[kk];
-                        aero[state_index(p, abase, 2u, j, kk)] = 0.0;
-                    }
-                } else {
-                    stage_update(p, abase, j, stage, inp.dt, k);
-                }
-            }
-            let sphi = sin(phi);
-            let cphi = cos(phi);
-            let q = 0.5 * p.rho * w2 * el.chord;
-            let f_n = q * (cl * cphi + row.cd * sphi);
-            let f_t = q * (cl * sphi - row.cd * cphi);
-            loads.thrust += f_n * cb * el.dr;
-            loads.torque += f_t * rp * el.dr;
-            let fe = vec3<f32>(
-                (f_n * nrm.x + f_t * t.x) * el.dr,
-                (f_n * nrm.y + f_t * t.y) * el.dr,
-                (f_n * nrm.z + f_t * t.z) * el.dr,
-            );
-            let mo = cross3(arm, fe);
-            for (var k = 0u; k < 3u; k++) {
-                loads.force[k] += fe[k];
-                loads.moment[k] += mo[k];
-            }
-            loads.root_mxc[b] += f_t * (el.r - p.r_hub) * el.dr;
-            loads.root_myc[b] += f_n * (el.r - p.r_hub) * el.dr;
-            for (var jm = 0u; jm < MAX_BLADE_MODES; jm++) {
-                loads.blade_force[b * MAX_BLADE_MODES + jm] += (f_n * pn[jm] + f_t * pt[jm]) * el.dr;
-            }
+            loads = add_element(loads, b, element_loads(p, wbase, abase, inp, su, fr, b, e));
         }
     }
     return loads;

@@ -3,7 +3,7 @@
 
 use anyhow::{Result, bail};
 
-use gale::backend::{BackendChoice, make_stepper};
+use gale::backend::{BackendChoice, make_stepper_mapped};
 use gale::ensemble::{RunOptions, Spec, prepare, run};
 
 /// Output format of `gale bench`.
@@ -43,6 +43,11 @@ pub struct Args {
     /// Steps per instance of the counting run (-).
     #[arg(long, default_value_t = 80)]
     pub count_steps: u64,
+    /// The GPU's instance-to-invocation mapping: `auto` (measured on a hardware adapter, one
+    /// invocation per instance on a software one), `per-instance`, `per-workgroup` or
+    /// `measure`.
+    #[arg(long, value_enum, default_value_t = gale::gpu::Mapping::Auto)]
+    pub mapping: gale::gpu::Mapping,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
@@ -84,7 +89,7 @@ pub fn run_bench(args: &Args) -> Result<()> {
     let spec = bench_spec(args, args.steps, dt)?;
     let prep = prepare(&spec, "<gale bench>")?;
     let mut note = |m: &str| eprintln!("gale: {m}");
-    let mut stepper = make_stepper(args.backend, &prep, &mut note)?;
+    let mut stepper = make_stepper_mapped(args.backend, &prep, &mut note, args.mapping)?;
     let out = run(&prep, stepper.as_mut(), RunOptions::default(), &mut |_| {})?;
     let instance_steps = out.steps as f64 * prep.cases.len() as f64;
     let p = &prep.model.params;
@@ -122,6 +127,7 @@ pub fn run_bench(args: &Args) -> Result<()> {
     let v = serde_json::json!({
         "backend": out.backend,
         "device": out.device,
+        "mapping": stepper.mapping(),
         "instances": prep.cases.len(),
         "steps": out.steps,
         "dt_s": dt,
@@ -166,6 +172,9 @@ pub fn run_bench(args: &Args) -> Result<()> {
                 }
             );
             println!("blades             {}", args.blades);
+            if let Some(m) = stepper.mapping() {
+                println!("mapping            {m}");
+            }
             println!(
                 "wall time          {:.3} s ({:.3} s waiting on the stepper, {:.3} s host work)",
                 out.wall_s, out.wait_s, out.host_s

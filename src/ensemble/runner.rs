@@ -50,6 +50,10 @@ pub trait Stepper {
     fn backend(&self) -> &'static str;
     /// Human-readable device name.
     fn device(&self) -> String;
+    /// How instances map to the device's invocations, in words (GPU steppers).
+    fn mapping(&self) -> Option<String> {
+        None
+    }
     /// Chunks of steps that may be submitted and not yet collected (-), at least 1.
     fn depth(&self) -> usize {
         1

@@ -2,9 +2,11 @@
 //! ensembles on it.
 
 pub mod count;
+pub mod mapping;
 pub mod shaders;
 pub mod step;
 
+pub use mapping::Mapping;
 pub use step::{GpuOptions, GpuStepper};
 
 /// Environment variable that makes GPU tests mandatory: where it is set (to anything but

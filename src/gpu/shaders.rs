@@ -46,6 +46,14 @@ pub const DYNAMICS: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/shaders/shared/dynamics.wgsl"
 ));
+/// `shaders/shared/aero_wg.wgsl`: the rotor loads with the elements across a workgroup.
+pub const AERO_WG: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/shaders/shared/aero_wg.wgsl"
+));
+/// `shaders/step_wg.wgsl`: the entry point of the workgroup-per-instance stage.
+pub const STEP_WG: &str =
+    include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/step_wg.wgsl"));
 /// `shaders/step.wgsl`: twin of `kernel::step`.
 pub const STEP: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/step.wgsl"));
 
@@ -57,7 +65,36 @@ pub fn step_source() -> String {
     .join("\n")
 }
 
+/// Markers around the entry point of `shaders/step.wgsl`.
+const ENTRY_BEGIN: &str = "// BEGIN entry point";
+const ENTRY_END: &str = "// END entry point";
+
+/// The full source of the workgroup-per-instance step stage (entry point `main_wg`): the step
+/// stage without its entry point, with the evaluation's rotor loads taken by
+/// `rotor_loads_wg`, and `shaders/step_wg.wgsl`.
+pub fn step_wg_source() -> String {
+    let call = "rotor_loads(p, wbase, abase, inp)";
+    assert_eq!(
+        DYNAMICS.matches(call).count(),
+        1,
+        "dynamics.wgsl calls rotor_loads once"
+    );
+    let dynamics = DYNAMICS.replace(call, "rotor_loads_wg(p, wbase, abase, inp)");
+    let (a, b) = (
+        STEP.find(ENTRY_BEGIN)
+            .expect("step.wgsl marks its entry point"),
+        STEP.find(ENTRY_END)
+            .expect("step.wgsl marks its entry point"),
+    );
+    let step = format!("{}{}", &STEP[..a], &STEP[b + ENTRY_END.len()..]);
+    [
+        TYPES, MATHF, BEM, CONTROLLER, INFLOW, TOWER, UNSTEADY, AERO, AERO_WG, &dynamics, &step,
+        STEP_WG,
+    ]
+    .join("\n")
+}
+
 /// Every stage as (name, full source), for validation.
 pub fn stages() -> Vec<(&'static str, String)> {
-    vec![("step", step_source())]
+    vec![("step", step_source()), ("step_wg", step_wg_source())]
 }

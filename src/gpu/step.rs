@@ -15,6 +15,7 @@ use crate::ensemble::runner::{RunError, Stepper};
 use crate::kernel::types::{CaseInput, Dispatch, InstanceState, N_CHANNELS};
 use crate::model::ModelData;
 
+pub use super::mapping::{Mapping, WG_MAX_ELEMENTS};
 use super::{GpuContext, GpuError};
 
 /// Invocations per workgroup; keep in sync with `@workgroup_size` in `shaders/step.wgsl`.
@@ -28,6 +29,9 @@ pub const RING_DEPTH: usize = 2;
 /// dispatch: about 2.5e5 flops and 4.9e5 bytes read per step (`tests/op_counts.rs`) keep
 /// 1,000 steps well below 2³².
 pub const COUNTED_STEPS_PER_DISPATCH: u32 = 1_000;
+/// Steps of each calibration dispatch of [`Mapping::Measure`] (fewer where the chunk or the
+/// adapter's dispatch limit is shorter).
+pub const CALIBRATION_STEPS: u32 = 40;
 
 /// How a [`GpuStepper`] lays out its work.
 #[derive(Clone, Debug)]
@@ -41,6 +45,8 @@ pub struct GpuOptions {
     /// of `shaders/step.wgsl`; each chunk of instances then binds its counters at binding 10
     /// ([`GpuStepper::op_counts`] reads them).
     pub counted: Option<naga::Module>,
+    /// The instance-to-invocation mapping ([`Mapping::Auto`] by default).
+    pub mapping: Mapping,
 }
 
 impl Default for GpuOptions {
@@ -49,6 +55,7 @@ impl Default for GpuOptions {
             most_per_chunk: None,
             ring: RING_DEPTH,
             counted: None,
+            mapping: Mapping::Auto,
         }
     }
 }
@@ -57,7 +64,15 @@ impl Default for GpuOptions {
 /// storage-binding limit; every chunk runs the same pipeline on its own buffers.
 pub struct GpuStepper {
     ctx: GpuContext,
-    pipeline: wgpu::ComputePipeline,
+    /// One invocation per instance.
+    per_instance: wgpu::ComputePipeline,
+    /// One workgroup per instance, where that mapping may be used.
+    per_workgroup: Option<wgpu::ComputePipeline>,
+    /// The mapping in use; [`Mapping::Measure`] until the first chunk of steps measures it.
+    mapping: Mapping,
+    /// Wall time per instance-step of the calibration dispatch with one invocation and with
+    /// one workgroup per instance (s), once measured.
+    measured: Option<(f64, f64)>,
     /// Staging buffer of the state readback.
     staging: wgpu::Buffer,
     chunks: Vec<Chunk>,
@@ -83,6 +98,10 @@ struct Chunk {
     bind_groups: Vec<wgpu::BindGroup>,
     dispatch_buf: wgpu::Buffer,
     states_buf: wgpu::Buffer,
+    aero_buf: wgpu::Buffer,
+    /// The initial states and element states, kept while a measurement is due (it restores
+    /// them).
+    initial: Option<(Vec<u8>, Vec<u8>)>,
     out_buf: wgpu::Buffer,
     /// One wind buffer per ring slot.
     wind_bufs: Vec<wgpu::Buffer>,
@@ -165,9 +184,15 @@ pub fn structural_loops(p: &crate::kernel::types::Params) -> u32 {
     coupling + forces + spin + solve + rest + sample
 }
 
-/// Workgroup counts (x, y) covering `n` instances, split 2-D past 65,535 workgroups.
+/// Workgroup counts (x, y) covering `n` instances at one invocation each, split 2-D past
+/// 65,535 workgroups.
 pub fn workgroups(n: u32) -> (u32, u32) {
-    let groups = n.div_ceil(WORKGROUP_SIZE).max(1);
+    groups_2d(n.div_ceil(WORKGROUP_SIZE))
+}
+
+/// `groups` workgroups as counts (x, y), split 2-D past 65,535 (at least one).
+pub fn groups_2d(groups: u32) -> (u32, u32) {
+    let groups = groups.max(1);
     if groups <= MAX_WORKGROUPS_PER_DIM {
         (groups, 1)
     } else {
@@ -267,27 +292,37 @@ impl GpuStepper {
         };
         let per_aero = p.aero_stride as usize;
         let counted = opts.counted.is_some();
+        let software = ctx.info.device_type == wgpu::DeviceType::Cpu;
+        let wg_fits = p.n_blades * p.n_elements <= WG_MAX_ELEMENTS;
+        let mapping = match opts.mapping {
+            Mapping::Auto if software || counted || !wg_fits => Mapping::PerInstance,
+            Mapping::Auto => Mapping::Measure,
+            Mapping::Measure if counted || !wg_fits => Mapping::PerInstance,
+            Mapping::PerWorkgroup if counted => {
+                return Err(GpuError::Unsupported(
+                    "operation counts with one workgroup per instance (the counted kernel has one invocation per instance)".into(),
+                ));
+            }
+            Mapping::PerWorkgroup if !wg_fits => {
+                return Err(GpuError::Unsupported(format!(
+                    "one workgroup per instance holds at most {WG_MAX_ELEMENTS} blade elements; this rotor has {}",
+                    p.n_blades * p.n_elements
+                )));
+            }
+            m => m,
+        };
         let module = match opts.counted {
             Some(m) => wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(m)),
             None => wgpu::ShaderSource::Wgsl(super::shaders::step_source().into()),
         };
         let built = ctx.scoped("pipeline creation", || {
-            let module = ctx
-                .device
-                .create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some("step.wgsl"),
-                    source: module,
-                });
-            let pipeline = ctx
-                .device
-                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                    label: Some("step"),
-                    layout: None,
-                    module: &module,
-                    entry_point: Some("main"),
-                    compilation_options: Default::default(),
-                    cache: None,
-                });
+            let layout = super::mapping::bind_group_layout(&ctx, counted);
+            let per_instance = super::mapping::pipeline(&ctx, &layout, "step", module, "main");
+            let per_workgroup = (mapping != Mapping::PerInstance).then(|| {
+                let source = super::shaders::step_wg_source();
+                let source = wgpu::ShaderSource::Wgsl(source.into());
+                super::mapping::pipeline(&ctx, &layout, "step_wg", source, "main_wg")
+            });
             let copy = wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST;
             let params = storage(&ctx, "params", bytemuck::bytes_of(&model.params), copy);
             let elements = storage(
@@ -318,7 +353,6 @@ impl GpuStepper {
                 tower: &tower,
                 counted,
             };
-            let layout = pipeline.get_bind_group_layout(0);
             let mut chunks = Vec::new();
             let mut largest = 16u64;
             let mut first = 0u32;
@@ -330,7 +364,7 @@ impl GpuStepper {
                 } else {
                     &aero[range.start * per_aero..range.end * per_aero]
                 };
-                let c = Self::chunk(
+                let mut c = Self::chunk(
                     &ctx,
                     &layout,
                     &shared,
@@ -339,6 +373,12 @@ impl GpuStepper {
                     (&cases[range.clone()], &states[range.clone()], chunk_aero),
                     (per_out, per_wind),
                 );
+                if mapping == Mapping::Measure {
+                    c.initial = Some((
+                        bytemuck::cast_slice(&states[range.clone()]).to_vec(),
+                        bytemuck::cast_slice(chunk_aero).to_vec(),
+                    ));
+                }
                 largest = largest.max(c.states_buf.size());
                 if let Some(k) = &c.counters {
                     largest = largest.max(k.size());
@@ -355,10 +395,9 @@ impl GpuStepper {
                 largest,
                 wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             );
-            (pipeline, staging, chunks)
+            (per_instance, per_workgroup, staging, chunks)
         })?;
-        let (pipeline, staging, chunks) = built;
-        let software = ctx.info.device_type == wgpu::DeviceType::Cpu;
+        let (per_instance, per_workgroup, staging, chunks) = built;
         let mut max_steps = max_steps_per_dispatch(software, &model.params);
         if counted {
             // The instrumented kernel's private counters are u32 per dispatch.
@@ -368,7 +407,10 @@ impl GpuStepper {
         Ok(GpuStepper {
             max_steps,
             ctx,
-            pipeline,
+            per_instance,
+            per_workgroup,
+            mapping,
+            measured: None,
             staging,
             chunks,
             n_instances: n,
@@ -466,6 +508,8 @@ impl GpuStepper {
             bind_groups,
             dispatch_buf,
             states_buf,
+            aero_buf,
+            initial: None,
             out_buf,
             wind_bufs,
             out_staging,
@@ -526,6 +570,119 @@ impl GpuStepper {
         Ok(Some(super::count::decode(&words)))
     }
 
+    /// The mapping in use, and the calibration's wall times per instance-step (s) with one
+    /// invocation and with one workgroup per instance where it measured them.
+    pub fn mapping(&self) -> (Mapping, Option<(f64, f64)>) {
+        (self.mapping, self.measured)
+    }
+
+    /// Submits `n_steps` steps from `d.step0 + first` (a part of chunk `d`) of every chunk of
+    /// instances with ring slot `slot`'s wind, by `mapping`; with `copy`, the outputs go to
+    /// the slot's staging buffers after.
+    fn encode(
+        &self,
+        slot: usize,
+        d: &Dispatch,
+        first: u32,
+        n_steps: u32,
+        mapping: Mapping,
+        copy: bool,
+    ) -> Result<wgpu::SubmissionIndex, GpuError> {
+        let ctx = &self.ctx;
+        let (pipeline, per_group) = match (mapping, &self.per_workgroup) {
+            (Mapping::PerWorkgroup, Some(p)) => (p, 1),
+            _ => (&self.per_instance, WORKGROUP_SIZE),
+        };
+        ctx.scoped("dispatch", || {
+            let mut enc = ctx
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some("step"),
+                });
+            for c in &self.chunks {
+                let sub = Dispatch {
+                    step0: d.step0 + first,
+                    n_steps,
+                    slot0: d.slot0 + first.div_ceil(self.decimation),
+                    n_instances: c.n,
+                    ..*d
+                };
+                ctx.queue
+                    .write_buffer(&c.dispatch_buf, 0, bytemuck::bytes_of(&sub));
+                let (x, y) = groups_2d(c.n.div_ceil(per_group));
+                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: Some("step"),
+                    timestamp_writes: None,
+                });
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, &c.bind_groups[slot], &[]);
+                pass.dispatch_workgroups(x, y, 1);
+            }
+            if copy {
+                for c in &self.chunks {
+                    let len = c.n as u64 * self.per_out as u64 * 4;
+                    enc.copy_buffer_to_buffer(&c.out_buf, 0, &c.out_staging[slot], 0, len);
+                }
+            }
+            ctx.queue.submit([enc.finish()])
+        })
+    }
+
+    /// Times the first steps of chunk `d` (without outputs) with each mapping, twice each
+    /// (the first run of a pipeline may include its set-up), keeps the faster, and restores
+    /// the initial states, so the run goes on as if nothing had been stepped.
+    fn measure(&mut self, slot: usize, d: &Dispatch) -> Result<(), GpuError> {
+        let steps = d.n_steps.min(self.max_steps).clamp(1, CALIBRATION_STEPS);
+        let probe = Dispatch { record: 0, ..*d };
+        let mut best = [f64::INFINITY; 2];
+        for round in 0..2 {
+            for (k, m) in [Mapping::PerInstance, Mapping::PerWorkgroup]
+                .into_iter()
+                .enumerate()
+            {
+                self.restore()?;
+                let t = std::time::Instant::now();
+                let idx = self.encode(slot, &probe, 0, steps, m, false)?;
+                self.ctx
+                    .device
+                    .poll(wgpu::PollType::Wait {
+                        submission_index: Some(idx),
+                        timeout: None,
+                    })
+                    .map_err(|e| GpuError::Readback(e.to_string()))?;
+                if round == 1 {
+                    best[k] = t.elapsed().as_secs_f64();
+                }
+            }
+        }
+        self.restore()?;
+        for c in &mut self.chunks {
+            c.initial = None;
+        }
+        let per = (steps as f64 * self.n_instances as f64).max(1.0);
+        self.measured = Some((best[0] / per, best[1] / per));
+        self.mapping = if best[1] < best[0] {
+            Mapping::PerWorkgroup
+        } else {
+            Mapping::PerInstance
+        };
+        Ok(())
+    }
+
+    /// Writes the kept initial states and element states back to every chunk.
+    fn restore(&self) -> Result<(), GpuError> {
+        self.ctx.scoped("state restore", || {
+            for c in &self.chunks {
+                if let Some((states, aero)) = &c.initial {
+                    self.ctx.queue.write_buffer(&c.states_buf, 0, states);
+                    if !aero.is_empty() {
+                        self.ctx.queue.write_buffer(&c.aero_buf, 0, aero);
+                    }
+                }
+            }
+        })
+    }
+
     /// Uploads this chunk's wind into the wind buffers of ring slot `slot`.
     fn upload_wind(&self, slot: usize, wind: &[f32]) -> Result<(), RunError> {
         for c in &self.chunks {
@@ -567,6 +724,18 @@ impl Stepper for GpuStepper {
         self.ring
     }
 
+    fn mapping(&self) -> Option<String> {
+        Some(match self.measured {
+            Some((one, group)) => format!(
+                "{} (measured on the first chunk: {:.3} µs per instance-step with one invocation per instance, {:.3} µs with one workgroup per instance)",
+                self.mapping.describe(),
+                1e6 * one,
+                1e6 * group
+            ),
+            None => self.mapping.describe().to_string(),
+        })
+    }
+
     fn submit(&mut self, d: &Dispatch, wind: &[f32]) -> Result<(), RunError> {
         let gpu = |e: GpuError| RunError::Gpu(e.to_string());
         if self.in_flight.len() >= self.ring {
@@ -579,48 +748,18 @@ impl Stepper for GpuStepper {
         let slot = self.next_slot;
         self.next_slot = (slot + 1) % self.ring;
         self.upload_wind(slot, wind)?;
-        let ctx = &self.ctx;
-        let per_dispatch = self.max_steps;
-        let mut first = 0;
+        if self.mapping == Mapping::Measure {
+            self.measure(slot, d).map_err(gpu)?;
+        }
         let mut submission = None;
+        let mut first = 0;
         while first < d.n_steps {
-            let n_steps = (d.n_steps - first).min(per_dispatch);
+            let n_steps = (d.n_steps - first).min(self.max_steps);
             let last = first + n_steps >= d.n_steps;
+            let copy = last && d.record != 0;
             submission = Some(
-                ctx.scoped("dispatch", || {
-                    let mut enc =
-                        ctx.device
-                            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                                label: Some("step"),
-                            });
-                    for c in &self.chunks {
-                        let sub = Dispatch {
-                            step0: d.step0 + first,
-                            n_steps,
-                            slot0: d.slot0 + first.div_ceil(self.decimation),
-                            n_instances: c.n,
-                            ..*d
-                        };
-                        ctx.queue
-                            .write_buffer(&c.dispatch_buf, 0, bytemuck::bytes_of(&sub));
-                        let (x, y) = workgroups(c.n);
-                        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                            label: Some("step"),
-                            timestamp_writes: None,
-                        });
-                        pass.set_pipeline(&self.pipeline);
-                        pass.set_bind_group(0, &c.bind_groups[slot], &[]);
-                        pass.dispatch_workgroups(x, y, 1);
-                    }
-                    if last && d.record != 0 {
-                        for c in &self.chunks {
-                            let len = c.n as u64 * self.per_out as u64 * 4;
-                            enc.copy_buffer_to_buffer(&c.out_buf, 0, &c.out_staging[slot], 0, len);
-                        }
-                    }
-                    ctx.queue.submit([enc.finish()])
-                })
-                .map_err(gpu)?,
+                self.encode(slot, d, first, n_steps, self.mapping, copy)
+                    .map_err(gpu)?,
             );
             first += n_steps;
         }

@@ -90,6 +90,40 @@ pub fn run_gpu_with(prep: &Prepared, capture: bool, opts: GpuOptions) -> Option<
     )
 }
 
+/// Runs a prepared ensemble on the GPU laid out by `opts`, capturing every sample; the
+/// output and the instance-to-invocation mapping the stepper used. `None` as [`run_gpu`].
+pub fn run_gpu_mapped(
+    prep: &Prepared,
+    opts: GpuOptions,
+) -> Option<(RunOutput, gale::gpu::Mapping)> {
+    let _one_at_a_time = GPU_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let ctx = match GpuContext::new() {
+        Ok(c) => c,
+        Err(e) if gpu_required() => {
+            panic!("GALE_REQUIRE_GPU is set but no GPU adapter is available: {e}")
+        }
+        Err(e) => {
+            eprintln!("\n*** SKIPPING GPU TEST: {e} ***\n");
+            return None;
+        }
+    };
+    let mut s = GpuStepper::with_options(
+        ctx,
+        &prep.model,
+        &prep.inputs,
+        &prep.initial,
+        &prep.initial_aero,
+        opts,
+    )
+    .expect("GPU set-up");
+    let opts = RunOptions {
+        capture: true,
+        ..RunOptions::default()
+    };
+    let out = run(prep, &mut s, opts, &mut |_| {}).expect("GPU run");
+    Some((out, s.mapping().0))
+}
+
 /// Prepares an inline spec.
 pub fn prepared(text: &str) -> Prepared {
     prepare(&spec(text), "<test spec>").expect("prepare")
