@@ -82,6 +82,51 @@ fn field_time(p: Params, d: Dispatch, step: u32, frac: f32) -> f32 {
     return (f32(step) * p.dt + frac * p.dt) / p.wind_dt - f32(d.wind_slice0);
 }
 
+// One RK4 step of the instance from state s_in at global step gstep (the controller first,
+// where it is due); with record, the sample of the step's start is written at base.
+fn rk4_step(p: Params, d: Dispatch, w: f32, wbase: u32, abase: u32, s_in: InstanceState, gstep: u32, record: bool, base: u32) -> InstanceState {
+    var s = s_in;
+    let dt = p.dt;
+    if p.ctrl_mode == CTRL_BASELINE && gstep % p.ctrl_every == 0u {
+        s = controller_update(p, s);
+    }
+    let y0 = pack(s);
+    // The four RK4 stages in one loop (one copy of the evaluation in the compiled code):
+    // stage k is evaluated at ys, its derivative joins the weighted sum and sets the next
+    // stage's state.
+    var ys = y0;
+    var ksum = array<f32, 34>();
+    for (var stage = 0u; stage < 4u; stage++) {
+        let rs = rk4_stage(dt, stage);
+        let frac = rs.x;
+        let h = rs.y;
+        let weight = rs.z;
+        var xt = 0.0;
+        if p.wind_mode == 1u {
+            xt = field_time(p, d, gstep, frac);
+        }
+        let ev = evaluate(p, w, wbase, abase, ys, s.pitch, s.gen_tq, xt, stage);
+        if stage == 0u && record {
+            write_sample(p, s, ev, y0, base);
+        }
+        for (var k = 0u; k < N_STATE; k++) {
+            if stage == 0u {
+                ksum[k] = ev.dy[k];
+            } else {
+                ksum[k] += weight * ev.dy[k];
+            }
+            ys[k] = y0[k] + h * ev.dy[k];
+        }
+    }
+    var y1 = array<f32, 34>();
+    var finite = true;
+    for (var k = 0u; k < N_STATE; k++) {
+        y1[k] = y0[k] + dt / 6.0 * ksum[k];
+        finite = finite && is_finite(y1[k]);
+    }
+    return end_step(p, y1, finite, s);
+}
+
 // BEGIN entry point: one invocation per instance (left out of the workgroup-per-instance stage).
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -93,7 +138,6 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let p = params;
     let case_in = cases[inst];
     var s = states[inst];
-    let dt = p.dt;
     let out0 = inst * p.chunk_samples * N_CHANNELS;
     let wbase = inst * p.wind_slices * p.wind_ny * p.wind_nz * 3u;
     let abase = inst * p.aero_stride;
@@ -109,45 +153,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             }
             continue;
         }
-        if p.ctrl_mode == CTRL_BASELINE && gstep % p.ctrl_every == 0u {
-            s = controller_update(p, s);
-        }
-        let w = case_in.wind_speed;
-        let y0 = pack(s);
-        // The four RK4 stages in one loop (one copy of the evaluation in the compiled code):
-        // stage k is evaluated at ys, its derivative joins the weighted sum and sets the next
-        // stage's state.
-        var ys = y0;
-        var ksum = array<f32, 34>();
-        for (var stage = 0u; stage < 4u; stage++) {
-            let rs = rk4_stage(dt, stage);
-            let frac = rs.x;
-            let h = rs.y;
-            let weight = rs.z;
-            var xt = 0.0;
-            if p.wind_mode == 1u {
-                xt = field_time(p, d, gstep, frac);
-            }
-            let ev = evaluate(p, w, wbase, abase, ys, s.pitch, s.gen_tq, xt, stage);
-            if stage == 0u && record {
-                write_sample(p, s, ev, y0, base);
-            }
-            for (var k = 0u; k < N_STATE; k++) {
-                if stage == 0u {
-                    ksum[k] = ev.dy[k];
-                } else {
-                    ksum[k] += weight * ev.dy[k];
-                }
-                ys[k] = y0[k] + h * ev.dy[k];
-            }
-        }
-        var y1 = array<f32, 34>();
-        var finite = true;
-        for (var k = 0u; k < N_STATE; k++) {
-            y1[k] = y0[k] + dt / 6.0 * ksum[k];
-            finite = finite && is_finite(y1[k]);
-        }
-        s = end_step(p, y1, finite, s);
+        s = rk4_step(p, d, case_in.wind_speed, wbase, abase, s, gstep, record, base);
     }
     states[inst] = s;
 }

@@ -16,7 +16,6 @@ fn main_wg(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: 
     let p = params;
     let case_in = cases[inst];
     var s = states[inst];
-    let dt = p.dt;
     let out0 = inst * p.chunk_samples * N_CHANNELS;
     let wbase = inst * p.wind_slices * p.wind_ny * p.wind_nz * 3u;
     let abase = inst * p.aero_stride;
@@ -32,42 +31,7 @@ fn main_wg(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: 
             }
             continue;
         }
-        if p.ctrl_mode == CTRL_BASELINE && gstep % p.ctrl_every == 0u {
-            s = controller_update(p, s);
-        }
-        let w = case_in.wind_speed;
-        let y0 = pack(s);
-        var ys = y0;
-        var ksum = array<f32, 34>();
-        for (var stage = 0u; stage < 4u; stage++) {
-            let rs = rk4_stage(dt, stage);
-            let frac = rs.x;
-            let h = rs.y;
-            let weight = rs.z;
-            var xt = 0.0;
-            if p.wind_mode == 1u {
-                xt = field_time(p, d, gstep, frac);
-            }
-            let ev = evaluate(p, w, wbase, abase, ys, s.pitch, s.gen_tq, xt, stage);
-            if stage == 0u && record && lead {
-                write_sample(p, s, ev, y0, base);
-            }
-            for (var k = 0u; k < N_STATE; k++) {
-                if stage == 0u {
-                    ksum[k] = ev.dy[k];
-                } else {
-                    ksum[k] += weight * ev.dy[k];
-                }
-                ys[k] = y0[k] + h * ev.dy[k];
-            }
-        }
-        var y1 = array<f32, 34>();
-        var finite = true;
-        for (var k = 0u; k < N_STATE; k++) {
-            y1[k] = y0[k] + dt / 6.0 * ksum[k];
-            finite = finite && is_finite(y1[k]);
-        }
-        s = end_step(p, y1, finite, s);
+        s = rk4_step(p, d, case_in.wind_speed, wbase, abase, s, gstep, record && lead, base);
     }
     if lead {
         states[inst] = s;

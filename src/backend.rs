@@ -57,14 +57,7 @@ pub fn make_stepper_mapped(
             mapping,
             ..GpuOptions::default()
         };
-        GpuStepper::with_options(
-            ctx,
-            &prep.model,
-            &prep.inputs,
-            &prep.initial,
-            &prep.initial_aero,
-            opts,
-        )
+        GpuStepper::for_prepared(ctx, prep, opts)
     }) {
         Ok(g) => Ok(Box::new(g)),
         Err(e) if choice == BackendChoice::Auto => {

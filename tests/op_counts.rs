@@ -7,8 +7,8 @@
 
 mod common;
 
+use gale::gpu::GpuOptions;
 use gale::gpu::count::{OpCounts, WORDS_PER_INSTANCE, counted_step_module, decode, instrument};
-use gale::gpu::{GpuContext, GpuOptions, gpu_required};
 
 /// Instance `i` loops `i` times over `wind`: per trip a 4-byte load (a per-instance buffer by
 /// its name), a vec3 multiply-add (6 flops) in a function, and where `wind[k] > 0.5` a square
@@ -43,21 +43,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
 }
 "#;
 
-fn context() -> Option<GpuContext> {
-    match GpuContext::new() {
-        Ok(c) => Some(c),
-        Err(e) if gpu_required() => panic!("GALE_REQUIRE_GPU is set but there is no adapter: {e}"),
-        Err(e) => {
-            eprintln!("\n*** SKIPPING GPU TEST: {e} ***\n");
-            None
-        }
-    }
-}
-
 #[test]
 fn a_kernel_of_known_work_counts_it() {
     let module = instrument(KNOWN).expect("instrumented");
-    let Some(ctx) = context() else {
+    let Some(ctx) = common::gpu_context() else {
         return;
     };
     use wgpu::util::DeviceExt;
@@ -186,31 +175,12 @@ fn counted(
     prep: &gale::ensemble::Prepared,
     most: Option<u32>,
 ) -> Option<(gale::ensemble::RunOutput, Vec<OpCounts>)> {
-    let ctx = context()?;
     let opts = GpuOptions {
         most_per_chunk: most,
         counted: Some(counted_step_module().expect("instrumented")),
         ..GpuOptions::default()
     };
-    let mut s = gale::gpu::GpuStepper::with_options(
-        ctx,
-        &prep.model,
-        &prep.inputs,
-        &prep.initial,
-        &prep.initial_aero,
-        opts,
-    )
-    .expect("GPU set-up");
-    let out = gale::ensemble::run(
-        prep,
-        &mut s,
-        gale::ensemble::RunOptions {
-            capture: true,
-            ..Default::default()
-        },
-        &mut |_| {},
-    )
-    .expect("run");
+    let (out, mut s) = common::run_gpu_stepper(prep, true, opts)?;
     let counts = s.op_counts().expect("read").expect("counters");
     Some((out, counts))
 }

@@ -453,15 +453,7 @@ pub fn measure(
         counted: Some(counted_step_module().map_err(gpu)?),
         ..super::GpuOptions::default()
     };
-    let mut stepper = super::GpuStepper::with_options(
-        ctx,
-        &prep.model,
-        &prep.inputs,
-        &prep.initial,
-        &prep.initial_aero,
-        opts,
-    )
-    .map_err(gpu)?;
+    let mut stepper = super::GpuStepper::for_prepared(ctx, prep, opts).map_err(gpu)?;
     let out = crate::ensemble::run(prep, &mut stepper, Default::default(), &mut |_| {})?;
     let counts = stepper
         .op_counts()

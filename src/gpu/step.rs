@@ -263,6 +263,16 @@ impl GpuStepper {
         Self::with_options(ctx, model, cases, states, aero, opts)
     }
 
+    /// A stepper for a prepared ensemble, laid out by `opts`.
+    pub fn for_prepared(
+        ctx: GpuContext,
+        prep: &crate::ensemble::Prepared,
+        opts: GpuOptions,
+    ) -> Result<GpuStepper, GpuError> {
+        let (m, c, s, a) = (&prep.model, &prep.inputs, &prep.initial, &prep.initial_aero);
+        Self::with_options(ctx, m, c, s, a, opts)
+    }
+
     /// As [`GpuStepper::new`], laid out by `opts`.
     pub fn with_options(
         ctx: GpuContext,

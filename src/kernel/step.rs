@@ -114,7 +114,6 @@ pub fn step_instance(
     out: &mut [f32],
 ) {
     let p = m.p;
-    let dt = p.dt;
     for i in 0..d.n_steps {
         let step = d.step0 + i;
         let record = d.record != 0 && i % p.decimation == 0;
@@ -127,43 +126,73 @@ pub fn step_instance(
             }
             continue;
         }
-        if p.ctrl_mode == CTRL_BASELINE && step % p.ctrl_every == 0 {
-            controller_update(p, s);
-        }
-        let w = case.wind_speed;
-        let y0 = pack(s);
-        // The four RK4 stages in one loop (one copy of the evaluation in the compiled shader):
-        // stage k is evaluated at ys, its derivative joins the weighted sum and sets the next
-        // stage's state.
-        let mut ys = y0;
-        let mut ksum = [0.0f32; N_STATE];
-        for stage in 0..4u32 {
-            let [frac, h, weight] = rk4_stage(dt, stage);
-            let mut xt = 0.0f32;
-            if p.wind_mode == 1 {
-                xt = field_time(p, d, step, frac);
-            }
-            let ev = evaluate(m, w, wind, aero, &ys, s.pitch, s.gen_tq, xt, stage);
-            if stage == 0 && record {
-                write_sample(p, s, &ev, &y0, out, base);
-            }
-            for k in 0..N_STATE {
-                if stage == 0 {
-                    ksum[k] = ev.dy[k];
-                } else {
-                    ksum[k] += weight * ev.dy[k];
-                }
-                ys[k] = y0[k] + h * ev.dy[k];
-            }
-        }
-        let mut y1 = [0.0f32; N_STATE];
-        let mut finite = true;
-        for k in 0..N_STATE {
-            y1[k] = y0[k] + dt / 6.0 * ksum[k];
-            finite = finite && y1[k].is_finite();
-        }
-        end_step(p, &mut y1, finite, s);
+        rk4_step(
+            m,
+            case.wind_speed,
+            wind,
+            aero,
+            s,
+            d,
+            step,
+            record,
+            out,
+            base,
+        );
     }
+}
+
+/// One RK4 step of the instance `s` at global step `step` (the controller first, where it is
+/// due); with `record`, the sample of the step's start is written to `out` at `base`.
+#[allow(clippy::too_many_arguments)]
+pub fn rk4_step(
+    m: &Buffers,
+    w: f32,
+    wind: &[f32],
+    aero: &mut [f32],
+    s: &mut InstanceState,
+    d: &Dispatch,
+    step: u32,
+    record: bool,
+    out: &mut [f32],
+    base: usize,
+) {
+    let p = m.p;
+    let dt = p.dt;
+    if p.ctrl_mode == CTRL_BASELINE && step % p.ctrl_every == 0 {
+        controller_update(p, s);
+    }
+    let y0 = pack(s);
+    // The four RK4 stages in one loop (one copy of the evaluation in the compiled shader):
+    // stage k is evaluated at ys, its derivative joins the weighted sum and sets the next
+    // stage's state.
+    let mut ys = y0;
+    let mut ksum = [0.0f32; N_STATE];
+    for stage in 0..4u32 {
+        let [frac, h, weight] = rk4_stage(dt, stage);
+        let mut xt = 0.0f32;
+        if p.wind_mode == 1 {
+            xt = field_time(p, d, step, frac);
+        }
+        let ev = evaluate(m, w, wind, aero, &ys, s.pitch, s.gen_tq, xt, stage);
+        if stage == 0 && record {
+            write_sample(p, s, &ev, &y0, out, base);
+        }
+        for k in 0..N_STATE {
+            if stage == 0 {
+                ksum[k] = ev.dy[k];
+            } else {
+                ksum[k] += weight * ev.dy[k];
+            }
+            ys[k] = y0[k] + h * ev.dy[k];
+        }
+    }
+    let mut y1 = [0.0f32; N_STATE];
+    let mut finite = true;
+    for k in 0..N_STATE {
+        y1[k] = y0[k] + dt / 6.0 * ksum[k];
+        finite = finite && y1[k].is_finite();
+    }
+    end_step(p, &mut y1, finite, s);
 }
 
 /// Ends a step: the new state `y1` (azimuth wrapped into 0..2π) becomes the instance's, the

@@ -51,43 +51,11 @@ pub fn run_gpu_chunked(prep: &Prepared, capture: bool, most: Option<u32>) -> Opt
 /// [`run_gpu`] with the stepper laid out by `opts`.
 pub fn run_gpu_with(prep: &Prepared, capture: bool, opts: GpuOptions) -> Option<RunOutput> {
     let most = opts.most_per_chunk;
-    let _one_at_a_time = GPU_LOCK.lock().unwrap_or_else(|e| e.into_inner());
-    let ctx = match GpuContext::new() {
-        Ok(c) => c,
-        Err(e) => {
-            if gpu_required() {
-                panic!("GALE_REQUIRE_GPU is set but no GPU adapter is available: {e}");
-            }
-            eprintln!(
-                "\n*** SKIPPING GPU TEST: {e} (set GALE_REQUIRE_GPU=1 to make this a failure) ***\n"
-            );
-            return None;
-        }
-    };
-    let mut s = GpuStepper::with_options(
-        ctx,
-        &prep.model,
-        &prep.inputs,
-        &prep.initial,
-        &prep.initial_aero,
-        opts,
-    )
-    .expect("GPU set-up");
+    let (out, s) = run_gpu_stepper(prep, capture, opts)?;
     if let Some(m) = most {
         assert_eq!(s.chunks(), prep.cases.len().div_ceil(m as usize));
     }
-    Some(
-        run(
-            prep,
-            &mut s,
-            RunOptions {
-                capture,
-                ..RunOptions::default()
-            },
-            &mut |_| {},
-        )
-        .expect("GPU run"),
-    )
+    Some(out)
 }
 
 /// Runs a prepared ensemble on the GPU laid out by `opts`, capturing every sample; the
@@ -96,32 +64,43 @@ pub fn run_gpu_mapped(
     prep: &Prepared,
     opts: GpuOptions,
 ) -> Option<(RunOutput, gale::gpu::Mapping)> {
-    let _one_at_a_time = GPU_LOCK.lock().unwrap_or_else(|e| e.into_inner());
-    let ctx = match GpuContext::new() {
-        Ok(c) => c,
+    let (out, s) = run_gpu_stepper(prep, true, opts)?;
+    Some((out, s.mapping().0))
+}
+
+/// The GPU context; `None` (with a loud message) where there is no adapter, unless
+/// GALE_REQUIRE_GPU is set, in which case a missing adapter fails the test.
+pub fn gpu_context() -> Option<GpuContext> {
+    match GpuContext::new() {
+        Ok(c) => Some(c),
         Err(e) if gpu_required() => {
             panic!("GALE_REQUIRE_GPU is set but no GPU adapter is available: {e}")
         }
         Err(e) => {
-            eprintln!("\n*** SKIPPING GPU TEST: {e} ***\n");
-            return None;
+            eprintln!(
+                "\n*** SKIPPING GPU TEST: {e} (set GALE_REQUIRE_GPU=1 to make this a failure) ***\n"
+            );
+            None
         }
-    };
-    let mut s = GpuStepper::with_options(
-        ctx,
-        &prep.model,
-        &prep.inputs,
-        &prep.initial,
-        &prep.initial_aero,
-        opts,
-    )
-    .expect("GPU set-up");
+    }
+}
+
+/// Runs a prepared ensemble on a GPU stepper laid out by `opts` (one GPU run at a time); the
+/// output and the stepper after the run. `None` as [`run_gpu`].
+pub fn run_gpu_stepper(
+    prep: &Prepared,
+    capture: bool,
+    opts: GpuOptions,
+) -> Option<(RunOutput, GpuStepper)> {
+    let _one_at_a_time = GPU_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let ctx = gpu_context()?;
+    let mut s = GpuStepper::for_prepared(ctx, prep, opts).expect("GPU set-up");
     let opts = RunOptions {
-        capture: true,
+        capture,
         ..RunOptions::default()
     };
     let out = run(prep, &mut s, opts, &mut |_| {}).expect("GPU run");
-    Some((out, s.mapping().0))
+    Some((out, s))
 }
 
 /// Prepares an inline spec.
