@@ -328,10 +328,14 @@ impl GpuStepper {
         let built = ctx.scoped("pipeline creation", || {
             let layout = super::mapping::bind_group_layout(&ctx, counted);
             let per_instance = super::mapping::pipeline(&ctx, &layout, "step", module, "main");
+            // Where the mapping is to be measured, a device that cannot build the workgroup
+            // stage still runs with one invocation per instance.
             let per_workgroup = (mapping != Mapping::PerInstance).then(|| {
-                let source = super::shaders::step_wg_source();
-                let source = wgpu::ShaderSource::Wgsl(source.into());
-                super::mapping::pipeline(&ctx, &layout, "step_wg", source, "main_wg")
+                ctx.scoped("workgroup-per-instance pipeline", || {
+                    let source = super::shaders::step_wg_source();
+                    let source = wgpu::ShaderSource::Wgsl(source.into());
+                    super::mapping::pipeline(&ctx, &layout, "step_wg", source, "main_wg")
+                })
             });
             let copy = wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST;
             let params = storage(&ctx, "params", bytemuck::bytes_of(&model.params), copy);
@@ -408,6 +412,18 @@ impl GpuStepper {
             (per_instance, per_workgroup, staging, chunks)
         })?;
         let (per_instance, per_workgroup, staging, chunks) = built;
+        let (per_workgroup, mapping) = match per_workgroup {
+            Some(Ok(pl)) => (Some(pl), mapping),
+            Some(Err(e)) if mapping == Mapping::PerWorkgroup => return Err(e),
+            Some(Err(_)) => (None, Mapping::PerInstance),
+            None => (None, mapping),
+        };
+        let mut chunks = chunks;
+        if mapping != Mapping::Measure {
+            for c in &mut chunks {
+                c.initial = None;
+            }
+        }
         let mut max_steps = max_steps_per_dispatch(software, &model.params);
         if counted {
             // The instrumented kernel's private counters are u32 per dispatch.
