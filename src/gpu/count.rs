@@ -1,12 +1,13 @@
 //! Operation counts of the step kernel, counted from the kernel itself.
 //!
-//! The WGSL module is instrumented in naga's IR: after every `Emit` of a block, each function
-//! adds to per-invocation counters what the emitted expressions compute, and after every
-//! store to a storage buffer what it writes. Run on any adapter, the instrumented kernel
-//! computes the same outputs as the plain one (the counters are integers beside the
-//! physics) and leaves in a buffer, per instance, the floating-point operations it executed
-//! and the bytes it loaded from and stored to storage and uniform buffers. The counts are
-//! dynamic: they follow the branches and loop trips each instance really took.
+//! The WGSL module is instrumented in naga's IR: every straight-line run of statements (up to
+//! a branch, loop, nested block, return, break or continue) adds to per-invocation counters
+//! what its expressions compute and what its loads and stores move. Run on any adapter, the
+//! instrumented kernel computes the same outputs as the plain one (the counters are integers
+//! beside the physics; `tests/op_counts.rs` checks the bits) and leaves in a buffer, per
+//! instance, the floating-point operations it executed and the bytes it loaded from and
+//! stored to storage and uniform buffers, as 64-bit totals over the dispatches. The counts
+//! are dynamic: they follow the branches and loop trips each instance really took.
 //!
 //! What is counted:
 //! - **flops**: each f32 add, subtract, multiply, divide and remainder, per vector
@@ -16,8 +17,9 @@
 //!   again under **special**. Negation, `abs`, `min`, `max`, `clamp`, `floor`, `sign`,
 //!   comparisons, selections and conversions count nothing.
 //! - **bytes read**: the size of the value of every load through a pointer into a storage or
-//!   uniform buffer. Caches decide how much of that reaches memory; this is what the kernel
-//!   asks for.
+//!   uniform buffer, apart for the buffers all instances share ([`PER_INSTANCE`] names the
+//!   others). Caches decide how much of that reaches memory; this is what the kernel asks
+//!   for.
 //! - **bytes written**: the size of every value stored into a storage buffer.
 //!
 //! Function-local and private variables are registers or scratch to the compiler and are not
@@ -113,9 +115,10 @@ pub fn counted_step_module() -> Result<Module, GpuError> {
     instrument(&super::shaders::step_source())
 }
 
-/// Instruments a stage whose entry point is written as [`ENTRY`]
-/// and which declares `disp` (with `n_instances`) and `WORKGROUP_SIZE`, as
-/// `shaders/step.wgsl` does; binding 10 of group 0 must be free. The result is validated.
+/// Instruments a stage whose entry point is `main(gid, nwg)` with `@workgroup_size(64)`,
+/// written on two lines exactly as in `shaders/step.wgsl`, and which declares `disp` (with
+/// `n_instances`) and `WORKGROUP_SIZE`; binding 10 of group 0 must be free. The result is
+/// validated.
 pub fn instrument(source: &str) -> Result<Module, GpuError> {
     let bad = |m: String| GpuError::Unsupported(format!("operation counting: {m}"));
     if source.matches(ENTRY).count() != 1 {

@@ -2,6 +2,7 @@
 //! ensembles on it.
 
 pub mod count;
+pub mod limits;
 pub mod mapping;
 pub mod shaders;
 pub mod step;
