@@ -135,8 +135,8 @@ pub fn run_bench(args: &Args) -> Result<()> {
         "blades": args.blades,
         "wall_s": out.wall_s,
         "wait_s": out.wait_s,
-        "host_s": out.host_s,
-        "instance_steps_per_s": instance_steps / out.wall_s,
+        "host_s": out.host_s(),
+        "instance_steps_per_s": rate,
         "sim_s_per_wall_s": out.sim_s / out.wall_s,
         "blade_element_stages_per_s": element_stages / out.wall_s,
         "flops_per_instance_step": counted.as_ref().map(|c| c.flops),
@@ -177,9 +177,11 @@ pub fn run_bench(args: &Args) -> Result<()> {
             }
             println!(
                 "wall time          {:.3} s ({:.3} s waiting on the stepper, {:.3} s host work)",
-                out.wall_s, out.wait_s, out.host_s
+                out.wall_s,
+                out.wait_s,
+                out.host_s()
             );
-            println!("instance-steps/s   {:.0}", instance_steps / out.wall_s);
+            println!("instance-steps/s   {rate:.0}");
             println!("simulated s/s      {:.1}", out.sim_s / out.wall_s);
             println!("element-stages/s   {:.3e}", element_stages / out.wall_s);
             println!(

@@ -377,13 +377,18 @@ pub struct RunOutput {
     /// in flight this is time the CPU had nothing to do; where it is near zero while the
     /// host work below is large, the GPU waited on the CPU instead.
     pub wait_s: f64,
-    /// Wall time of the host work between collections (s): turbulence slices read and
-    /// uploaded, steps submitted, samples fed to the statistics and rainflow counts. On the
-    /// CPU stepper the stepping itself is in `submit` and counted here.
-    pub host_s: f64,
     /// With [`RunOptions::capture`] or [`RunOptions::capture_cases`]: every analysed sample,
     /// `[case][sample][channel]` (empty for cases not captured).
     pub timeseries: Option<Vec<Vec<f32>>>,
+}
+
+impl RunOutput {
+    /// Wall time of the host work between collections (s): turbulence slices read and
+    /// uploaded, steps submitted, samples fed to the statistics and rainflow counts. On the
+    /// CPU stepper the stepping itself is in `submit` and counted here.
+    pub fn host_s(&self) -> f64 {
+        self.wall_s - self.wait_s
+    }
 }
 
 /// Options of a run.
@@ -570,7 +575,6 @@ pub fn run(
         wall_s,
         sim_s: n as f64 * total as f64 * prep.spec.dt_s,
         wait_s,
-        host_s: wall_s - wait_s,
         timeseries: series,
     })
 }

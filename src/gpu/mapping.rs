@@ -39,7 +39,7 @@ pub enum Mapping {
 }
 
 impl Mapping {
-    /// Words for outputs.
+    /// The mapping in words, as `gale bench` prints it.
     pub fn describe(self) -> &'static str {
         match self {
             Mapping::Auto => "chosen by the adapter",

@@ -111,6 +111,13 @@ struct Chunk {
     counters: Option<wgpu::Buffer>,
 }
 
+impl Chunk {
+    /// Bytes of this chunk's outputs of one chunk of steps, at `per_out` floats per instance.
+    fn out_bytes(&self, per_out: usize) -> u64 {
+        self.n as u64 * per_out as u64 * 4
+    }
+}
+
 /// A submitted chunk of steps.
 struct InFlight {
     slot: usize,
@@ -517,7 +524,7 @@ impl GpuStepper {
 
     /// The mapping in use, and the calibration's wall times per instance-step (s) with one
     /// invocation and with one workgroup per instance where it measured them.
-    pub fn mapping(&self) -> (Mapping, Option<(f64, f64)>) {
+    pub fn chosen_mapping(&self) -> (Mapping, Option<(f64, f64)>) {
         (self.mapping, self.measured)
     }
 
@@ -565,7 +572,7 @@ impl GpuStepper {
             }
             if copy {
                 for c in &self.chunks {
-                    let len = c.n as u64 * self.per_out as u64 * 4;
+                    let len = c.out_bytes(self.per_out);
                     enc.copy_buffer_to_buffer(&c.out_buf, 0, &c.out_staging[slot], 0, len);
                 }
             }
@@ -711,7 +718,7 @@ impl Stepper for GpuStepper {
         let mut maps = Vec::new();
         if d.record != 0 {
             for c in &self.chunks {
-                let len = c.n as u64 * self.per_out as u64 * 4;
+                let len = c.out_bytes(self.per_out);
                 let (tx, rx) = mpsc::channel();
                 c.out_staging[slot]
                     .slice(..len)
@@ -747,7 +754,7 @@ impl Stepper for GpuStepper {
             rx.recv()
                 .map_err(|e| read(e.to_string()))?
                 .map_err(|e| read(e.to_string()))?;
-            let len = c.n as u64 * self.per_out as u64 * 4;
+            let len = c.out_bytes(self.per_out);
             let staging = &c.out_staging[f.slot];
             {
                 let view = staging

@@ -65,7 +65,7 @@ pub fn run_gpu_mapped(
     opts: GpuOptions,
 ) -> Option<(RunOutput, gale::gpu::Mapping)> {
     let (out, s) = run_gpu_stepper(prep, true, opts)?;
-    Some((out, s.mapping().0))
+    Some((out, s.chosen_mapping().0))
 }
 
 /// The GPU context; `None` (with a loud message) where there is no adapter, unless
