@@ -1,28 +1,55 @@
-//! Backend selection: `auto` takes a real GPU adapter where there is one and otherwise runs
-//! on the CPU, saying so.
+//! Backend selection: `auto` takes a hardware GPU adapter where there is one and otherwise
+//! runs on the CPU; a software rasteriser (lavapipe, SwiftShader, WARP) is never taken by
+//! `auto`, since gale's own CPU path is many times faster than a GPU kernel emulated on the
+//! same cores. One line says which adapter was chosen and why the others were passed over.
 
 use crate::ensemble::{CpuStepper, Prepared, RunError, Stepper};
+use crate::gpu::adapter::DevicePick;
 use crate::gpu::{GpuContext, GpuOptions, GpuStepper, Mapping};
 
 /// Which backend the user asked for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum BackendChoice {
-    /// A GPU adapter if one is found, else the CPU.
+    /// A hardware GPU adapter if one is found, else the CPU (never a software rasteriser).
     Auto,
-    /// The GPU; an error if there is none.
+    /// A GPU adapter, a software rasteriser such as lavapipe included; an error if there is
+    /// none.
     Gpu,
     /// The CPU (rayon).
     Cpu,
 }
 
-/// Builds the stepper for a prepared ensemble. With `Auto`, a missing GPU is reported through
-/// `note` and the CPU is used.
+/// The `--backend` and `--device` options every command that steps a turbine takes.
+#[derive(Clone, Debug, clap::Args)]
+pub struct BackendArgs {
+    /// Where to run: `auto` takes a hardware GPU and otherwise the CPU; `gpu` takes any GPU
+    /// adapter, software ones included.
+    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
+    pub backend: BackendChoice,
+    /// The GPU adapter, by its index in the listing gale prints or by a part of its name
+    /// (case-insensitive); with `auto` a named adapter is taken even if it is software.
+    #[arg(long, value_name = "NAME|INDEX")]
+    pub device: Option<String>,
+}
+
+impl BackendArgs {
+    /// `--backend` alone, no `--device`.
+    pub fn of(backend: BackendChoice) -> BackendArgs {
+        BackendArgs {
+            backend,
+            device: None,
+        }
+    }
+}
+
+/// Builds the stepper for a prepared ensemble. The choice of adapter, and a fall-back to the
+/// CPU, are reported through `note`.
 pub fn make_stepper(
     choice: BackendChoice,
     prep: &Prepared,
     note: &mut dyn FnMut(&str),
 ) -> Result<Box<dyn Stepper>, RunError> {
-    make_stepper_mapped(choice, prep, note, Mapping::Auto)
+    make_stepper_on(&BackendArgs::of(choice), prep, note, Mapping::Auto)
 }
 
 /// [`make_stepper`] with the GPU's instance-to-invocation mapping `mapping`.
@@ -32,6 +59,17 @@ pub fn make_stepper_mapped(
     note: &mut dyn FnMut(&str),
     mapping: Mapping,
 ) -> Result<Box<dyn Stepper>, RunError> {
+    make_stepper_on(&BackendArgs::of(choice), prep, note, mapping)
+}
+
+/// [`make_stepper_mapped`] with `--device`.
+pub fn make_stepper_on(
+    args: &BackendArgs,
+    prep: &Prepared,
+    note: &mut dyn FnMut(&str),
+    mapping: Mapping,
+) -> Result<Box<dyn Stepper>, RunError> {
+    let choice = args.backend;
     let cpu = || {
         Box::new(CpuStepper::new(
             prep.model.clone(),
@@ -41,6 +79,11 @@ pub fn make_stepper_mapped(
         )) as Box<dyn Stepper>
     };
     if choice == BackendChoice::Cpu {
+        if args.device.is_some() {
+            return Err(RunError::Gpu(
+                "--device names a GPU adapter, but --backend cpu runs on the CPU".into(),
+            ));
+        }
         return Ok(cpu());
     }
     if prep.model.fem_tower.is_some() {
@@ -52,16 +95,38 @@ pub fn make_stepper_mapped(
         note("the FEM tower (model.tower = \"fem\") runs on the CPU only; running on the CPU");
         return Ok(cpu());
     }
-    match GpuContext::new().and_then(|ctx| {
-        let opts = GpuOptions {
-            mapping,
-            ..GpuOptions::default()
-        };
-        GpuStepper::for_prepared(ctx, prep, opts)
-    }) {
-        Ok(g) => Ok(Box::new(g)),
+    let pick = args.device.as_deref().map(DevicePick::parse);
+    let opened = match GpuContext::open(pick.as_ref(), choice == BackendChoice::Gpu) {
+        Ok(o) => o,
+        // A named adapter that does not exist is an error whatever the backend.
+        Err(e) if pick.is_some() => return Err(RunError::Gpu(e.to_string())),
         Err(e) if choice == BackendChoice::Auto => {
             note(&format!("no usable GPU ({e}); running on the CPU"));
+            return Ok(cpu());
+        }
+        Err(e) => return Err(RunError::Gpu(e.to_string())),
+    };
+    let Some(ctx) = opened.context else {
+        if choice == BackendChoice::Auto {
+            note(&format!("{}; running on the CPU", opened.report));
+            return Ok(cpu());
+        }
+        return Err(RunError::Gpu(opened.report));
+    };
+    let opts = GpuOptions {
+        mapping,
+        ..GpuOptions::default()
+    };
+    match GpuStepper::for_prepared(ctx, prep, opts) {
+        Ok(g) => {
+            note(&opened.report);
+            Ok(Box::new(g))
+        }
+        Err(e) if choice == BackendChoice::Auto && pick.is_none() => {
+            note(&format!(
+                "{}, but it cannot run the kernels ({e}); running on the CPU",
+                opened.report
+            ));
             Ok(cpu())
         }
         Err(e) => Err(RunError::Gpu(e.to_string())),

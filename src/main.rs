@@ -42,7 +42,21 @@ enum Command {
     Bench(cli::bench::Args),
 }
 
+/// Where `XDG_RUNTIME_DIR` is unset, Mesa's Vulkan drivers print "error: XDG_RUNTIME_DIR is
+/// invalid or not set in the environment." on every start; point it at a private directory
+/// first, as `.ci/run` does.
+fn quiet_mesa() {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|v| !v.is_empty()) {
+        return;
+    }
+    if let Some(dir) = gale::gpu::adapter::private_runtime_dir() {
+        // SAFETY: called first thing in `main`, before any other thread exists.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", dir) };
+    }
+}
+
 fn main() -> Result<()> {
+    quiet_mesa();
     let cli = Cli::parse();
     match cli.command {
         Command::Run(args) => cli::run::run(&args),

@@ -3,7 +3,7 @@
 
 use anyhow::{Result, bail};
 
-use gale::backend::{BackendChoice, make_stepper_mapped};
+use gale::backend::{BackendArgs, make_stepper_on};
 use gale::ensemble::{RunOptions, Spec, prepare, run};
 
 /// Output format of `gale bench`.
@@ -18,9 +18,8 @@ pub enum Format {
 /// Arguments of `gale bench`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Where to run.
-    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
-    pub backend: BackendChoice,
+    #[command(flatten)]
+    pub backend: BackendArgs,
     /// Instances stepped together (wind speeds spread over 5–24 m/s) (-).
     #[arg(long, default_value_t = 64)]
     pub instances: usize,
@@ -89,7 +88,7 @@ pub fn run_bench(args: &Args) -> Result<()> {
     let spec = bench_spec(args, args.steps, dt)?;
     let prep = prepare(&spec, "<gale bench>")?;
     let mut note = |m: &str| eprintln!("gale: {m}");
-    let mut stepper = make_stepper_mapped(args.backend, &prep, &mut note, args.mapping)?;
+    let mut stepper = make_stepper_on(&args.backend, &prep, &mut note, args.mapping)?;
     let out = run(&prep, stepper.as_mut(), RunOptions::default(), &mut |_| {})?;
     let instance_steps = out.steps as f64 * prep.cases.len() as f64;
     let p = &prep.model.params;

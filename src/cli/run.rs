@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use anyhow::Result;
 
-use gale::backend::{BackendChoice, make_stepper};
+use gale::backend::{BackendArgs, make_stepper_on};
 use gale::ensemble::Spec;
 use gale::ensemble::sweep::{Shard, SweepOptions, SweepProgress, merge, run_sweep};
 use gale::io::summary::Summary;
@@ -16,9 +16,8 @@ use gale::io::summary::Summary;
 pub struct Args {
     /// Ensemble spec (TOML); default: the built-in ensembles/quick.toml.
     pub spec: Option<PathBuf>,
-    /// Where to run.
-    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
-    pub backend: BackendChoice,
+    #[command(flatten)]
+    pub backend: BackendArgs,
     /// Output directory; a directory holding an unfinished run of the same spec is resumed.
     #[arg(long, default_value = "gale-out")]
     pub out: PathBuf,
@@ -71,9 +70,21 @@ pub fn run(args: &Args) -> Result<()> {
     let quiet = args.quiet;
     let mut last = Instant::now() - std::time::Duration::from_secs(10);
     let mut announced = false;
-    let backend = args.backend;
+    let backend = args.backend.clone();
     let mut make = |prep: &gale::ensemble::Prepared| {
-        let s = make_stepper(backend, prep, &mut |m| eprintln!("gale: {m}"))?;
+        // A stepper is made for every batch; the adapter choice is said once.
+        let mut notes = Vec::new();
+        let s = make_stepper_on(
+            &backend,
+            prep,
+            &mut |m| notes.push(m.to_string()),
+            gale::gpu::Mapping::Auto,
+        )?;
+        if !announced {
+            for m in &notes {
+                eprintln!("gale: {m}");
+            }
+        }
         if !announced && !quiet {
             eprintln!(
                 "gale: `{}` on {} ({}), {} steps of {} s per case",
@@ -83,8 +94,8 @@ pub fn run(args: &Args) -> Result<()> {
                 prep.spec.transient_steps() + prep.spec.analysed_steps(),
                 prep.spec.dt_s
             );
-            announced = true;
         }
+        announced = true;
         Ok(s)
     };
     let mut progress = |p: SweepProgress| {

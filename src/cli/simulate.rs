@@ -6,9 +6,9 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 
-use gale::backend::{BackendChoice, make_stepper};
+use gale::backend::{BackendArgs, make_stepper_on};
+use gale::ensemble::spec::TimeseriesFormat;
 use gale::ensemble::{RunOptions, RunOutput, Spec, prepare, run};
-use gale::io::timeseries;
 use gale::io::write_atomic;
 use gale::model::channels::CHANNELS;
 
@@ -52,10 +52,10 @@ pub struct SimulateArgs {
     /// Modes of the modal tower (-), 1..6.
     #[arg(long, default_value_t = 5)]
     pub tower_modes: usize,
-    /// Where to run.
-    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
-    pub backend: BackendChoice,
-    /// Output: CSV (`Time` then every channel), or OpenFAST text output if it ends in `.out`.
+    #[command(flatten)]
+    pub backend: BackendArgs,
+    /// Output: CSV (`Time` then every channel), OpenFAST text output if it ends in `.out`,
+    /// OpenFAST binary output (file format 4) if it ends in `.outb`.
     #[arg(long, default_value = "simulate.csv")]
     pub out: PathBuf,
 }
@@ -75,9 +75,8 @@ pub struct SteadyArgs {
     /// Turbine: `nrel5mw` or the path of a turbine.toml.
     #[arg(long, default_value = "nrel5mw")]
     pub turbine: String,
-    /// Where to run.
-    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
-    pub backend: BackendChoice,
+    #[command(flatten)]
+    pub backend: BackendArgs,
     /// Output CSV: `wind_speed` then the mean of every channel; standard output if absent.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -87,10 +86,10 @@ fn toml_str(s: &str) -> String {
     format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
 }
 
-fn execute(spec: &Spec, backend: BackendChoice, capture: bool) -> Result<RunOutput> {
+fn execute(spec: &Spec, backend: &BackendArgs, capture: bool) -> Result<RunOutput> {
     let prep = prepare(spec, "<command line>")?;
     let mut note = |m: &str| eprintln!("gale: {m}");
-    let mut stepper = make_stepper(backend, &prep, &mut note)?;
+    let mut stepper = make_stepper_on(backend, &prep, &mut note, gale::gpu::Mapping::Auto)?;
     let total = prep.cases.len();
     let mut last = std::time::Instant::now();
     let out = run(
@@ -156,18 +155,18 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
         );
     }
     let spec = Spec::parse(&text, "<gale simulate>")?;
-    let out = execute(&spec, args.backend, true)?;
+    let out = execute(&spec, &args.backend, true)?;
     let samples = &out.timeseries.as_ref().context("no time series captured")?[0];
     let n = CHANNELS.len();
     let (time, rows) = gale::ensemble::sweep::sample_table(&spec, samples);
-    let names: Vec<&str> = CHANNELS.iter().map(|c| c.name).collect();
-    let units: Vec<&str> = CHANNELS.iter().map(|c| c.units).collect();
-    let bytes = if args.out.extension().is_some_and(|e| e == "out") {
-        let desc = format!("gale simulate, {} m/s", args.wind);
-        timeseries::to_out(&desc, &names, &units, &time, &rows)
-    } else {
-        timeseries::to_csv(&names, &time, &rows)?
+    let format = match args.out.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("out") => TimeseriesFormat::Out,
+        Some(e) if e.eq_ignore_ascii_case("outb") => TimeseriesFormat::Outb,
+        _ => TimeseriesFormat::Csv,
     };
+    let desc = format!("gale simulate, {} m/s", args.wind);
+    let bytes = gale::ensemble::sweep::timeseries_bytes(format, &desc, &time, &rows)
+        .with_context(|| format!("writing {}", args.out.display()))?;
     write_atomic(&args.out, &bytes).with_context(|| format!("writing {}", args.out.display()))?;
     eprintln!(
         "gale: wrote {} ({} samples of {} channels, {:.1} simulated s per wall-clock s on {})",
@@ -203,7 +202,7 @@ pub fn steady(args: &SteadyArgs) -> Result<()> {
         args.settle
     );
     let spec = Spec::parse(&text, "<gale steady>")?;
-    let out = execute(&spec, args.backend, false)?;
+    let out = execute(&spec, &args.backend, false)?;
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["wind_speed".to_string()];
     header.extend(CHANNELS.iter().map(|c| c.name.to_string()));

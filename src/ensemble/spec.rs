@@ -253,9 +253,49 @@ pub struct Spec {
     /// Aerodynamic corrections and steady inflow.
     #[serde(default)]
     pub aero: super::aero::AeroSpec,
-    /// Case ids whose analysed time series are written (CSV and OpenFAST `.out`).
+    /// Case ids whose analysed time series are written (in the formats of
+    /// `timeseries_format`).
     #[serde(default)]
     pub timeseries: Vec<String>,
+    /// Formats of those time series: `csv`, `out` (OpenFAST text) and `outb` (OpenFAST
+    /// binary); `["csv", "out"]` where absent. Left out of the spec's hash while it is the
+    /// default, so directories written before it existed still resume.
+    #[serde(
+        default = "default_timeseries_format",
+        skip_serializing_if = "is_default_timeseries_format"
+    )]
+    pub timeseries_format: Vec<TimeseriesFormat>,
+}
+
+/// A format that a spec's time series are written in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TimeseriesFormat {
+    /// `timeseries/<case>.csv`: one header row, for pandas.
+    Csv,
+    /// `timeseries/<case>.out`: OpenFAST text output.
+    Out,
+    /// `timeseries/<case>.outb`: OpenFAST binary output (file format 4).
+    Outb,
+}
+
+impl TimeseriesFormat {
+    /// The file extension.
+    pub fn extension(self) -> &'static str {
+        match self {
+            TimeseriesFormat::Csv => "csv",
+            TimeseriesFormat::Out => "out",
+            TimeseriesFormat::Outb => "outb",
+        }
+    }
+}
+
+fn default_timeseries_format() -> Vec<TimeseriesFormat> {
+    vec![TimeseriesFormat::Csv, TimeseriesFormat::Out]
+}
+
+fn is_default_timeseries_format(v: &[TimeseriesFormat]) -> bool {
+    v == default_timeseries_format().as_slice()
 }
 
 fn default_wind_class() -> String {
@@ -356,6 +396,12 @@ impl Spec {
             message,
         };
         self.wind_speed_list(origin)?;
+        if !self.timeseries.is_empty() && self.timeseries_format.is_empty() {
+            return Err(bad(
+                "timeseries_format",
+                "at least one of \"csv\", \"out\", \"outb\" is needed to write the listed time series".into(),
+            ));
+        }
         if self.seeds == 0 {
             return Err(bad(
                 "seeds",

@@ -15,9 +15,9 @@ use serde::{Deserialize, Serialize};
 use super::aggregate::{Aggregate, aggregate};
 use super::record::CaseRecord;
 use super::runner::{Prepared, Progress, RunError, RunOptions, Stepper, prepare, run};
-use super::spec::Spec;
+use super::spec::{Spec, TimeseriesFormat};
 use crate::io::summary::{Summary, channel_info};
-use crate::io::{cases_csv, results, timeseries, write_atomic};
+use crate::io::{cases_csv, openfast, results, timeseries, write_atomic};
 use crate::model::channels::CHANNELS;
 
 /// Errors of a sweep.
@@ -416,20 +416,33 @@ pub fn sample_table(spec: &Spec, samples: &[f32]) -> (Vec<f64>, Vec<Vec<f64>>) {
 
 fn write_timeseries(dir: &Path, spec: &Spec, id: &str, samples: &[f32]) -> Result<(), SweepError> {
     let (time, rows) = sample_table(spec, samples);
-    let names: Vec<&str> = CHANNELS.iter().map(|c| c.name).collect();
-    let units: Vec<&str> = CHANNELS.iter().map(|c| c.units).collect();
     let ts_dir = dir.join("timeseries");
     std::fs::create_dir_all(&ts_dir).map_err(|e| file_err(&ts_dir, e))?;
-    let csv_path = ts_dir.join(format!("{id}.csv"));
-    let csv = timeseries::to_csv(&names, &time, &rows).map_err(|e| file_err(&csv_path, e))?;
-    write_atomic(&csv_path, &csv).map_err(|e| file_err(&csv_path, e))?;
-    let out_path = ts_dir.join(format!("{id}.out"));
     let desc = format!("gale sweep `{}`, case {id}", spec.name);
-    write_atomic(
-        &out_path,
-        &timeseries::to_out(&desc, &names, &units, &time, &rows),
-    )
-    .map_err(|e| file_err(&out_path, e))
+    for &format in &spec.timeseries_format {
+        let path = ts_dir.join(format!("{id}.{}", format.extension()));
+        let bytes =
+            timeseries_bytes(format, &desc, &time, &rows).map_err(|e| file_err(&path, e))?;
+        write_atomic(&path, &bytes).map_err(|e| file_err(&path, e))?;
+    }
+    Ok(())
+}
+
+/// Every channel's samples at `time` in `format`, described by `description`.
+pub fn timeseries_bytes(
+    format: TimeseriesFormat,
+    description: &str,
+    time: &[f64],
+    rows: &[Vec<f64>],
+) -> Result<Vec<u8>, std::io::Error> {
+    let names: Vec<&str> = CHANNELS.iter().map(|c| c.name).collect();
+    let units: Vec<&str> = CHANNELS.iter().map(|c| c.units).collect();
+    Ok(match format {
+        TimeseriesFormat::Csv => timeseries::to_csv(&names, time, rows)?,
+        TimeseriesFormat::Out => openfast::to_out(description, &names, &units, time, rows),
+        TimeseriesFormat::Outb => openfast::to_outb(description, &names, &units, time, rows)
+            .map_err(std::io::Error::other)?,
+    })
 }
 
 fn write_outputs(

@@ -96,7 +96,8 @@ pub fn bind_group_layout(ctx: &GpuContext, counted: bool) -> wgpu::BindGroupLayo
         })
 }
 
-/// A compute pipeline of `source` at entry point `entry` with the shared layout.
+/// A compute pipeline of `source` at entry point `entry` with the shared layout, through the
+/// context's pipeline cache where it has one (written back to disk after each pipeline).
 pub fn pipeline(
     ctx: &GpuContext,
     layout: &wgpu::BindGroupLayout,
@@ -117,13 +118,19 @@ pub fn pipeline(
             bind_group_layouts: &[Some(layout)],
             immediate_size: 0,
         });
-    ctx.device
+    let pipeline = ctx
+        .device
         .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some(label),
             layout: Some(&pl),
             module: &module,
             entry_point: Some(entry),
             compilation_options: Default::default(),
-            cache: None,
-        })
+            cache: ctx.cache.as_ref().map(|c| &c.cache),
+        });
+    // The cache is a convenience: a run goes on whether or not it can be written.
+    if let Some(c) = &ctx.cache {
+        let _ = c.save();
+    }
+    pipeline
 }

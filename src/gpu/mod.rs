@@ -1,6 +1,8 @@
 //! GPU set-up: instance, adapter and device through wgpu, and the pipelines that step
 //! ensembles on it.
 
+pub mod adapter;
+pub mod cache;
 pub mod count;
 pub mod limits;
 pub mod mapping;
@@ -52,38 +54,99 @@ pub struct GpuContext {
     pub queue: wgpu::Queue,
     /// What the adapter says of itself.
     pub info: wgpu::AdapterInfo,
+    /// The pipeline cache on disk, where the adapter supports one.
+    pub cache: Option<cache::DiskCache>,
+}
+
+/// An adapter opened by [`GpuContext::open`], with the line that says why.
+pub struct Opened {
+    /// The context; `None` where no adapter qualifies (the caller runs on the CPU).
+    pub context: Option<GpuContext>,
+    /// One line: the adapter chosen, or none, and why each other adapter was passed over.
+    pub report: String,
 }
 
 impl GpuContext {
-    /// Opens the first high-performance Vulkan, Metal or DX12 adapter, with the adapter's
-    /// own limits (the defaults are lower than what compute needs). GL is never taken: with
-    /// default backends wgpu silently falls back to a GL software adapter where Vulkan is
-    /// missing.
+    /// Opens the best Vulkan, Metal or DX12 adapter, software rasterisers included (tests and
+    /// `--backend gpu` use lavapipe on purpose), with the adapter's own limits (the defaults
+    /// are lower than what compute needs); an error where there is none.
     pub fn new() -> Result<GpuContext, GpuError> {
-        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
-        desc.backends = wgpu::Backends::VULKAN | wgpu::Backends::METAL | wgpu::Backends::DX12;
-        let instance = wgpu::Instance::new(desc);
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::HighPerformance,
-            force_fallback_adapter: false,
-            compatible_surface: None,
-            apply_limit_buckets: false,
-        }))
-        .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
+        let opened = Self::open(None, true)?;
+        opened
+            .context
+            .ok_or_else(|| GpuError::NoAdapter(opened.report))
+    }
+
+    /// Opens the adapter [`adapter::choose`] picks among all listed ones: `pick` is the
+    /// user's `--device`; `allow_software` lets a software rasteriser be chosen without one.
+    pub fn open(
+        pick: Option<&adapter::DevicePick>,
+        allow_software: bool,
+    ) -> Result<Opened, GpuError> {
+        let instance = adapter::instance();
+        let adapters = adapter::list(&instance);
+        let summaries: Vec<adapter::AdapterSummary> = adapters
+            .iter()
+            .map(|a| adapter::AdapterSummary::of(&a.get_info()))
+            .collect();
+        let choice =
+            adapter::choose(&summaries, pick, allow_software).map_err(GpuError::NoAdapter)?;
+        let passed = if choice.passed_over.is_empty() {
+            String::new()
+        } else {
+            format!("; passed over {}", choice.passed_over.join("; "))
+        };
+        let Some(i) = choice.chosen else {
+            let report = if summaries.is_empty() {
+                "no Vulkan, Metal or DX12 adapter".to_string()
+            } else {
+                "no hardware GPU adapter".to_string()
+            };
+            return Ok(Opened {
+                context: None,
+                report: report + &passed,
+            });
+        };
+        let adapter = &adapters[i];
         let info = adapter.get_info();
+        let context = Self::on_adapter(adapter, info)?;
+        let report = format!("GPU adapter [{i}] {} chosen{passed}", context.device_name());
+        Ok(Opened {
+            context: Some(context),
+            report,
+        })
+    }
+
+    fn on_adapter(
+        adapter: &wgpu::Adapter,
+        info: wgpu::AdapterInfo,
+    ) -> Result<GpuContext, GpuError> {
+        let cacheable =
+            cache::enabled() && adapter.features().contains(wgpu::Features::PIPELINE_CACHE);
+        let required_features = if cacheable {
+            wgpu::Features::PIPELINE_CACHE
+        } else {
+            wgpu::Features::empty()
+        };
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("gale"),
-            required_features: wgpu::Features::empty(),
+            required_features,
             required_limits: adapter.limits(),
             experimental_features: wgpu::ExperimentalFeatures::disabled(),
             memory_hints: wgpu::MemoryHints::Performance,
             trace: wgpu::Trace::Off,
         }))
         .map_err(|e| GpuError::Device(e.to_string()))?;
+        let cache = if cacheable {
+            cache::DiskCache::open(&device, &info)
+        } else {
+            None
+        };
         Ok(GpuContext {
             device,
             queue,
             info,
+            cache,
         })
     }
 

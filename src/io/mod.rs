@@ -1,8 +1,9 @@
-//! Inputs and outputs: `cases.csv`, `summary.json` (written atomically), and time-series
-//! readers for post-processing (CSV, OpenFAST `.out` and `.outb`).
+//! Inputs and outputs: `cases.csv`, `summary.json` (written atomically), time-series
+//! readers for post-processing (CSV, OpenFAST `.out` and `.outb`) and OpenFAST's writers.
 
 pub mod atomic;
 pub mod cases_csv;
+pub mod openfast;
 pub mod results;
 pub mod summary;
 pub mod timeseries;
