@@ -55,8 +55,9 @@ fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 34>, 
     outputs[base + 21u] = root[2].y * 0.001;
     let cp = cos(s.pitch);
     let sp = sin(s.pitch);
-    outputs[base + 22u] = (root[0].x * cp + root[0].y * sp) * 0.001;
-    outputs[base + 23u] = (-root[0].x * sp + root[0].y * cp) * 0.001;
+    // ElastoDyn's b frame is the c frame turned by the pitch (see src/kernel/step.rs).
+    outputs[base + 22u] = (root[0].x * cp - root[0].y * sp) * 0.001;
+    outputs[base + 23u] = (root[0].x * sp + root[0].y * cp) * 0.001;
     let tip = tip_deflection(p, ev, y, 0u);
     outputs[base + 24u] = tip.x;
     outputs[base + 25u] = tip.y;

@@ -72,9 +72,7 @@ impl GpuContext {
     /// are lower than what compute needs); an error where there is none.
     pub fn new() -> Result<GpuContext, GpuError> {
         let opened = Self::open(None, true)?;
-        opened
-            .context
-            .ok_or_else(|| GpuError::NoAdapter(opened.report))
+        opened.context.ok_or(GpuError::NoAdapter(opened.report))
     }
 
     /// Opens the adapter [`adapter::choose`] picks among all listed ones: `pick` is the

@@ -68,8 +68,10 @@ pub fn write_sample(
     out[base + 21] = root[2][1] * 0.001;
     let cp = s.pitch.cos();
     let sp = s.pitch.sin();
-    out[base + 22] = (root[0][0] * cp + root[0][1] * sp) * 0.001;
-    out[base + 23] = (-root[0][0] * sp + root[0][1] * cp) * 0.001;
+    // ElastoDyn's b frame is the c frame turned by the pitch about the pitch axis:
+    // Mxc = Mxb cos θ + Myb sin θ and Myc = −Mxb sin θ + Myb cos θ, so
+    out[base + 22] = (root[0][0] * cp - root[0][1] * sp) * 0.001;
+    out[base + 23] = (root[0][0] * sp + root[0][1] * cp) * 0.001;
     let tip = tip_deflection(p, ev, y, 0);
     out[base + 24] = tip[0];
     out[base + 25] = tip[1];

@@ -172,13 +172,13 @@ pub const CHANNELS: [Channel; N_CHANNELS] = [
     Channel {
         name: "RootMxb1",
         units: "kN-m",
-        description: "blade 1 root edgewise moment: RootMxc1 cos(pitch) + RootMyc1 sin(pitch)",
+        description: "blade 1 root edgewise moment in ElastoDyn's b frame (turned with the pitch): RootMxc1 cos(pitch) - RootMyc1 sin(pitch)",
         family: Family::Blade,
     },
     Channel {
         name: "RootMyb1",
         units: "kN-m",
-        description: "blade 1 root flapwise moment: -RootMxc1 sin(pitch) + RootMyc1 cos(pitch)",
+        description: "blade 1 root flapwise moment in ElastoDyn's b frame: RootMxc1 sin(pitch) + RootMyc1 cos(pitch), so that RootMyc1 = -RootMxb1 sin(pitch) + RootMyb1 cos(pitch) as in OpenFAST",
         family: Family::Blade,
     },
     Channel {

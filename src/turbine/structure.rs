@@ -12,7 +12,7 @@ use crate::structure::{BeamProperties, BeamStation};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TableFormat {
-    /// gale's own CSV (header documented in the README).
+    /// gale's own CSV (header documented in docs/model.md).
     Csv,
     /// An OpenFAST ElastoDyn tower or blade file.
     Elastodyn,
