@@ -31,7 +31,7 @@ fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 34>, 
     outputs[base + 2u] = s.gen_tq * gen_speed * p.gen_eff * 0.001;
     outputs[base + 3u] = s.gen_tq * 0.001;
     outputs[base + 4u] = s.pitch * (180.0 / PI);
-    outputs[base + 5u] = ev.loads.thrust * 0.001;
+    outputs[base + 5u] = shaft_thrust(p, ev) * 0.001;
     let flex_torque = dot3(ev.flex_moment, shaft_axis(p));
     outputs[base + 6u] = (ev.loads.torque + flex_torque - p.inertia_rotor * ev.dy[1]) * 0.001;
     var root = array<vec2<f32>, 3>();
@@ -61,6 +61,8 @@ fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 34>, 
     let tip = tip_deflection(p, ev, y, 0u);
     outputs[base + 24u] = tip.x;
     outputs[base + 25u] = tip.y;
+    outputs[base + 26u] = ev.loads.thrust * 0.001;
+    outputs[base + 27u] = ev.loads.torque * 0.001;
 }
 
 fn rk4_stage(dt: f32, stage: u32) -> vec3<f32> {

@@ -316,7 +316,7 @@ fn dynamic_wake_follows_the_filters_after_a_pitch_step() {
     };
     let mut s = initial_state(&m, v, &InitialOverride::default());
     let mut aero = initial_aero(&m, v, &s);
-    let before = channel(&advance(&m, &case, &mut aero, &mut s, 0, 40), "RotThrust");
+    let before = channel(&advance(&m, &case, &mut aero, &mut s, 0, 40), "RtAeroFxh");
     let t_old = before[0] as f64;
     assert!(
         before
@@ -393,7 +393,7 @@ fn dynamic_wake_follows_the_filters_after_a_pitch_step() {
         }
         thrust.extend(channel(
             &advance(&m, &case, &mut aero, &mut s, step, n),
-            "RotThrust",
+            "RtAeroFxh",
         ));
         step += n;
         let t = (step - 40) as f64 * DT;

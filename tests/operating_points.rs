@@ -29,6 +29,15 @@ const OPENFAST: [(f64, f64, f64, f64, f64); 5] = [
     (20.0, 12.1, 17.0944, 5000.0142, 310.4598),
 ];
 
+/// RotThrust − RtAeroFxh in the same file (kN): 93.498 on average over its 93 wind speeds
+/// (2–25 m/s, standard deviation 0.014), the rotor's weight along the shaft tilted 5°: a rotor
+/// of 109,390 kg, which is ElastoDyn's 56,780 kg hub (HubMass) and three blades of 17,536.6 kg
+/// (the r-test blade table's mass density sampled at the midpoints of ElastoDyn's 17 blade
+/// nodes, times AdjBlMs 1.04536; computed from `../shared/nrel5mw/5MW_Baseline/
+/// NRELOffshrBsline5MW_Blade.dat`). gale integrates its blade table by the trapezoid rule,
+/// about 17,604 kg per blade (17,608.8 kg from the same table): +0.20 %. Tolerance 0.5 %.
+const OPENFAST_WEIGHT_ALONG_SHAFT: f64 = 93.498;
+
 #[test]
 fn steady_states_match_openfast_rigid() {
     let prep = common::prepared(
@@ -67,7 +76,7 @@ blades = "rigid"
                 power,
                 if above { 0.005 } else { 0.10 },
             ),
-            ("RotThrust", mean("RotThrust"), thrust, 0.08),
+            ("RtAeroFxh", mean("RtAeroFxh"), thrust, 0.08),
         ];
         for (name, got, want, tol) in checks {
             let rel = (got - want) / want;
@@ -90,6 +99,18 @@ blades = "rigid"
         );
         if (got - pitch).abs() > 1.0 {
             failures.push(format!("{ws} m/s BldPitch1: {got} vs {pitch} deg"));
+        }
+        // RotThrust carries the rotor's weight along the tilted shaft, as ElastoDyn's does.
+        let weight = mean("RotThrust") - mean("RtAeroFxh");
+        let rel = (weight - OPENFAST_WEIGHT_ALONG_SHAFT) / OPENFAST_WEIGHT_ALONG_SHAFT;
+        eprintln!(
+            "{ws:5.1} m/s RotThrust-RtAeroFxh gale {weight:8.3}  OpenFAST {OPENFAST_WEIGHT_ALONG_SHAFT:8.3}  {:+.2} %",
+            100.0 * rel
+        );
+        if rel.abs() > 0.005 {
+            failures.push(format!(
+                "{ws} m/s RotThrust - RtAeroFxh: {weight} vs {OPENFAST_WEIGHT_ALONG_SHAFT} kN"
+            ));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

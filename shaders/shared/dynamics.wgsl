@@ -81,6 +81,18 @@ fn shaft_axis(p: Params) -> vec3<f32> {
     return vec3<f32>(cos(p.tilt), 0.0, -sin(p.tilt));
 }
 
+// The rotor's force on the low-speed shaft along the shaft axis, positive downwind (N):
+// ElastoDyn's RotThrust. Rust twin: kernel::dynamics::shaft_thrust.
+fn shaft_thrust(p: Params, ev: Evaluation) -> f32 {
+    let e = shaft_axis(p);
+    let g = vec3<f32>(0.0, 0.0, -p.gravity);
+    var f = ev.loads.thrust + dot3(ev.flex_force, e);
+    for (var k = 0u; k < 3u; k++) {
+        f += p.rotor_mass * (g[k] - ev.hub_acc[k]) * e[k];
+    }
+    return f;
+}
+
 fn rot(p: Params, i: u32) -> vec3<f32> {
     let m = p.tower_modes[i];
     return vec3<f32>(m.rx, m.ry, m.rz);

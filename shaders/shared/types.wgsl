@@ -8,7 +8,7 @@ const BEM_BISECTIONS: u32 = 6u;
 const BEM_TOL: f32 = 2e-7;
 const BEM_WARM_RAD: f32 = 0.01;
 const NO_HINT: f32 = -4.0;
-const N_CHANNELS: u32 = 26u;
+const N_CHANNELS: u32 = 28u;
 const MAX_TOWER_MODES: u32 = 6u;
 const MAX_DOF: u32 = 8u;
 const MAX_BLADE_MODES: u32 = 3u;
@@ -120,6 +120,7 @@ struct Params {
     blade_s1: f32,
     blade_srs: f32,
     n_blade_modes: u32,
+    rotor_mass: f32,
     tower_modes: array<TowerMode, 6>,
     blade_modes: array<BladeMode, 3>,
     mass0: array<f32, 64>,

@@ -749,6 +749,20 @@ pub fn hub_loads(ev: &Evaluation) -> ([f32; 3], [f32; 3]) {
     (f, m)
 }
 
+/// The rotor's force on the low-speed shaft along the shaft axis, positive downwind (N):
+/// ElastoDyn's `RotThrust` (LSShftFxa). The aerodynamic thrust, the inertial force of the
+/// blades' elastic motion, and the rotor's weight less its inertia as the rotor centre
+/// accelerates (WGSL twin: `shaft_thrust` in `shaders/shared/dynamics.wgsl`).
+pub fn shaft_thrust(p: &Params, ev: &Evaluation) -> f32 {
+    let e = shaft_axis(p);
+    let g = [0.0, 0.0, -p.gravity];
+    let mut f = ev.loads.thrust + dot(ev.flex_force, e);
+    for k in 0..3 {
+        f += p.rotor_mass * (g[k] - ev.hub_acc[k]) * e[k];
+    }
+    f
+}
+
 /// Moments at the yaw bearing `[mx, my]` (N·m, about the tower-top axes x and y): the
 /// aerodynamic loads moved from the rotor centre to the tower top, the weight of the tower-top
 /// body, less its inertial loads and the spin of rotor and generator.

@@ -16,8 +16,8 @@ use super::aero::Buffers;
 use super::aero::dot;
 use super::controller::controller_update;
 use super::dynamics::{
-    Evaluation, N_STATE, blade_root_moments, evaluate, pack, shaft_axis, tip_deflection,
-    tower_base_moments, unpack, yaw_bearing_moments,
+    Evaluation, N_STATE, blade_root_moments, evaluate, pack, shaft_axis, shaft_thrust,
+    tip_deflection, tower_base_moments, unpack, yaw_bearing_moments,
 };
 use super::types::{
     CTRL_BASELINE, CaseInput, Dispatch, InstanceState, MAX_BLADES, N_CHANNELS, Params,
@@ -44,7 +44,7 @@ pub fn write_sample(
     out[base + 2] = s.gen_tq * gen_speed * p.gen_eff * 0.001;
     out[base + 3] = s.gen_tq * 0.001;
     out[base + 4] = s.pitch * (180.0 / PI);
-    out[base + 5] = ev.loads.thrust * 0.001;
+    out[base + 5] = shaft_thrust(p, ev) * 0.001;
     let flex_torque = dot(ev.flex_moment, shaft_axis(p));
     out[base + 6] = (ev.loads.torque + flex_torque - p.inertia_rotor * ev.dy[1]) * 0.001;
     let mut root = [[0.0f32; 2]; MAX_BLADES];
@@ -75,6 +75,8 @@ pub fn write_sample(
     let tip = tip_deflection(p, ev, y, 0);
     out[base + 24] = tip[0];
     out[base + 25] = tip[1];
+    out[base + 26] = ev.loads.thrust * 0.001;
+    out[base + 27] = ev.loads.torque * 0.001;
 }
 
 /// Field time (in slices from the chunk's first slice) at simulation time

@@ -33,7 +33,7 @@ pub const MAX_BLADES: usize = 3;
 /// Most aerodynamic elements per blade.
 pub const MAX_ELEMENTS: usize = 64;
 /// Number of output channels per sample (see `model::channels`).
-pub const N_CHANNELS: usize = 26;
+pub const N_CHANNELS: usize = 28;
 /// Most tower nodes of the tower aerodynamics (shadow diameter and drag).
 pub const MAX_TOWER_NODES: usize = 32;
 /// Aerodynamic states per blade element: the dynamic-wake filter (intermediate and filtered
@@ -255,6 +255,8 @@ pub struct Params {
     pub blade_srs: f32,
     /// Modes per blade, 0 for rigid blades (at most `MAX_BLADE_MODES`).
     pub n_blade_modes: u32,
+    /// Mass of the rotor: hub and blades (kg).
+    pub rotor_mass: f32,
     /// The tower modes.
     pub tower_modes: [TowerMode; MAX_TOWER_MODES],
     /// The modes of one blade (every blade the same).

@@ -70,7 +70,7 @@ pub const CHANNELS: [Channel; N_CHANNELS] = [
     Channel {
         name: "RotThrust",
         units: "kN",
-        description: "aerodynamic rotor thrust along the shaft, positive downwind (no gravity in this model)",
+        description: "low-speed shaft thrust (ElastoDyn's LSShftFxa), positive downwind: aerodynamic thrust plus the rotor's weight along the tilted shaft less its inertia",
         family: Family::Steel,
     },
     Channel {
@@ -192,6 +192,18 @@ pub const CHANNELS: [Channel; N_CHANNELS] = [
         units: "m",
         description: "blade 1 in-plane tip deflection, towards the trailing edge (against the rotation)",
         family: Family::Blade,
+    },
+    Channel {
+        name: "RtAeroFxh",
+        units: "kN",
+        description: "aerodynamic rotor thrust along the shaft, positive downwind (AeroDyn's RtAeroFxh)",
+        family: Family::Steel,
+    },
+    Channel {
+        name: "RtAeroMxh",
+        units: "kN-m",
+        description: "aerodynamic rotor torque about the shaft, positive with the rotation (AeroDyn's RtAeroMxh)",
+        family: Family::Steel,
     },
 ];
 

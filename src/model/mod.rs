@@ -444,6 +444,7 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         blade_s1: blade.1 as f32,
         blade_srs: blade.2 as f32,
         n_blade_modes: s.structure.blade_modes as u32,
+        rotor_mass: (turbine.rotor.hub_mass_kg + turbine.rotor.blades as f64 * blade.0) as f32,
         tower_modes: tdata.modes,
         blade_modes: bdata.modes,
         mass0,

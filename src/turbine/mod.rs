@@ -78,6 +78,10 @@ pub struct RotorSpec {
     /// Default 0.
     #[serde(default)]
     pub overhang_m: f64,
+    /// Hub mass (kg); ElastoDyn's HubMass. With the blades' masses it is the rotor mass whose
+    /// weight and inertia `RotThrust` carries along the shaft. Default 0.
+    #[serde(default)]
+    pub hub_mass_kg: f64,
 }
 
 /// Tower aerodynamic properties, section `[tower_aero]` (AeroDyn's tower table): the diameter
