@@ -52,17 +52,7 @@ pub fn make_stepper(
     make_stepper_on(&BackendArgs::of(choice), prep, note, Mapping::Auto)
 }
 
-/// [`make_stepper`] with the GPU's instance-to-invocation mapping `mapping`.
-pub fn make_stepper_mapped(
-    choice: BackendChoice,
-    prep: &Prepared,
-    note: &mut dyn FnMut(&str),
-    mapping: Mapping,
-) -> Result<Box<dyn Stepper>, RunError> {
-    make_stepper_on(&BackendArgs::of(choice), prep, note, mapping)
-}
-
-/// [`make_stepper_mapped`] with `--device`.
+/// [`make_stepper`] with `--device` and the GPU's instance-to-invocation mapping `mapping`.
 pub fn make_stepper_on(
     args: &BackendArgs,
     prep: &Prepared,

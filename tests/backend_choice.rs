@@ -80,21 +80,28 @@ fn device_picks_by_index_or_name_and_names_the_choices_otherwise() {
     assert_eq!(choose(&[], None, true).unwrap().chosen, None);
 }
 
+/// `gale steady` for a second of steady wind, with `extra` arguments.
+fn steady(extra: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_gale"));
+    c.args([
+        "steady",
+        "--wind",
+        "8",
+        "--settle",
+        "0.5",
+        "--average",
+        "0.5",
+    ])
+    .args(extra);
+    c
+}
+
 /// `gale steady` with the default backend, as a new user runs it, with `XDG_RUNTIME_DIR`
 /// unset: a software adapter is never taken, the choice is said in one line, and Mesa's
 /// warning does not appear.
 #[test]
 fn default_backend_says_its_choice_and_mesa_is_quiet() {
-    let out = Command::new(env!("CARGO_BIN_EXE_gale"))
-        .args([
-            "steady",
-            "--wind",
-            "8",
-            "--settle",
-            "0.5",
-            "--average",
-            "0.5",
-        ])
+    let out = steady(&[])
         .env_remove("XDG_RUNTIME_DIR")
         .output()
         .expect("gale runs");
@@ -105,17 +112,12 @@ fn default_backend_says_its_choice_and_mesa_is_quiet() {
         .lines()
         .find(|l| l.contains("GPU adapter") || l.contains("running on the CPU"))
         .unwrap_or_else(|| panic!("no line on the backend choice:\n{err}"));
-    if let Some(chosen) = line
-        .split(" chosen")
-        .next()
-        .filter(|_| line.contains(" chosen"))
-    {
-        assert!(
+    match line.split_once(" chosen") {
+        Some((chosen, _)) => assert!(
             !chosen.contains(", Cpu)"),
             "auto took a software adapter: {line}"
-        );
-    } else {
-        assert!(line.contains("running on the CPU"), "{line}");
+        ),
+        None => assert!(line.contains("running on the CPU"), "{line}"),
     }
     // Where lavapipe is installed (CI), it is named as passed over.
     if gale::gpu::gpu_required() {
@@ -125,20 +127,7 @@ fn default_backend_says_its_choice_and_mesa_is_quiet() {
 
 #[test]
 fn device_with_cpu_backend_is_refused() {
-    let out = Command::new(env!("CARGO_BIN_EXE_gale"))
-        .args([
-            "steady",
-            "--wind",
-            "8",
-            "--settle",
-            "0.5",
-            "--average",
-            "0.5",
-            "--backend",
-            "cpu",
-            "--device",
-            "0",
-        ])
+    let out = steady(&["--backend", "cpu", "--device", "0"])
         .output()
         .expect("gale runs");
     assert!(!out.status.success());

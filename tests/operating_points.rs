@@ -34,8 +34,9 @@ const OPENFAST: [(f64, f64, f64, f64, f64); 5] = [
 /// of 109,390 kg, which is ElastoDyn's 56,780 kg hub (HubMass) and three blades of 17,536.6 kg
 /// (the r-test blade table's mass density sampled at the midpoints of ElastoDyn's 17 blade
 /// nodes, times AdjBlMs 1.04536; computed from `../shared/nrel5mw/5MW_Baseline/
-/// NRELOffshrBsline5MW_Blade.dat`). gale integrates its blade table by the trapezoid rule,
-/// about 17,604 kg per blade (17,608.8 kg from the same table): +0.20 %. Tolerance 0.5 %.
+/// NRELOffshrBsline5MW_Blade.dat`). gale integrates its blade table (the same densities
+/// times AdjBlMs) by the trapezoid rule to 17,608.8 kg per blade (`Params::blade_mass`), a
+/// rotor of 109,606.5 kg: +0.20 %. Tolerance 0.5 %.
 const OPENFAST_WEIGHT_ALONG_SHAFT: f64 = 93.498;
 
 #[test]

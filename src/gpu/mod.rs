@@ -148,12 +148,10 @@ impl GpuContext {
         })
     }
 
-    /// Adapter name and backend, e.g. `llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)`.
+    /// Adapter name and backend, e.g. `llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)`, as
+    /// the adapter listing labels it.
     pub fn device_name(&self) -> String {
-        format!(
-            "{} ({:?}, {:?})",
-            self.info.name, self.info.backend, self.info.device_type
-        )
+        adapter::AdapterSummary::of(&self.info).label()
     }
 
     /// Runs `f` inside a validation and an out-of-memory error scope and turns an error
