@@ -14,7 +14,9 @@
 //! precone and tilt entered the map the same comparison gave 0.0059 / 0.0183 on Cp and
 //! 0.0049 / 0.0229 on Ct: the geometry brings Cp closer and takes Ct 0.006 further down at
 //! high TSR. Tolerances, set before and kept: |ΔCp| ≤ 0.025 and |ΔCt| ≤ 0.03 at the points
-//! below, where the largest are now 0.0128 and 0.0287.
+//! below, where the largest are now 0.0128 and 0.0287. CCBlade's loads take the static polars,
+//! so the comparison does too (`gale aeromap --static-polars`): gale's default loads take the
+//! Beddoes–Leishman equilibrium of AeroDyn's UA_Mod 3 (`tests/aerodyn_elements.rs`).
 
 mod common;
 
@@ -33,9 +35,16 @@ const ROSCO: [(f64, f64, f64, f64); 10] = [
     (4.0, 20.0, 0.025448, 0.038061),
 ];
 
+/// The model with static polars on the loads, as CCBlade computes them.
+fn static_model() -> gale::model::ModelData {
+    let mut s = gale::model::StepSettings::default();
+    s.aero.flags &= !gale::kernel::types::AERO_UA_EQUILIBRIUM;
+    gale::model::build(&gale::turbine::Turbine::nrel5mw(), &s).unwrap()
+}
+
 #[test]
 fn cp_ct_match_rosco_table() {
-    let m = common::nrel5mw_model();
+    let m = static_model();
     let mut failures = Vec::new();
     for (tsr, pitch, cp, ct) in ROSCO {
         // The table is for 11.4 m/s; the coefficients of a rigid rotor without Reynolds

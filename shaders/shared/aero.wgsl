@@ -265,12 +265,18 @@ fn element_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput, su: RotorSe
     let w2 = u * u + v * v;
     let row = polar_row(el.polar_start, el.polar_len, phi - theta);
     var cl = row.cl;
+    var cd = row.cd;
+    if (p.aero_flags & AERO_UA_EQUILIBRIUM) != 0u {
+        let c = ua_equilibrium(p, el, row, sqrt(w2));
+        cl = c.x;
+        cd = c.y;
+    }
     var f = row.f_st;
     if ds {
         if stage != STAGE_INIT {
             f = y[4];
         }
-        cl = dynamic_lift(row, f);
+        cl += stall_lift(row, f);
     }
     if p.aero_stride > 0u && stage != STAGE_READ {
         aero[hint_index(p, abase, j)] = sol.phi;
@@ -306,8 +312,8 @@ fn element_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput, su: RotorSe
     let sphi = sin(phi);
     let cphi = cos(phi);
     let q = 0.5 * p.rho * w2 * el.chord;
-    let f_n = q * (cl * cphi + row.cd * sphi);
-    let f_t = q * (cl * sphi - row.cd * cphi);
+    let f_n = q * (cl * cphi + cd * sphi);
+    let f_t = q * (cl * sphi - cd * cphi);
     let fe = vec3<f32>(
         (f_n * nrm.x + f_t * t.x) * el.dr,
         (f_n * nrm.y + f_t * t.y) * el.dr,

@@ -25,6 +25,7 @@ const AERO_SKEW: u32 = 4u;
 const AERO_DYNAMIC_WAKE: u32 = 8u;
 const AERO_DYNAMIC_STALL: u32 = 16u;
 const AERO_NONE: u32 = 32u;
+const AERO_UA_EQUILIBRIUM: u32 = 64u;
 
 const SHEAR_NONE: u32 = 0u;
 const SHEAR_POWER: u32 = 1u;
@@ -46,7 +47,7 @@ struct Params {
     ctrl_every: u32,
     decimation: u32,
     chunk_samples: u32,
-    pad0: u32,
+    sound_speed: f32,
     rho: f32,
     r_tip: f32,
     r_hub: f32,
@@ -173,11 +174,11 @@ struct Element {
     sigma_p: f32,
     polar_start: u32,
     polar_len: u32,
-    pad0: u32,
+    ua_alpha0: f32,
     phi_x: array<f32, 3>,
     phi_y: array<f32, 3>,
-    pad1: u32,
-    pad2: u32,
+    ua_cn_alpha: f32,
+    ua_cd0: f32,
 }
 
 // Rust twin: kernel::types::PolarRow

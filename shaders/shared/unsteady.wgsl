@@ -33,7 +33,71 @@ fn wake_derivative(p: Params, y: array<f32, 5>, wqs: vec2<f32>, tau: vec2<f32>) 
 }
 
 fn dynamic_lift(row: PolarRow, f: f32) -> f32 {
-    return row.cl + (f - row.f_st) * (row.cl_inv - row.cl_fs);
+    return row.cl + stall_lift(row, f);
+}
+
+fn stall_lift(row: PolarRow, f: f32) -> f32 {
+    return (f - row.f_st) * (row.cl_inv - row.cl_fs);
+}
+
+const UA_MACH_MAX: f32 = 0.95;
+const UA_BLEND_FROM: f32 = 0.69813170;
+const UA_CUTOUT: f32 = 0.78539816;
+const UA_U_MIN: f32 = 0.01;
+const UA_U_FULL: f32 = 1.0;
+const UA_FC_OFFSET: f32 = 0.2;
+
+fn blend_cosine(x: f32, lo: f32, hi: f32) -> f32 {
+    if x >= hi {
+        return 1.0;
+    }
+    if x <= lo {
+        return 0.0;
+    }
+    return 0.5 * (1.0 - sincos_k((x - lo) / (hi - lo) * PI).y);
+}
+
+fn ua_equilibrium(p: Params, el: Element, row: PolarRow, w: f32) -> vec2<f32> {
+    let alpha = row.alpha;
+    let weight = (1.0 - blend_cosine(abs(alpha), UA_BLEND_FROM, UA_CUTOUT))
+        * blend_cosine(abs(w), UA_U_MIN, UA_U_FULL);
+    if el.ua_cn_alpha == 0.0 || weight == 0.0 {
+        return vec2<f32>(row.cl, row.cd);
+    }
+    let sc = sincos_k(alpha);
+    let sa = sc.x;
+    let ca = sc.y;
+    let cd0 = el.ua_cd0;
+    let cn = row.cl * ca + (row.cd - cd0) * sa;
+    let cc = row.cl * sa - (row.cd - cd0) * ca;
+    let mach = min(w / p.sound_speed, UA_MACH_MAX);
+    var ae = alpha - el.ua_alpha0;
+    if ae > PI {
+        ae -= 2.0 * PI;
+    }
+    if ae < -PI {
+        ae += 2.0 * PI;
+    }
+    let cn_pot = el.ua_cn_alpha / sqrt(1.0 - mach * mach) * ae;
+    var r = 0.0;
+    if abs(cn_pot) > 1e-9 {
+        r = max(cn / cn_pot, 0.0);
+    }
+    let f = min((2.0 * sqrt(r) - 1.0) * (2.0 * sqrt(r) - 1.0), 1.0);
+    var cn_ua = cn;
+    if f >= 1.0 {
+        cn_ua = cn_pot;
+    }
+    let cc_pot = cn_pot * sa / ca;
+    var fc = (1.0 + UA_FC_OFFSET) * (1.0 + UA_FC_OFFSET);
+    if abs(cc_pot) > 1e-9 {
+        let g = cc / cc_pot + UA_FC_OFFSET;
+        fc = min(g * g, (1.0 + UA_FC_OFFSET) * (1.0 + UA_FC_OFFSET));
+    }
+    let cc_ua = cc_pot * (sqrt(fc) - UA_FC_OFFSET);
+    let cl = cn_ua * ca + cc_ua * sa;
+    let cd = cn_ua * sa - cc_ua * ca + cd0;
+    return vec2<f32>(weight * cl + (1.0 - weight) * row.cl, weight * cd + (1.0 - weight) * row.cd);
 }
 
 fn stall_derivative(p: Params, f: f32, f_st: f32, chord: f32, w: f32) -> f32 {

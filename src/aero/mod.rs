@@ -4,7 +4,7 @@
 pub mod stall;
 
 use crate::kernel::aero::{RotorInput, STAGE_READ, rotor_loads};
-use crate::kernel::types::SHEAR_NONE;
+use crate::kernel::types::{AERO_UA_EQUILIBRIUM, SHEAR_NONE};
 use crate::model::ModelData;
 
 /// Steady rotor coefficients at one operating point.
@@ -24,8 +24,10 @@ pub const MAP_AZIMUTHS: u32 = 6;
 /// Cp, Ct and Cq of the rigid rotor at tip-speed ratio `tsr` (-), collective pitch `pitch`
 /// (rad) and wind speed `wind` (m/s), from the same BEM the kernels run: uniform horizontal
 /// wind (no shear or inflow angles), the turbine's shaft tilt and precone, the quasi-steady
-/// induction and the static polars (the unsteady corrections are at their equilibrium in
-/// steady flow), and no tower: the performance of the rotor alone. With tilt the loads vary
+/// induction, and no tower: the performance of the rotor alone. The loads take the static
+/// polars, or the Beddoes–Leishman equilibrium where the model has it on
+/// ([`AERO_UA_EQUILIBRIUM`]); the other unsteady corrections are at their equilibrium in
+/// steady flow. With tilt the loads vary
 /// over the revolution; they are averaged over [`MAP_AZIMUTHS`] azimuths of one blade passage
 /// (as CCBlade averages azimuthal sectors).
 pub fn rotor_coefficients(m: &ModelData, tsr: f64, pitch: f64, wind: f64) -> RotorCoefficients {
@@ -34,7 +36,7 @@ pub fn rotor_coefficients(m: &ModelData, tsr: f64, pitch: f64, wind: f64) -> Rot
         shear_law: SHEAR_NONE,
         flow_h: 0.0,
         flow_v: 0.0,
-        aero_flags: 0,
+        aero_flags: m.params.aero_flags & AERO_UA_EQUILIBRIUM,
         aero_stride: 0,
         ..m.params
     };

@@ -7,6 +7,7 @@ use anyhow::{Context, Result, bail};
 
 use gale::aero::rotor_coefficients;
 use gale::io::write_atomic;
+use gale::kernel::types::AERO_UA_EQUILIBRIUM;
 use gale::model::{StepSettings, build};
 use gale::turbine::Turbine;
 
@@ -37,6 +38,10 @@ pub struct Args {
     /// Smallest reference Cp of the points compared (-).
     #[arg(long, default_value_t = 0.2)]
     pub compare_min_cp: f64,
+    /// Loads from the static polars alone, without the Beddoes–Leishman equilibrium of the
+    /// airfoils that have its coefficients (as CCBlade, and ROSCO's tables, compute them).
+    #[arg(long)]
+    pub static_polars: bool,
 }
 
 /// A ROSCO rotor-performance table: pitch (deg) and TSR vectors, Cp and Ct matrices (rows by
@@ -180,7 +185,11 @@ pub fn run(args: &Args) -> Result<()> {
         "--wind: expected a positive speed (m/s)"
     );
     let turbine = Turbine::load(&args.turbine)?;
-    let model = build(&turbine, &StepSettings::default())?;
+    let mut settings = StepSettings::default();
+    if args.static_polars {
+        settings.aero.flags &= !AERO_UA_EQUILIBRIUM;
+    }
+    let model = build(&turbine, &settings)?;
     if let Some(path) = &args.compare {
         return compare(args, &model, path);
     }

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::kernel::types::{
     AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_SKEW, AERO_TOWER_DRAG, AERO_TOWER_SHADOW,
+    AERO_UA_EQUILIBRIUM,
 };
 use crate::model::{AeroSettings, Shear};
 
@@ -27,6 +28,11 @@ pub struct AeroSpec {
     /// Øye dynamic stall.
     #[serde(default = "on")]
     pub dynamic_stall: bool,
+    /// The Beddoes–Leishman equilibrium lift and drag (AeroDyn's UA_Mod 3 in steady flow) on
+    /// the loads, for the airfoils with `[airfoil_ua.<name>]` coefficients in `turbine.toml`;
+    /// off, the loads take the static polars. The dynamics are Øye's either way.
+    #[serde(default = "on", skip_serializing_if = "is_on")]
+    pub ua_equilibrium: bool,
     /// Profile of steady wind: `power`, `log` or `none`. A turbulence field carries its own
     /// profile (`turbulence.shear_exponent`).
     #[serde(default = "power")]
@@ -48,6 +54,9 @@ pub struct AeroSpec {
 fn on() -> bool {
     true
 }
+fn is_on(v: &bool) -> bool {
+    *v
+}
 fn power() -> String {
     "power".into()
 }
@@ -66,6 +75,7 @@ impl Default for AeroSpec {
             skew: true,
             dynamic_wake: true,
             dynamic_stall: true,
+            ua_equilibrium: true,
             shear: power(),
             shear_exponent: exponent(),
             roughness_m: roughness(),
@@ -119,6 +129,7 @@ impl AeroSpec {
             (self.skew, AERO_SKEW),
             (self.dynamic_wake, AERO_DYNAMIC_WAKE),
             (self.dynamic_stall, AERO_DYNAMIC_STALL),
+            (self.ua_equilibrium, AERO_UA_EQUILIBRIUM),
         ] {
             if on {
                 flags |= bit;

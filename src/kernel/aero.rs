@@ -29,11 +29,12 @@ use super::polar_index::PolarIndex;
 use super::tower::tower_shadow;
 use super::types::{
     AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_NONE, AERO_SKEW, AERO_STATES, AERO_TOWER_SHADOW,
-    Element, MAX_BLADE_MODES, MAX_BLADES, MAX_ELEMENTS, MAX_TOWER_MODES, N_BLADE_DOF, NO_HINT,
-    Params, PolarRow, SHEAR_LOG, SHEAR_POWER, TowerNode,
+    AERO_UA_EQUILIBRIUM, Element, MAX_BLADE_MODES, MAX_BLADES, MAX_ELEMENTS, MAX_TOWER_MODES,
+    N_BLADE_DOF, NO_HINT, Params, PolarRow, SHEAR_LOG, SHEAR_POWER, TowerNode,
 };
 use super::unsteady::{
-    dynamic_lift, skew_factor_v, stall_derivative, wake_derivative, wake_time_constants,
+    skew_factor_v, stall_derivative, stall_lift, ua_equilibrium, wake_derivative,
+    wake_time_constants,
 };
 
 use std::f32::consts::PI;
@@ -255,6 +256,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     ];
     let dw = (p.aero_flags & AERO_DYNAMIC_WAKE) != 0;
     let ds = (p.aero_flags & AERO_DYNAMIC_STALL) != 0;
+    let ua = (p.aero_flags & AERO_UA_EQUILIBRIUM) != 0;
     let stage = inp.stage;
     let mut part = 1usize;
     if stage == 0 || stage >= STAGE_READ {
@@ -452,13 +454,16 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             let phi = phi_of[j];
             let w2 = u * u + v * v;
             let row = rows[j];
-            let mut cl = row.cl;
+            let [mut cl, mut cd] = [row.cl, row.cd];
+            if ua {
+                [cl, cd] = ua_equilibrium(p, &el, &row, w2.sqrt());
+            }
             let mut f = row.f_st;
             if ds {
                 if stage != STAGE_INIT {
                     f = y[4];
                 }
-                cl = dynamic_lift(&row, f);
+                cl += stall_lift(&row, f);
             }
             if p.aero_stride > 0 && stage != STAGE_READ {
                 aero[hint_index(p, j)] = sol.phi;
@@ -494,8 +499,8 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             let sphi = phi.sin();
             let cphi = phi.cos();
             let q = 0.5 * p.rho * w2 * el.chord;
-            let f_n = q * (cl * cphi + row.cd * sphi);
-            let f_t = q * (cl * sphi - row.cd * cphi);
+            let f_n = q * (cl * cphi + cd * sphi);
+            let f_t = q * (cl * sphi - cd * cphi);
             loads.thrust += f_n * cb * el.dr;
             loads.torque += f_t * rp * el.dr;
             let fe = [

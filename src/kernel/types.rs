@@ -52,9 +52,17 @@ pub const AERO_DYNAMIC_WAKE: u32 = 8;
 pub const AERO_DYNAMIC_STALL: u32 = 16;
 /// `Params::aero_flags` bit: no aerodynamic loads at all (structural checks in still air).
 pub const AERO_NONE: u32 = 32;
+/// `Params::aero_flags` bit: the loads take the Beddoes–Leishman equilibrium lift and drag
+/// (AeroDyn's UA_Mod 3 in steady flow, `kernel::unsteady::ua_equilibrium`) where an element's
+/// airfoil has its coefficients.
+pub const AERO_UA_EQUILIBRIUM: u32 = 64;
 /// Every correction on: the defaults of a load calculation.
-pub const AERO_ALL: u32 =
-    AERO_TOWER_SHADOW | AERO_TOWER_DRAG | AERO_SKEW | AERO_DYNAMIC_WAKE | AERO_DYNAMIC_STALL;
+pub const AERO_ALL: u32 = AERO_TOWER_SHADOW
+    | AERO_TOWER_DRAG
+    | AERO_SKEW
+    | AERO_DYNAMIC_WAKE
+    | AERO_DYNAMIC_STALL
+    | AERO_UA_EQUILIBRIUM;
 
 /// `Params::shear_law`: uniform wind over the rotor.
 pub const SHEAR_NONE: u32 = 0;
@@ -105,8 +113,9 @@ pub struct Params {
     pub decimation: u32,
     /// Output samples per instance held in the output buffer (-).
     pub chunk_samples: u32,
-    /// Unused; keeps the field count even.
-    pub pad0: u32,
+    /// Speed of sound (m/s): the Mach number of the Beddoes–Leishman equilibrium
+    /// ([`AERO_UA_EQUILIBRIUM`]), AeroDyn's `SpdSound`.
+    pub sound_speed: f32,
     /// Air density (kg/m³).
     pub rho: f32,
     /// Tip radius (m).
@@ -372,17 +381,19 @@ pub struct Element {
     pub polar_start: u32,
     /// Rows of the element's polar (-).
     pub polar_len: u32,
-    /// Unused.
-    pub pad0: u32,
+    /// Zero-lift angle α0 of the airfoil's Beddoes–Leishman coefficients (rad), AeroDyn's
+    /// `alpha0` ([`AERO_UA_EQUILIBRIUM`]).
+    pub ua_alpha0: f32,
     /// Blade mode shapes at the node along the blade's x axis (out of plane at zero pitch)
     /// (m per modal unit), see [`BladeMode`].
     pub phi_x: [f32; MAX_BLADE_MODES],
     /// Blade mode shapes at the node along the blade's y axis (in plane, towards the motion).
     pub phi_y: [f32; MAX_BLADE_MODES],
-    /// Unused.
-    pub pad1: u32,
-    /// Unused.
-    pub pad2: u32,
+    /// Normal-force slope of the attached flow, incompressible (1/rad), AeroDyn's `C_nalpha`;
+    /// 0 where the airfoil has no Beddoes–Leishman coefficients (the static polar then holds).
+    pub ua_cn_alpha: f32,
+    /// Drag at zero lift of the Beddoes–Leishman coefficients (-), AeroDyn's `Cd0`.
+    pub ua_cd0: f32,
 }
 
 /// One row of a polar. WGSL twin: `PolarRow`.

@@ -18,11 +18,18 @@
 //!   (`aero::stall`), and the lift is written C_l,st + (f - f_st)(C_l,inv - C_l,fs), which
 //!   equals Øye's form wherever the rows satisfy the static identity and returns the
 //!   interpolated static polar exactly when f = f_st.
+//! - Beddoes–Leishman equilibrium ([`ua_equilibrium`]): the lift and drag that AeroDyn's
+//!   unsteady aerodynamics (UA_Mod 3, Minnema/Pierce, with its f-lookup) settles to in steady
+//!   flow. They differ from the static polar wherever the polar's normal force lies above the
+//!   attached-flow line of the airfoil's `C_nalpha` and `alpha0` (the model clips the
+//!   separation function at 1 there). The loads then take this lift and drag, and Øye's lag
+//!   adds its dynamic part on top, (f - f_st)(C_l,inv - C_l,fs).
 
 use super::clampf;
 use super::lanes::V;
+use super::mathf::sincos_k;
 use super::mathf::{atan2_v, sincos_v};
-use super::types::{Params, PolarRow};
+use super::types::{Element, Params, PolarRow};
 
 /// Largest wake skew angle the correction takes (rad): tan(χ/2) stays finite.
 pub const CHI_MAX: f32 = 1.4;
@@ -90,7 +97,105 @@ pub fn wake_derivative(p: &Params, y: &[f32; 5], wqs: [f32; 2], tau: [f32; 2]) -
 /// Dynamic lift coefficient (-) for the separation function `f` (-) from the interpolated
 /// polar `row`.
 pub fn dynamic_lift(row: &PolarRow, f: f32) -> f32 {
-    row.cl + (f - row.f_st) * (row.cl_inv - row.cl_fs)
+    row.cl + stall_lift(row, f)
+}
+
+/// Dynamic part of the lift coefficient (-), (f - f_st)(C_l,inv - C_l,fs), for the separation
+/// function `f` (-): what Øye's lag adds to the equilibrium lift.
+pub fn stall_lift(row: &PolarRow, f: f32) -> f32 {
+    (f - row.f_st) * (row.cl_inv - row.cl_fs)
+}
+
+/// Largest Mach number of the compressibility factor of [`ua_equilibrium`] (-): keeps
+/// 1/√(1 - M²) finite; AeroDyn stops a run at M ≥ 1.
+pub const UA_MACH_MAX: f32 = 0.95;
+/// Angle of attack from which [`ua_equilibrium`] blends back to the static polar (rad),
+/// 40°: AeroDyn's default `UACutout` of 45° less its 5° blend.
+pub const UA_BLEND_FROM: f32 = 0.698_131_7;
+/// Angle of attack from which only the static polar holds (rad), AeroDyn's default
+/// `UACutout`, 45°.
+pub const UA_CUTOUT: f32 = std::f32::consts::FRAC_PI_4;
+/// Relative speed below which only the static polar holds (m/s), AeroDyn's `UA_u_min`.
+pub const UA_U_MIN: f32 = 0.01;
+/// Relative speed above which the model holds fully (m/s); between [`UA_U_MIN`] and this
+/// it blends as AeroDyn's does.
+pub const UA_U_FULL: f32 = 1.0;
+/// Offset of Gonzalez's chordwise separation function (-): AeroDyn's `Gonzalez_factor`.
+pub const UA_FC_OFFSET: f32 = 0.2;
+
+/// 0 at `x <= lo`, 1 at `x >= hi`, and ½(1 - cos(π (x - lo)/(hi - lo))) between (-).
+fn blend_cosine(x: f32, lo: f32, hi: f32) -> f32 {
+    if x >= hi {
+        1.0
+    } else if x <= lo {
+        0.0
+    } else {
+        0.5 * (1.0 - sincos_k((x - lo) / (hi - lo) * std::f32::consts::PI)[1])
+    }
+}
+
+/// Lift and drag coefficients `[C_l, C_d]` (-) of the Beddoes–Leishman model in equilibrium,
+/// as AeroDyn's UA_Mod 3 (Minnema/Pierce, `FLookup` true) settles in steady flow, for the
+/// static polar `row` interpolated at the angle of attack `row.alpha` (rad, -π..π) and the
+/// relative speed `w` (m/s), with the element's coefficients `ua_alpha0`, `ua_cn_alpha` and
+/// `ua_cd0` (Leishman and Beddoes 1989; Pierce 1996; Damiani and Hayman 2019, NREL/TP-5000-73248).
+///
+/// - Static normal and chordwise force about the zero-lift drag:
+///   C_n = C_l cos α + (C_d - C_d0) sin α, C_c = C_l sin α - (C_d - C_d0) cos α.
+/// - Attached-flow line with Prandtl–Glauert's factor: C_n,pot = C_nα / √(1 - M²) (α - α0),
+///   M = w / a (at most [`UA_MACH_MAX`]), α - α0 taken within ±π.
+/// - Separation function f = min(1, (2 √r - 1)²), r = max(0, C_n / C_n,pot). In equilibrium
+///   the model's normal force is f C_n,pot + (1 - f) C_n,fs with C_n,fs chosen to return C_n:
+///   the static C_n where f < 1, the line C_n,pot where f = 1 (including r = 0).
+/// - Chordwise: C_c,pot = C_n,pot tan α, f_c = min(1.44, (C_c / C_c,pot + 0.2)²) (1.44
+///   where C_c,pot = 0), and C_c = C_c,pot (√f_c - 0.2).
+/// - C_l = C_n cos α + C_c sin α and C_d = C_n sin α - C_c cos α + C_d0, blended towards the
+///   static polar by cosine weights from |α| = 40° to 45° and below 1 m/s, as AeroDyn does.
+///
+/// Not modelled: the vortex lift that AeroDyn adds once the lagged normal force passes
+/// `Cn1` (it raised C_l by up to 0.03 on the NREL 5-MW's innermost DU 40 node in steady wind,
+/// `tests/ua_equilibrium.rs`). Where `ua_cn_alpha` is 0 the static polar is returned.
+pub fn ua_equilibrium(p: &Params, el: &Element, row: &PolarRow, w: f32) -> [f32; 2] {
+    let alpha = row.alpha;
+    let weight = (1.0 - blend_cosine(alpha.abs(), UA_BLEND_FROM, UA_CUTOUT))
+        * blend_cosine(w.abs(), UA_U_MIN, UA_U_FULL);
+    if el.ua_cn_alpha == 0.0 || weight == 0.0 {
+        return [row.cl, row.cd];
+    }
+    let [sa, ca] = sincos_k(alpha);
+    let cd0 = el.ua_cd0;
+    let cn = row.cl * ca + (row.cd - cd0) * sa;
+    let cc = row.cl * sa - (row.cd - cd0) * ca;
+    let mach = (w / p.sound_speed).min(UA_MACH_MAX);
+    let mut ae = alpha - el.ua_alpha0;
+    if ae > std::f32::consts::PI {
+        ae -= 2.0 * std::f32::consts::PI;
+    }
+    if ae < -std::f32::consts::PI {
+        ae += 2.0 * std::f32::consts::PI;
+    }
+    let cn_pot = el.ua_cn_alpha / (1.0 - mach * mach).sqrt() * ae;
+    let r = if cn_pot.abs() > 1e-9 {
+        (cn / cn_pot).max(0.0)
+    } else {
+        0.0
+    };
+    let f = ((2.0 * r.sqrt() - 1.0) * (2.0 * r.sqrt() - 1.0)).min(1.0);
+    let cn_ua = if f >= 1.0 { cn_pot } else { cn };
+    let cc_pot = cn_pot * sa / ca;
+    let fc = if cc_pot.abs() > 1e-9 {
+        let g = cc / cc_pot + UA_FC_OFFSET;
+        (g * g).min((1.0 + UA_FC_OFFSET) * (1.0 + UA_FC_OFFSET))
+    } else {
+        (1.0 + UA_FC_OFFSET) * (1.0 + UA_FC_OFFSET)
+    };
+    let cc_ua = cc_pot * (fc.sqrt() - UA_FC_OFFSET);
+    let cl = cn_ua * ca + cc_ua * sa;
+    let cd = cn_ua * sa - cc_ua * ca + cd0;
+    [
+        weight * cl + (1.0 - weight) * row.cl,
+        weight * cd + (1.0 - weight) * row.cd,
+    ]
 }
 
 /// Rate of the separation function (1/s) towards `f_st` for chord `chord` (m) and relative

@@ -331,6 +331,7 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         .map(|e| {
             let r = r_hub + e.span;
             let (start, len) = starts[e.airfoil];
+            let ua = turbine.airfoils[e.airfoil].ua;
             Element {
                 r: r as f32,
                 dr: e.dspan as f32,
@@ -339,6 +340,9 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
                 sigma_p: (b * e.chord / (2.0 * std::f64::consts::PI * r)) as f32,
                 polar_start: start,
                 polar_len: len,
+                ua_alpha0: ua.map_or(0.0, |u| u.alpha0_deg.to_radians() as f32),
+                ua_cn_alpha: ua.map_or(0.0, |u| u.cn_alpha_per_rad as f32),
+                ua_cd0: ua.map_or(0.0, |u| u.cd0 as f32),
                 ..Element::default()
             }
         })
@@ -364,7 +368,7 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         ctrl_every: ctrl_every as u32,
         decimation: s.decimation,
         chunk_samples: s.chunk_samples,
-        pad0: 0,
+        sound_speed: turbine.environment.speed_of_sound_m_s as f32,
         rho: turbine.environment.air_density_kg_m3 as f32,
         r_tip: turbine.rotor.tip_radius_m as f32,
         r_hub: r_hub as f32,

@@ -47,6 +47,23 @@ pub struct Airfoil {
     pub cd: Vec<f64>,
     /// Pitching-moment coefficient about the quarter chord (-).
     pub cm: Vec<f64>,
+    /// Beddoes–Leishman coefficients of the polar (`[airfoil_ua.<name>]` in `turbine.toml`),
+    /// if given.
+    pub ua: Option<UaCoefficients>,
+}
+
+/// An airfoil's coefficients of the Beddoes–Leishman unsteady-aerodynamics model, as AeroDyn's
+/// airfoil files give them (section `[airfoil_ua.<name>]` of `turbine.toml`). gale uses them
+/// for the model's equilibrium lift and drag (`kernel::unsteady::ua_equilibrium`).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UaCoefficients {
+    /// Zero-lift angle of attack (deg), AeroDyn's `alpha0`.
+    pub alpha0_deg: f64,
+    /// Slope of the attached-flow normal-force curve, incompressible (1/rad), `C_nalpha`.
+    pub cn_alpha_per_rad: f64,
+    /// Drag coefficient at zero lift (-), `Cd0`.
+    pub cd0: f64,
 }
 
 /// Rotor data of `turbine.toml`, section `[rotor]`.
@@ -124,6 +141,14 @@ pub struct DrivetrainSpec {
 pub struct EnvironmentSpec {
     /// Air density (kg/m³).
     pub air_density_kg_m3: f64,
+    /// Speed of sound (m/s), OpenFAST's `SpdSound`: the Mach number of the Beddoes–Leishman
+    /// equilibrium. Default 335 m/s, the value of OpenFAST's NREL 5-MW decks.
+    #[serde(default = "default_sound_speed")]
+    pub speed_of_sound_m_s: f64,
+}
+
+fn default_sound_speed() -> f64 {
+    335.0
 }
 
 /// Parameters of the NREL 5-MW baseline controller (Jonkman et al. 2009, ch. 7), section

@@ -69,6 +69,8 @@ struct RawTurbine {
     tower_top: Option<TowerTopSpec>,
     blade_structure: Option<BladeStructureSpec>,
     tower_aero: Option<super::TowerAeroSpec>,
+    #[serde(default)]
+    airfoil_ua: std::collections::BTreeMap<String, super::UaCoefficients>,
 }
 
 fn read(path: &Path) -> Result<String, TurbineError> {
@@ -199,6 +201,7 @@ fn parse_airfoil(src: &Source) -> Result<Airfoil, TurbineError> {
         cl: Vec::new(),
         cd: Vec::new(),
         cm: Vec::new(),
+        ua: None,
     };
     for (line, f) in rows(src, &AIRFOIL_HEADER)? {
         let alpha = number(src, line, "alpha_deg", &f[0])?.to_radians();
@@ -323,10 +326,50 @@ pub(super) fn assemble(
             message: "only a lossless gearbox (1.0) is modelled so far".into(),
         });
     }
-    let airfoils = airfoil_sources
+    let mut airfoils = airfoil_sources
         .iter()
         .map(parse_airfoil)
         .collect::<Result<Vec<_>, _>>()?;
+    positive(
+        turbine,
+        "environment.speed_of_sound_m_s",
+        raw.environment.speed_of_sound_m_s,
+    )?;
+    for (name, ua) in &raw.airfoil_ua {
+        let field = |k: &str| format!("airfoil_ua.{name}.{k}");
+        let Some(af) = airfoils.iter_mut().find(|a| &a.name == name) else {
+            return Err(TurbineError::Value {
+                path: turbine.origin.clone(),
+                field: format!("airfoil_ua.{name}"),
+                message: "no airfoil of this name is on the blade".into(),
+            });
+        };
+        if !(ua.alpha0_deg.is_finite() && ua.alpha0_deg.abs() <= 30.0) {
+            return Err(TurbineError::Value {
+                path: turbine.origin.clone(),
+                field: field("alpha0_deg"),
+                message: format!("expected -30..30 deg, found {}", ua.alpha0_deg),
+            });
+        }
+        if !(ua.cn_alpha_per_rad.is_finite() && (0.0..=20.0).contains(&ua.cn_alpha_per_rad)) {
+            return Err(TurbineError::Value {
+                path: turbine.origin.clone(),
+                field: field("cn_alpha_per_rad"),
+                message: format!(
+                    "expected 0..20 per rad (0: no unsteady model), found {}",
+                    ua.cn_alpha_per_rad
+                ),
+            });
+        }
+        if !(ua.cd0.is_finite() && (0.0..=2.0).contains(&ua.cd0)) {
+            return Err(TurbineError::Value {
+                path: turbine.origin.clone(),
+                field: field("cd0"),
+                message: format!("expected 0..2, found {}", ua.cd0),
+            });
+        }
+        af.ua = Some(*ua);
+    }
     let blade_len = r.tip_radius_m - r.hub_radius_m;
     // Nodes: (span, twist, chord, airfoil index).
     let mut nodes: Vec<(f64, f64, f64, usize)> = Vec::new();
