@@ -61,9 +61,25 @@ fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 34>, 
     let tip = tip_deflection(p, ev, y, 0u);
     outputs[base + 24u] = tip.x;
     outputs[base + 25u] = tip.y;
-    outputs[base + 26u] = ev.loads.thrust * 0.001;
-    outputs[base + 27u] = ev.loads.torque * 0.001;
+    outputs[base + 26u] = ev.loads.thrust;
+    outputs[base + 27u] = ev.loads.torque;
+    let v = ev.loads.disk_vx / f32(p.n_blades * p.n_elements);
+    let rmax = p.r_tip * cos(p.precone);
+    let q = 0.5 * p.rho * PI * rmax * rmax * v * v;
+    var coeff = vec3<f32>(0.0, 0.0, 0.0);
+    if abs(v) >= ROTOR_V_MIN {
+        coeff = vec3<f32>(ev.loads.torque * s.omega / (q * v), ev.loads.thrust / q, s.omega * rmax / v);
+    }
+    outputs[base + 28u] = coeff.x;
+    outputs[base + 29u] = coeff.y;
+    outputs[base + 30u] = coeff.z;
+    outputs[base + 31u] = ev.loads.hub_wind_x;
+    outputs[base + 32u] = s.azimuth * (180.0 / PI);
+    outputs[base + 33u] = tip.x;
+    outputs[base + 34u] = tip.y;
 }
+
+const ROTOR_V_MIN: f32 = 0.04;
 
 fn rk4_stage(dt: f32, stage: u32) -> vec3<f32> {
     var frac = 0.5;

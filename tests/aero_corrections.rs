@@ -379,8 +379,7 @@ fn dynamic_wake_follows_the_filters_after_a_pitch_step() {
             ..RotorInput::default()
         },
     )
-    .thrust as f64
-        * 1e-3;
+    .thrust as f64;
     let tau1_max = taus.iter().map(|t| t[0]).fold(0.0f32, f32::max) as f64;
     let total = (6.0 * tau1_max / DT).ceil() as u32;
     let mut thrust = Vec::new();
@@ -414,7 +413,7 @@ fn dynamic_wake_follows_the_filters_after_a_pitch_step() {
     let t0 = thrust[0] as f64;
     let t_end = *thrust.last().unwrap() as f64;
     eprintln!(
-        "pitch step 0 -> 2 deg at 8 m/s: thrust {t_old:.1} kN before, {t0:.1} kN just after, {t_new:.1} kN quasi-steady, {t_end:.1} kN after {:.0} s (tau1 up to {tau1_max:.1} s)",
+        "pitch step 0 -> 2 deg at 8 m/s: thrust {t_old:.0} N before, {t0:.0} N just after, {t_new:.0} N quasi-steady, {t_end:.0} N after {:.0} s (tau1 up to {tau1_max:.1} s)",
         6.0 * tau1_max
     );
     // Frozen wake: the step overshoots the new steady thrust, then relaxes to it.

@@ -67,11 +67,12 @@ fn cp_ct_match_rosco_table() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// The coefficients must not depend on wind speed (a check that speeds and forces are
-/// scaled consistently).
+/// With static polars the coefficients must not depend on wind speed (a check that speeds
+/// and forces are scaled consistently). The Beddoes–Leishman equilibrium's Prandtl–Glauert
+/// factor makes them depend on the Mach number, as AeroDyn's do.
 #[test]
 fn coefficients_do_not_depend_on_wind_speed() {
-    let m = common::nrel5mw_model();
+    let m = static_model();
     let a = rotor_coefficients(&m, 7.5, 0.0, 6.0);
     let b = rotor_coefficients(&m, 7.5, 0.0, 18.0);
     assert!(

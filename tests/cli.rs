@@ -259,8 +259,8 @@ fn bench_reports_throughput() {
     assert!(wait >= 0.0 && host >= 0.0 && (wait + host - wall).abs() < 1e-9 * wall.max(1.0));
     let sim = v["sim_s_per_wall_s"].as_f64().unwrap();
     assert!((sim - rate * 0.0125).abs() < 1e-9 * sim.max(1.0));
-    // Steady wind streams only the channels out: 28 channels × 4 bytes every 4th step.
-    assert_eq!(v["stream_bytes_per_instance_step"].as_f64(), Some(28.0));
+    // Steady wind streams only the channels out: 35 channels × 4 bytes every 4th step.
+    assert_eq!(v["stream_bytes_per_instance_step"].as_f64(), Some(35.0));
     assert!(v["flops_per_instance_step"].is_null());
     let bad = gale(&["bench", "--instances", "0"]);
     assert!(!bad.status.success());

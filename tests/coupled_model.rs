@@ -296,7 +296,7 @@ fn tower_base_moment_balances_the_mean_loads() {
         let x = channel(&out, name);
         x.iter().sum::<f64>() / x.len() as f64
     };
-    let thrust = mean("RtAeroFxh") * 1e3;
+    let thrust = mean("RtAeroFxh"); // N, as AeroDyn writes it
     let my = mean("TwrBsMyt") * 1e3;
     let drag_my = mean("TwrAeroMyt") * 1e3;
     let p = &m.params;

@@ -77,7 +77,7 @@ blades = "rigid"
                 power,
                 if above { 0.005 } else { 0.10 },
             ),
-            ("RtAeroFxh", mean("RtAeroFxh"), thrust, 0.08),
+            ("RtAeroFxh", mean("RtAeroFxh") * 1e-3, thrust, 0.08),
         ];
         for (name, got, want, tol) in checks {
             let rel = (got - want) / want;
@@ -102,7 +102,7 @@ blades = "rigid"
             failures.push(format!("{ws} m/s BldPitch1: {got} vs {pitch} deg"));
         }
         // RotThrust carries the rotor's weight along the tilted shaft, as ElastoDyn's does.
-        let weight = mean("RotThrust") - mean("RtAeroFxh");
+        let weight = mean("RotThrust") - mean("RtAeroFxh") * 1e-3;
         let rel = (weight - OPENFAST_WEIGHT_ALONG_SHAFT) / OPENFAST_WEIGHT_ALONG_SHAFT;
         eprintln!(
             "{ws:5.1} m/s RotThrust-RtAeroFxh gale {weight:8.3}  OpenFAST {OPENFAST_WEIGHT_ALONG_SHAFT:8.3}  {:+.2} %",

@@ -29,6 +29,8 @@ struct RotorLoads {
     force: vec3<f32>,
     moment: vec3<f32>,
     blade_force: array<f32, 9>,
+    disk_vx: f32,
+    hub_wind_x: f32,
 }
 
 fn dot3(a: vec3<f32>, b: vec3<f32>) -> f32 {
@@ -156,6 +158,7 @@ struct ElementLoads {
     mxc: f32,
     myc: f32,
     bf: array<f32, 3>,
+    vdx: f32,
 }
 
 fn rotor_setup(p: Params, inp: RotorInput) -> RotorSetup {
@@ -235,6 +238,7 @@ fn element_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput, su: RotorSe
     );
     let vx = dot3(rel, nrm) - vn;
     let vy = -dot3(rel, t) + vt;
+    let vdx = dot3(rel, ex) - vn * cb;
     let theta = el.twist + inp.pitch;
     let j = b * p.n_elements + e;
     var hint = NO_HINT;
@@ -331,6 +335,7 @@ fn element_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput, su: RotorSe
         f_t * (el.r - p.r_hub) * el.dr,
         f_n * (el.r - p.r_hub) * el.dr,
         bf,
+        vdx,
     );
 }
 
@@ -348,11 +353,12 @@ fn add_element(loads_in: RotorLoads, b: u32, c: ElementLoads) -> RotorLoads {
     for (var jm = 0u; jm < MAX_BLADE_MODES; jm++) {
         loads.blade_force[b * MAX_BLADE_MODES + jm] += c.bf[jm];
     }
+    loads.disk_vx += c.vdx;
     return loads;
 }
 
 fn no_rotor_loads() -> RotorLoads {
-    return RotorLoads(0.0, 0.0, array<f32, 3>(), array<f32, 3>(), vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 0.0, 0.0), array<f32, 9>());
+    return RotorLoads(0.0, 0.0, array<f32, 3>(), array<f32, 3>(), vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 0.0, 0.0), array<f32, 9>(), 0.0, 0.0);
 }
 
 fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads {
@@ -360,6 +366,7 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
     if (p.aero_flags & AERO_NONE) != 0u {
         return loads;
     }
+    loads.hub_wind_x = undisturbed_wind(p, wbase, vec3<f32>(0.0, 0.0, p.hub_height), inp.x_t, inp.wind_speed).x;
     let su = rotor_setup(p, inp);
     for (var b = 0u; b < p.n_blades; b++) {
         let fr = blade_frame_of(p, inp, b);

@@ -79,25 +79,26 @@ fn ua_equilibrium(p: Params, el: Element, row: PolarRow, w: f32) -> vec2<f32> {
         ae += 2.0 * PI;
     }
     let cn_pot = el.ua_cn_alpha / sqrt(1.0 - mach * mach) * ae;
-    var r = 0.0;
-    if abs(cn_pot) > 1e-9 {
-        r = max(cn / cn_pot, 0.0);
-    }
-    let f = min((2.0 * sqrt(r) - 1.0) * (2.0 * sqrt(r) - 1.0), 1.0);
+    let saturated = cn * cn_pot <= 0.0 || abs(cn) >= abs(cn_pot);
     var cn_ua = cn;
-    if f >= 1.0 {
+    if saturated {
         cn_ua = cn_pot;
     }
     let cc_pot = cn_pot * sa / ca;
-    var fc = (1.0 + UA_FC_OFFSET) * (1.0 + UA_FC_OFFSET);
+    var cc_ua = cc_pot;
     if abs(cc_pot) > 1e-9 {
         let g = cc / cc_pot + UA_FC_OFFSET;
-        fc = min(g * g, (1.0 + UA_FC_OFFSET) * (1.0 + UA_FC_OFFSET));
+        if g >= 1.0 + UA_FC_OFFSET || g <= -(1.0 + UA_FC_OFFSET) {
+            cc_ua = cc_pot;
+        } else if g >= 0.0 {
+            cc_ua = cc;
+        } else {
+            cc_ua = -cc - 2.0 * UA_FC_OFFSET * cc_pot;
+        }
     }
-    let cc_ua = cc_pot * (sqrt(fc) - UA_FC_OFFSET);
-    let cl = cn_ua * ca + cc_ua * sa;
-    let cd = cn_ua * sa - cc_ua * ca + cd0;
-    return vec2<f32>(weight * cl + (1.0 - weight) * row.cl, weight * cd + (1.0 - weight) * row.cd);
+    let dn = cn_ua - cn;
+    let dc = cc_ua - cc;
+    return vec2<f32>(row.cl + weight * (dn * ca + dc * sa), row.cd + weight * (dn * sa - dc * ca));
 }
 
 fn stall_derivative(p: Params, f: f32, f_st: f32, chord: f32, w: f32) -> f32 {

@@ -110,6 +110,12 @@ pub struct RotorLoads {
     /// Generalized aerodynamic force on each blade mode, φᵀF, blade-major (N·m per modal
     /// unit … N·√kg).
     pub blade_force: [f32; N_BLADE_DOF],
+    /// Sum over the elements of the relative inflow along the shaft axis, less the blades'
+    /// own motion (m/s): over the element count it is AeroDyn's disk-averaged `RtVAvgxh`.
+    pub disk_vx: f32,
+    /// Undisturbed wind along ground x at hub height on the yaw axis (m/s): InflowWind's
+    /// `Wind1VelX` at (0, 0, hub height).
+    pub hub_wind_x: f32,
 }
 
 /// a · b.
@@ -266,6 +272,8 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     if (p.aero_flags & AERO_NONE) != 0 {
         return loads;
     }
+    loads.hub_wind_x =
+        undisturbed_wind(p, wind, [0.0, 0.0, p.hub_height], inp.x_t, inp.wind_speed)[0];
     let cpt = inp.pitch.cos();
     let spt = inp.pitch.sin();
     let mut wind_at = [[0.0f32; 3]; MAX_BLADES * MAX_ELEMENTS];
@@ -316,6 +324,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             let theta = el.twist + inp.pitch;
             let j = b * p.n_elements as usize + e;
             wind_at[j] = w;
+            loads.disk_vx += dot(rel, ex) - vn * cb;
             // The previous solve's angle, unless this is the first (a cold start).
             let mut hint = NO_HINT;
             if p.aero_stride > 0 && stage != STAGE_INIT {

@@ -75,9 +75,34 @@ pub fn write_sample(
     let tip = tip_deflection(p, ev, y, 0);
     out[base + 24] = tip[0];
     out[base + 25] = tip[1];
-    out[base + 26] = ev.loads.thrust * 0.001;
-    out[base + 27] = ev.loads.torque * 0.001;
+    // AeroDyn writes its rotor channels in N and N·m.
+    out[base + 26] = ev.loads.thrust;
+    out[base + 27] = ev.loads.torque;
+    // AeroDyn's rotor coefficients: the disk-averaged inflow along the shaft, the rotor's
+    // largest radius from the shaft axis and its swept area.
+    let v = ev.loads.disk_vx / (p.n_blades * p.n_elements) as f32;
+    let rmax = p.r_tip * p.precone.cos();
+    let q = 0.5 * p.rho * PI * rmax * rmax * v * v;
+    let mut coeff = [0.0f32; 3];
+    if v.abs() >= ROTOR_V_MIN {
+        coeff = [
+            ev.loads.torque * s.omega / (q * v),
+            ev.loads.thrust / q,
+            s.omega * rmax / v,
+        ];
+    }
+    out[base + 28] = coeff[0];
+    out[base + 29] = coeff[1];
+    out[base + 30] = coeff[2];
+    out[base + 31] = ev.loads.hub_wind_x;
+    out[base + 32] = s.azimuth * (180.0 / PI);
+    out[base + 33] = tip[0];
+    out[base + 34] = tip[1];
 }
+
+/// Disk-averaged inflow below which the rotor coefficients are written as 0 (m/s), as
+/// AeroDyn does.
+pub const ROTOR_V_MIN: f32 = 0.04;
 
 /// Field time (in slices from the chunk's first slice) at simulation time
 /// `step · dt + frac · dt` (s).

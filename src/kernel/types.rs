@@ -33,7 +33,7 @@ pub const MAX_BLADES: usize = 3;
 /// Most aerodynamic elements per blade.
 pub const MAX_ELEMENTS: usize = 64;
 /// Number of output channels per sample (see `model::channels`).
-pub const N_CHANNELS: usize = 28;
+pub const N_CHANNELS: usize = 35;
 /// Most tower nodes of the tower aerodynamics (shadow diameter and drag).
 pub const MAX_TOWER_NODES: usize = 32;
 /// Aerodynamic states per blade element: the dynamic-wake filter (intermediate and filtered

@@ -146,9 +146,14 @@ fn blend_cosine(x: f32, lo: f32, hi: f32) -> f32 {
 ///   M = w / a (at most [`UA_MACH_MAX`]), α - α0 taken within ±π.
 /// - Separation function f = min(1, (2 √r - 1)²), r = max(0, C_n / C_n,pot). In equilibrium
 ///   the model's normal force is f C_n,pot + (1 - f) C_n,fs with C_n,fs chosen to return C_n:
-///   the static C_n where f < 1, the line C_n,pot where f = 1 (including r = 0).
+///   the static C_n where f < 1, the line C_n,pot where f = 1 (r ≥ 1, or r = 0).
 /// - Chordwise: C_c,pot = C_n,pot tan α, f_c = min(1.44, (C_c / C_c,pot + 0.2)²) (1.44
-///   where C_c,pot = 0), and C_c = C_c,pot (√f_c - 0.2).
+///   where C_c,pot = 0), and C_c = C_c,pot (√f_c - 0.2): the static C_c where
+///   0 ≤ C_c / C_c,pot + 0.2 < 1.2, the line C_c,pot beyond.
+///
+/// Both are evaluated as these selections, without the square roots, and the lift and drag as
+/// the static ones plus the changes, so that the static polar comes back unrounded where the
+/// model returns it.
 /// - C_l = C_n cos α + C_c sin α and C_d = C_n sin α - C_c cos α + C_d0, blended towards the
 ///   static polar by cosine weights from |α| = 40° to 45° and below 1 m/s, as AeroDyn does.
 ///
@@ -175,26 +180,33 @@ pub fn ua_equilibrium(p: &Params, el: &Element, row: &PolarRow, w: f32) -> [f32;
         ae += 2.0 * std::f32::consts::PI;
     }
     let cn_pot = el.ua_cn_alpha / (1.0 - mach * mach).sqrt() * ae;
-    let r = if cn_pot.abs() > 1e-9 {
-        (cn / cn_pot).max(0.0)
-    } else {
-        0.0
-    };
-    let f = ((2.0 * r.sqrt() - 1.0) * (2.0 * r.sqrt() - 1.0)).min(1.0);
-    let cn_ua = if f >= 1.0 { cn_pot } else { cn };
+    // f = min(1, (2√r - 1)²) with r = max(0, C_n / C_n,pot) is 1 exactly where r ≥ 1 or
+    // r = 0: there the model returns the line, elsewhere the static C_n. Compared without the
+    // division and the root.
+    let saturated = cn * cn_pot <= 0.0 || cn.abs() >= cn_pot.abs();
+    let cn_ua = if saturated { cn_pot } else { cn };
+    // √f_c - 0.2 = min(|g|, 1.2) - 0.2 with g = C_c / C_c,pot + 0.2: the static C_c where
+    // g lies in 0..1.2, the line C_c,pot above, -C_c - 0.4 C_c,pot below 0.
     let cc_pot = cn_pot * sa / ca;
-    let fc = if cc_pot.abs() > 1e-9 {
+    let cc_ua = if cc_pot.abs() > 1e-9 {
         let g = cc / cc_pot + UA_FC_OFFSET;
-        (g * g).min((1.0 + UA_FC_OFFSET) * (1.0 + UA_FC_OFFSET))
+        if g >= 1.0 + UA_FC_OFFSET || g <= -(1.0 + UA_FC_OFFSET) {
+            cc_pot
+        } else if g >= 0.0 {
+            cc
+        } else {
+            -cc - 2.0 * UA_FC_OFFSET * cc_pot
+        }
     } else {
-        (1.0 + UA_FC_OFFSET) * (1.0 + UA_FC_OFFSET)
+        cc_pot
     };
-    let cc_ua = cc_pot * (fc.sqrt() - UA_FC_OFFSET);
-    let cl = cn_ua * ca + cc_ua * sa;
-    let cd = cn_ua * sa - cc_ua * ca + cd0;
+    // C_l = C_n cos α + C_c sin α and C_d = C_n sin α - C_c cos α + C_d0, written as the
+    // static C_l and C_d plus the model's changes of C_n and C_c (the same sums: the static
+    // pair satisfies them), so that the static polar returns unrounded where it holds.
+    let (dn, dc) = (cn_ua - cn, cc_ua - cc);
     [
-        weight * cl + (1.0 - weight) * row.cl,
-        weight * cd + (1.0 - weight) * row.cd,
+        row.cl + weight * (dn * ca + dc * sa),
+        row.cd + weight * (dn * sa - dc * ca),
     ]
 }
 

@@ -195,15 +195,57 @@ pub const CHANNELS: [Channel; N_CHANNELS] = [
     },
     Channel {
         name: "RtAeroFxh",
-        units: "kN",
+        units: "N",
         description: "aerodynamic rotor thrust along the shaft, positive downwind (AeroDyn's RtAeroFxh)",
         family: Family::Steel,
     },
     Channel {
         name: "RtAeroMxh",
-        units: "kN-m",
+        units: "N-m",
         description: "aerodynamic rotor torque about the shaft, positive with the rotation (AeroDyn's RtAeroMxh)",
         family: Family::Steel,
+    },
+    Channel {
+        name: "RtAeroCp",
+        units: "-",
+        description: "rotor power coefficient, aerodynamic torque times rotor speed over ½ρAV³, with AeroDyn's disk-averaged inflow V along the shaft (RtVAvgxh) and swept area A of the coned rotor; 0 where |V| < 0.04 m/s",
+        family: Family::Steel,
+    },
+    Channel {
+        name: "RtAeroCt",
+        units: "-",
+        description: "rotor thrust coefficient, RtAeroFxh over ½ρAV², V and A as for RtAeroCp",
+        family: Family::Steel,
+    },
+    Channel {
+        name: "RtTSR",
+        units: "-",
+        description: "tip-speed ratio, rotor speed times the coned tip radius over V (as for RtAeroCp)",
+        family: Family::Steel,
+    },
+    Channel {
+        name: "Wind1VelX",
+        units: "m/s",
+        description: "undisturbed wind along ground x (downwind) at hub height on the yaw axis, InflowWind's first output point of the OpenFAST decks",
+        family: Family::Steel,
+    },
+    Channel {
+        name: "Azimuth",
+        units: "deg",
+        description: "blade 1 azimuth, 0 pointing up, increasing with the rotation, 0..360",
+        family: Family::Steel,
+    },
+    Channel {
+        name: "TipDxc1",
+        units: "m",
+        description: "blade 1 out-of-plane tip deflection: ElastoDyn's other name for OoPDefl1",
+        family: Family::Blade,
+    },
+    Channel {
+        name: "TipDyc1",
+        units: "m",
+        description: "blade 1 in-plane tip deflection: ElastoDyn's other name for IPDefl1",
+        family: Family::Blade,
     },
 ];
 

@@ -1,0 +1,56 @@
+"""gale against OpenFAST over one turbulent case: means, standard deviations and 1 Hz DELs.
+
+Usage: python3 compare_turbulent.py OPENFAST.out GALE.out [T0 T1] [--psd CHANNEL ...]
+Both files are OpenFAST text outputs (gale writes them with timeseries_format = ["out"]). The
+window is T0..T1 (default 60..660 s). DELs: rainflow counts (the `rainflow` package, ASTM E1049
+with half cycles for the residue), DEL = (sum n S^m / N_eq)^(1/m), N_eq = T1 - T0 (1 Hz);
+m = 10 for the blade roots and pitch, 4 otherwise. Needs openfast_io, numpy, rainflow.
+"""
+import sys
+import numpy as np
+import rainflow
+from openfast_io.FAST_output_reader import FASTOutputFile
+
+CHANNELS = [("RootMyb1", 10), ("RootMxb1", 10), ("RootMyc1", 10), ("RootMxc1", 10),
+            ("TwrBsMyt", 4), ("TwrBsMxt", 4), ("LSShftTq", 4), ("RotThrust", 4),
+            ("YawBrMyp", 4), ("GenPwr", 4), ("BldPitch1", 10), ("RotSpeed", 4),
+            ("TTDspFA", 4), ("TTDspSS", 4), ("OoPDefl1", 10)]
+
+
+def load(path):
+    df = FASTOutputFile(path).toDataFrame()
+    df.columns = [c.split("_[")[0] for c in df.columns]
+    return df.loc[:, ~df.columns.duplicated()]
+
+
+def del_of(x, m, neq):
+    return (sum(n * r ** m for r, _, n, _, _ in rainflow.extract_cycles(x)) / neq) ** (1.0 / m)
+
+
+args = [a for a in sys.argv[1:] if not a.startswith("--")]
+of, ga = load(args[0]), load(args[1])
+t0, t1 = (float(args[2]), float(args[3])) if len(args) > 3 else (60.0, 660.0)
+sel = lambda df: df[(df["Time"] > t0 - 1e-9) & (df["Time"] <= t1 + 1e-9)]
+of, ga = sel(of), sel(ga)
+print(f"window {t0:g}-{t1:g} s: OpenFAST {len(of)} samples, gale {len(ga)} samples")
+print("| channel | m | mean OpenFAST | mean gale | Δ | std OpenFAST | std gale | Δ | DEL OpenFAST | DEL gale | Δ |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
+for name, m in CHANNELS:
+    if name not in of or name not in ga:
+        continue
+    a, b = of[name].to_numpy(), ga[name].to_numpy()
+    rel = lambda x, y: f"{100 * (y / x - 1):+.1f} %" if abs(x) > 1e-9 else "-"
+    ma, mb, sa, sb = a.mean(), b.mean(), a.std(), b.std()
+    da, db = del_of(a, m, t1 - t0), del_of(b, m, t1 - t0)
+    print(f"| {name} | {m} | {ma:.4g} | {mb:.4g} | {rel(ma, mb)} | {sa:.4g} | {sb:.4g} | {rel(sa, sb)} | {da:.4g} | {db:.4g} | {rel(da, db)} |")
+if "--psd" in sys.argv:
+    from scipy.signal import welch
+    for name in sys.argv[sys.argv.index("--psd") + 1:]:
+        fs = 1.0 / np.median(np.diff(of["Time"]))
+        fa, pa = welch(of[name].to_numpy() - of[name].mean(), fs=fs, nperseg=4096)
+        fb, pb = welch(ga[name].to_numpy() - ga[name].mean(), fs=1.0 / np.median(np.diff(ga["Time"])), nperseg=4096)
+        print(f"\nPSD band energy of {name} (OpenFAST, gale, ratio):")
+        for lo, hi in [(0, 0.1), (0.1, 0.3), (0.3, 0.4), (0.4, 0.7), (0.7, 1.0), (1.0, 2.0), (2.0, 5.0)]:
+            ea = pa[(fa >= lo) & (fa < hi)].sum() * (fa[1] - fa[0])
+            eb = pb[(fb >= lo) & (fb < hi)].sum() * (fb[1] - fb[0])
+            print(f"  {lo:4.1f}-{hi:4.1f} Hz: {ea:.4g} {eb:.4g} {eb / ea if ea else float('nan'):.3f}")
