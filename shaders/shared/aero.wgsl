@@ -149,6 +149,12 @@ struct RotorSetup {
     spt: f32,
 }
 
+// CPU twin: kernel::aero::deflected_normal.
+fn deflected_normal(nrm: vec3<f32>, eb: vec3<f32>, sn: f32) -> vec3<f32> {
+    let inv = 1.0 / sqrt(1.0 + sn * sn);
+    return vec3<f32>((nrm.x - sn * eb.x) * inv, (nrm.y - sn * eb.y) * inv, (nrm.z - sn * eb.z) * inv);
+}
+
 // One element's share of the rotor loads, added in element order by `add_element`.
 struct ElementLoads {
     thrust: f32,
@@ -210,7 +216,9 @@ fn element_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput, su: RotorSe
     var dtn = 0.0;
     var vn = 0.0;
     var vt = 0.0;
+    var sn = 0.0;
     for (var jm = 0u; jm < MAX_BLADE_MODES; jm++) {
+        sn += inp.blade_q[b * MAX_BLADE_MODES + jm] * (el.dphi_x[jm] * cpt - el.dphi_y[jm] * spt);
         pn[jm] = el.phi_x[jm] * cpt - el.phi_y[jm] * spt;
         pt[jm] = el.phi_x[jm] * spt + el.phi_y[jm] * cpt;
         let k = b * MAX_BLADE_MODES + jm;
@@ -236,7 +244,9 @@ fn element_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput, su: RotorSe
         w.y - inp.omega * rp * t.y - inp.hub_vel.y - spin.y,
         w.z - inp.omega * rp * t.z - inp.hub_vel.z - spin.z,
     );
-    let vx = dot3(rel, nrm) - vn;
+    let nl = deflected_normal(nrm, eb, sn);
+    let nn = dot3(nrm, nl);
+    let vx = dot3(rel, nl) - vn * nn;
     let vy = -dot3(rel, t) + vt;
     let vdx = dot3(rel, ex) - vn * cb;
     let theta = el.twist + inp.pitch;
@@ -319,21 +329,21 @@ fn element_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput, su: RotorSe
     let f_n = q * (cl * cphi + cd * sphi);
     let f_t = q * (cl * sphi - cd * cphi);
     let fe = vec3<f32>(
-        (f_n * nrm.x + f_t * t.x) * el.dr,
-        (f_n * nrm.y + f_t * t.y) * el.dr,
-        (f_n * nrm.z + f_t * t.z) * el.dr,
+        (f_n * nl.x + f_t * t.x) * el.dr,
+        (f_n * nl.y + f_t * t.y) * el.dr,
+        (f_n * nl.z + f_t * t.z) * el.dr,
     );
     var bf = array<f32, 3>();
     for (var jm = 0u; jm < MAX_BLADE_MODES; jm++) {
-        bf[jm] = (f_n * pn[jm] + f_t * pt[jm]) * el.dr;
+        bf[jm] = (f_n * nn * pn[jm] + f_t * pt[jm]) * el.dr;
     }
     return ElementLoads(
-        f_n * cb * el.dr,
+        f_n * dot3(nl, ex) * el.dr,
         f_t * rp * el.dr,
         fe,
         cross3(arm, fe),
         f_t * (el.r - p.r_hub) * el.dr,
-        f_n * (el.r - p.r_hub) * el.dr,
+        f_n * nn * (el.r - p.r_hub) * el.dr,
         bf,
         vdx,
     );

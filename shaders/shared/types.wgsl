@@ -179,6 +179,8 @@ struct Element {
     phi_y: array<f32, 3>,
     ua_cn_alpha: f32,
     ua_cd0: f32,
+    dphi_x: array<f32, 3>,
+    dphi_y: array<f32, 3>,
 }
 
 // Rust twin: kernel::types::PolarRow

@@ -229,6 +229,29 @@ fn mode_shapes_nt(el: &Element, cpt: f32, spt: f32) -> [[f32; MAX_BLADE_MODES]; 
     [pn, pt]
 }
 
+/// Slope along the span of blade `b`'s deflection along the element normal n at the element
+/// (m/m): Σ q_k dφ_k/ds along n, the mode slopes turned by the pitch as the shapes are.
+fn flap_slope(el: &Element, inp: &RotorInput, b: usize, cpt: f32, spt: f32) -> f32 {
+    let mut sn = 0.0f32;
+    for jm in 0..MAX_BLADE_MODES {
+        sn += inp.blade_q[b * MAX_BLADE_MODES + jm] * (el.dphi_x[jm] * cpt - el.dphi_y[jm] * spt);
+    }
+    sn
+}
+
+/// The deflected blade's unit normal: `nrm` turned towards the root, away from `eb`, by the
+/// slope `sn` (m/m) of the deflection along it, (n − s e_b)/√(1 + s²). AeroDyn takes the
+/// element's inflow and load directions from the deflected blade in the same way (its node
+/// output `Curve`).
+fn deflected_normal(nrm: [f32; 3], eb: [f32; 3], sn: f32) -> [f32; 3] {
+    let inv = 1.0 / (1.0 + sn * sn).sqrt();
+    [
+        (nrm[0] - sn * eb[0]) * inv,
+        (nrm[1] - sn * eb[1]) * inv,
+        (nrm[2] - sn * eb[2]) * inv,
+    ]
+}
+
 /// Index of state `k` of element `j` in `part` (0: value at the step's start, 1: value at the
 /// current stage, 2: the RK4 sum of derivatives).
 pub fn state_index(p: &Params, part: usize, j: usize, k: usize) -> usize {
@@ -307,6 +330,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
                 hub[1] + el.r * eb[1] + dn * nrm[1] + dtn * t[1],
                 hub[2] + el.r * eb[2] + dn * nrm[2] + dtn * t[2],
             ];
+            let sn = flap_slope(&el, inp, b, cpt, spt);
             let rp = el.r * cb;
             let mut w = undisturbed_wind(p, wind, pos, inp.x_t, inp.wind_speed);
             if (p.aero_flags & AERO_TOWER_SHADOW) != 0 {
@@ -319,7 +343,9 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
                 w[1] - inp.omega * rp * t[1] - inp.hub_vel[1] - spin[1],
                 w[2] - inp.omega * rp * t[2] - inp.hub_vel[2] - spin[2],
             ];
-            let vx = dot(rel, nrm) - vn;
+            // The deflected blade's normal: n turned towards the root by the flap slope.
+            let nl = deflected_normal(nrm, eb, sn);
+            let vx = dot(rel, nl) - vn * dot(nrm, nl);
             let vy = -dot(rel, t) + vt;
             let theta = el.twist + inp.pitch;
             let j = b * p.n_elements as usize + e;
@@ -443,10 +469,12 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     }
     for b in 0..p.n_blades as usize {
         let fr = frames[b];
-        let (t, nrm) = (fr.t, fr.nrm);
+        let (t, eb) = (fr.t, fr.eb);
         for e in 0..p.n_elements as usize {
             let el = m.elements[e];
             let [pn, pt] = mode_shapes_nt(&el, cpt, spt);
+            let nl = deflected_normal(fr.nrm, eb, flap_slope(&el, inp, b, cpt, spt));
+            let nn = dot(fr.nrm, nl);
             let rp = el.r * cb;
             let arm = [el.r * fr.eb[0], el.r * fr.eb[1], el.r * fr.eb[2]];
             let j = b * p.n_elements as usize + e;
@@ -510,12 +538,12 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             let q = 0.5 * p.rho * w2 * el.chord;
             let f_n = q * (cl * cphi + cd * sphi);
             let f_t = q * (cl * sphi - cd * cphi);
-            loads.thrust += f_n * cb * el.dr;
+            loads.thrust += f_n * dot(nl, ex) * el.dr;
             loads.torque += f_t * rp * el.dr;
             let fe = [
-                (f_n * nrm[0] + f_t * t[0]) * el.dr,
-                (f_n * nrm[1] + f_t * t[1]) * el.dr,
-                (f_n * nrm[2] + f_t * t[2]) * el.dr,
+                (f_n * nl[0] + f_t * t[0]) * el.dr,
+                (f_n * nl[1] + f_t * t[1]) * el.dr,
+                (f_n * nl[2] + f_t * t[2]) * el.dr,
             ];
             let mo = cross(arm, fe);
             for k in 0..3 {
@@ -523,10 +551,10 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
                 loads.moment[k] += mo[k];
             }
             loads.root_mxc[b] += f_t * (el.r - p.r_hub) * el.dr;
-            loads.root_myc[b] += f_n * (el.r - p.r_hub) * el.dr;
+            loads.root_myc[b] += f_n * nn * (el.r - p.r_hub) * el.dr;
             for jm in 0..MAX_BLADE_MODES {
                 loads.blade_force[b * MAX_BLADE_MODES + jm] +=
-                    (f_n * pn[jm] + f_t * pt[jm]) * el.dr;
+                    (f_n * nn * pn[jm] + f_t * pt[jm]) * el.dr;
             }
         }
     }

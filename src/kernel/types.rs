@@ -394,6 +394,11 @@ pub struct Element {
     pub ua_cn_alpha: f32,
     /// Drag at zero lift of the Beddoes–Leishman coefficients (-), AeroDyn's `Cd0`.
     pub ua_cd0: f32,
+    /// Slopes along the span of the blade mode shapes at the node along the blade's x axis
+    /// (m/m per modal unit): the deflected blade's normal turns with them.
+    pub dphi_x: [f32; MAX_BLADE_MODES],
+    /// Slopes along the span of the mode shapes along the blade's y axis (m/m per modal unit).
+    pub dphi_y: [f32; MAX_BLADE_MODES],
 }
 
 /// One row of a polar. WGSL twin: `PolarRow`.

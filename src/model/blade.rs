@@ -18,8 +18,11 @@ pub struct BladeData {
     pub modal: Option<ModalData>,
 }
 
+/// Span over which the mode shapes' slopes at an element are taken (m).
+pub const SLOPE_SPAN_M: f64 = 1.0;
+
 /// The first `n` modes of the blade of `turbine`; `elements` (the aerodynamic nodes, radius
-/// from the rotor centre) receive each mode's shape at their span.
+/// from the rotor centre) receive each mode's shape and slope at their span.
 pub fn blade_data(
     turbine: &Turbine,
     n: usize,
@@ -84,6 +87,17 @@ pub fn blade_data(
             let s = (el.r as f64 - r_hub).clamp(0.0, nodes[tip]);
             el.phi_x[j] = interpolate(nodes, &phi, UX, s) as f32;
             el.phi_y[j] = interpolate(nodes, &phi, UY, s) as f32;
+            // Slope along the span: central difference over SLOPE_SPAN_M, one-sided at the
+            // root and tip.
+            let (a, b) = (
+                (s - 0.5 * SLOPE_SPAN_M).max(0.0),
+                (s + 0.5 * SLOPE_SPAN_M).min(nodes[tip]),
+            );
+            let slope = |dof| {
+                (interpolate(nodes, &phi, dof, b) - interpolate(nodes, &phi, dof, a)) / (b - a)
+            };
+            el.dphi_x[j] = slope(UX) as f32;
+            el.dphi_y[j] = slope(UY) as f32;
         }
     }
     Ok(BladeData {

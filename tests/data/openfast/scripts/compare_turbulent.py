@@ -27,7 +27,8 @@ def del_of(x, m, neq):
     return (sum(n * r ** m for r, _, n, _, _ in rainflow.extract_cycles(x)) / neq) ** (1.0 / m)
 
 
-args = [a for a in sys.argv[1:] if not a.startswith("--")]
+argv = sys.argv[1:sys.argv.index("--psd")] if "--psd" in sys.argv else sys.argv[1:]
+args = [a for a in argv if not a.startswith("--")]
 of, ga = load(args[0]), load(args[1])
 t0, t1 = (float(args[2]), float(args[3])) if len(args) > 3 else (60.0, 660.0)
 sel = lambda df: df[(df["Time"] > t0 - 1e-9) & (df["Time"] <= t1 + 1e-9)]
