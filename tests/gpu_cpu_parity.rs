@@ -30,10 +30,16 @@
 //! largest was 6.8e-6 (YawBrMyp). Before the twins, GPU `acos` in the Prandtl factor alone put
 //! 1.5e-4 into RootMxc1; a tower shadow cut off sharply at the tower top put 5.7e-4 into one
 //! sample (the shadow now fades out above the top); integrating the generator speed instead of
-//! the torsion rate put 2e-5 into LSShftTq. The bound is 2e-5 of each channel's scale (its
-//! largest magnitude in the case), set at three times the rigid-blade 6.8e-6 and unchanged: the
-//! steady ensemble with modal blades sits just under it, and a change that moves it above is a
-//! change to look at.
+//! the torsion rate put 2e-5 into LSShftTq. The bound was 2e-5 of each channel's scale (its
+//! largest magnitude in the case), set at three times the rigid-blade 6.8e-6: the steady
+//! ensemble with modal blades sat just under it, and a change that moves it above is a change
+//! to look at. One did: with the loads on the Beddoes–Leishman equilibrium and the deflected
+//! blade's normal (issue 18) the steady ensemble's largest became 2.85e-5, then 2.16e-5
+//! (BldPitch1 in the 12 m/s case again, from sample 236 on), while over the first 5 s every
+//! case stayed within 4.7e-6 of scale: the twins still agree to f32 rounding, and the growth is
+//! the pitch loop's. So the whole-run bound is now 2.5e-5, and a second, tighter bound of 6e-6
+//! holds over the first 5 s of every case of the steady ensemble, where a twin that computes
+//! something else shows at once instead of after the loop has amplified it.
 
 #![allow(
     clippy::needless_range_loop,
@@ -70,8 +76,13 @@ inflow_horizontal_deg = 8.0
 inflow_vertical_deg = 2.0
 "#;
 
-/// Relative tolerance on the scale of each channel (see the module comment).
-const REL_TOL: f64 = 2e-5;
+/// Relative tolerance on the scale of each channel over the whole run (see the module comment).
+const REL_TOL: f64 = 2.5e-5;
+/// Relative tolerance over the first [`EARLY_SAMPLES`] samples of every case, before the
+/// closed loop has amplified the rounding (see the module comment).
+const EARLY_TOL: f64 = 6e-6;
+/// Samples of the early window: 5 s of the steady ensemble (0.025 s per sample).
+const EARLY_SAMPLES: usize = 200;
 
 #[must_use]
 struct Diff {
@@ -121,7 +132,7 @@ dynamic_stall = true
 
 #[test]
 fn gpu_matches_cpu_on_every_channel() {
-    compare(SPEC, "steady");
+    compare(SPEC, "steady", true);
 }
 
 /// More instances than one workgroup of 64 holds (132: three workgroups, the last part
@@ -144,12 +155,12 @@ pitch_deg = 3.0
 fn gpu_matches_cpu_beyond_one_workgroup() {
     let prep = common::prepared(MANY);
     assert!(prep.cases.len() > 2 * 64, "{} cases", prep.cases.len());
-    compare(MANY, "many");
+    compare(MANY, "many", false);
 }
 
 #[test]
 fn gpu_matches_cpu_in_turbulence() {
-    compare(TURBULENT, "turbulent");
+    compare(TURBULENT, "turbulent", false);
 }
 
 /// The turbulent ensemble in chunks of at most 4 instances of GPU buffers (two chunks, the
@@ -227,7 +238,7 @@ fn gpu_mappings_compute_the_same_function() {
     );
     let (group, m) = common::run_gpu_mapped(&prep, with(Mapping::PerWorkgroup)).expect("GPU");
     assert_eq!(m, Mapping::PerWorkgroup);
-    let diff = difference(&one, &group, ("invocation", "workgroup"));
+    let diff = difference(&one, &group, ("invocation", "workgroup"), usize::MAX);
     eprintln!(
         "largest difference between the mappings: {:.3e} of scale at {}",
         diff.worst, diff.what
@@ -248,31 +259,35 @@ fn gpu_mappings_compute_the_same_function() {
     }
 }
 
-fn compare(spec: &str, tag: &str) {
+/// GPU against CPU on `spec`; with `early`, the first [`EARLY_SAMPLES`] samples of every case
+/// are held to [`EARLY_TOL`] as well (the steady ensemble, whose cases outlast that window).
+fn compare(spec: &str, tag: &str, early_check: bool) {
     let prep = common::prepared(spec);
     let cpu = common::run_cpu(&prep, true);
     let Some(gpu) = common::run_gpu(&prep, true) else {
         return;
     };
-    let diff = difference(&cpu, &gpu, ("cpu", "gpu"));
+    let diff = difference(&cpu, &gpu, ("cpu", "gpu"), usize::MAX);
+    let early = difference(&cpu, &gpu, ("cpu", "gpu"), EARLY_SAMPLES);
     eprintln!(
-        "{tag}: largest GPU-CPU difference: {:.3e} of scale at {}",
-        diff.worst, diff.what
+        "{tag}: largest GPU-CPU difference: {:.3e} of scale at {}; over the first {EARLY_SAMPLES} samples {:.3e} at {}",
+        diff.worst, diff.what, early.worst, early.what
     );
-    if diff.worst > REL_TOL {
+    if diff.worst > REL_TOL || (early_check && early.worst > EARLY_TOL) {
         let a = dump(&format!("{tag}-cpu"), cpu.timeseries.as_ref().unwrap());
         let b = dump(&format!("{tag}-gpu"), gpu.timeseries.as_ref().unwrap());
         panic!(
-            "GPU and CPU differ by {:.3e} of the channel scale (tolerance {REL_TOL:e}) at {}; series in {a} and {b}",
-            diff.worst, diff.what
+            "GPU and CPU differ by {:.3e} of the channel scale (tolerance {REL_TOL:e}) at {}, and by {:.3e} over the first {EARLY_SAMPLES} samples (tolerance {EARLY_TOL:e}) at {}; series in {a} and {b}",
+            diff.worst, diff.what, early.worst, early.what
         );
     }
 }
 
 /// The largest difference of two runs of the same ensemble over every sample, statistic and
 /// DEL of every channel and case, relative to the channel's largest magnitude in run `a`;
-/// the statuses must agree.
-fn difference(ra: &RunOutput, rb: &RunOutput, (la, lb): (&str, &str)) -> Diff {
+/// the statuses must agree. With `samples` below the run's length, over the first `samples`
+/// samples of each case only (no statistics).
+fn difference(ra: &RunOutput, rb: &RunOutput, (la, lb): (&str, &str), samples: usize) -> Diff {
     let (cs, gs) = (
         ra.timeseries.as_ref().unwrap(),
         rb.timeseries.as_ref().unwrap(),
@@ -298,6 +313,7 @@ fn difference(ra: &RunOutput, rb: &RunOutput, (la, lb): (&str, &str)) -> Diff {
                 .step_by(nch)
                 .zip(g.iter().skip(ch).step_by(nch))
                 .enumerate()
+                .take(samples)
             {
                 let d = (*a as f64 - *b as f64).abs() / scale;
                 if d > diff.worst {
@@ -309,6 +325,9 @@ fn difference(ra: &RunOutput, rb: &RunOutput, (la, lb): (&str, &str)) -> Diff {
                         ),
                     };
                 }
+            }
+            if samples < c.len() / nch {
+                continue;
             }
             let rc = &ra.results[case].channels[ch];
             let rg = &rb.results[case].channels[ch];

@@ -113,6 +113,7 @@ const fn b(name: &'static str, from: f64, to: f64, rel: f64, abs: f64) -> Bound 
 /// - aerodynamic thrust at 17–19 m/s (up to +2.5 %): the rigid rotor shows the same against
 ///   AeroDyn's driver (+2.0 % at 16 m/s, pitch 11.9°, `tests/aerodyn_elements.rs`), so it is
 ///   in the rotor's aerodynamics at high pitch, not in the structure.
+///
 /// Above rated the speed is the controller's set point.
 const OPERATING: &[Bound] = &[
     b("RotSpeed", 4.0, 11.0, 0.01, 0.0),
@@ -209,4 +210,100 @@ fn operating_curve_matches_openfast_flexible_steady_states() {
 #[test]
 fn channels_match_openfast_in_steady_wind() {
     compare(CHANNELS, Some(&[6.0, 10.0, 14.0, 18.0, 25.0]));
+}
+
+/// The turbine parked in still air under gravity: rotor held with blade 1 horizontal (azimuth
+/// 90°), pitch 0, no aerodynamics, flexible blades, tower and drivetrain started undeflected;
+/// means over 50–150 s. Reference: `tests/data/openfast/openfast_5mw_parked_gravity.csv`
+/// (OpenFAST v5.0.0, ElastoDyn alone with the generator DOF off, the same start and window).
+/// What it checks: the frames and signs of the blade-root, yaw-bearing and tower channels under
+/// a load gale and ElastoDyn must agree on exactly, the blades' and the rotor-nacelle's weight.
+/// Found: blade-root moments within 0.3 %, tip deflections within 0.6 %, RotThrust +0.65 %
+/// (the rotor's weight along the shaft; gale's blades integrate the table 0.41 % heavier than
+/// ElastoDyn's midpoint sums, `tests/operating_points.rs`), TwrBsMyt +1.6 %, YawBrMyp +2.3 %
+/// (32 kN·m: gale lumps rotor and nacelle into one tower-top body at the published assembly's
+/// centre of mass, ElastoDyn places hub and nacelle masses apart; 1 cm on 350 t is 34 kN·m),
+/// TTDspFA 2 mm (14 %) more sag upwind (not yet explained). Bounds: 1 % on the blade channels
+/// and RotThrust, 2 % on TwrBsMyt, 3 % on YawBrMyp, 2.5 mm on TTDspFA.
+#[test]
+fn parked_rotor_under_gravity_matches_openfast() {
+    use gale::kernel::types::{AERO_NONE, CTRL_FIXED, InstanceState, N_CHANNELS};
+    use gale::model::channels::index_of;
+    let dt = 0.0125;
+    let steps = (150.0 / dt) as u32;
+    let settings = gale::model::StructureSettings {
+        gen_locked: true,
+        ..gale::model::StructureSettings::default()
+    };
+    let mut m = common::model(dt, settings, AERO_NONE, steps);
+    m.params.ctrl_mode = CTRL_FIXED;
+    let mut s = InstanceState {
+        azimuth: std::f32::consts::FRAC_PI_2,
+        ..InstanceState::default()
+    };
+    let out = common::step_alone(&m, &mut s, steps);
+    let first = (50.0 / dt) as usize;
+    let mean = |name: &str| {
+        let c = index_of(name).unwrap();
+        let n = steps as usize - first;
+        (first..steps as usize)
+            .map(|i| out[i * N_CHANNELS + c] as f64)
+            .sum::<f64>()
+            / n as f64
+    };
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/openfast/openfast_5mw_parked_gravity.csv"
+    ))
+    .unwrap();
+    let reference = |name: &str| -> f64 {
+        text.lines()
+            .find(|l| l.starts_with(&format!("{name},")))
+            .and_then(|l| l.rsplit(',').next())
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    // (channel, relative bound, absolute bound): the larger holds.
+    let bounds = [
+        ("RootMxb1", 0.01, 0.0),
+        ("RootMyb1", 0.01, 0.0),
+        ("RootMxc1", 0.01, 0.0),
+        ("RootMyc1", 0.01, 0.0),
+        ("RotThrust", 0.01, 0.0),
+        ("YawBrMyp", 0.03, 0.0),
+        ("TwrBsMyt", 0.02, 0.0),
+        ("TTDspFA", 0.0, 0.0025),
+        ("OoPDefl1", 0.01, 0.0),
+        ("IPDefl1", 0.01, 0.0),
+        ("TipDxc1", 0.01, 0.0),
+        ("TipDyc1", 0.01, 0.0),
+    ];
+    let mut failures = Vec::new();
+    for name in [
+        "RootMxb1",
+        "RootMyb1",
+        "RootMxc1",
+        "RootMyc1",
+        "RotThrust",
+        "YawBrMyp",
+        "TwrBsMyt",
+        "TTDspFA",
+        "OoPDefl1",
+        "IPDefl1",
+        "TipDxc1",
+        "TipDyc1",
+    ] {
+        let (got, want) = (mean(name), reference(name));
+        eprintln!(
+            "parked {name:10}: gale {got:12.5} OpenFAST {want:12.5} ({:+.2} %)",
+            100.0 * (got / want - 1.0)
+        );
+        if let Some(&(_, rel, abs)) = bounds.iter().find(|b| b.0 == name)
+            && (got - want).abs() > (rel * want.abs()).max(abs)
+        {
+            failures.push(format!("{name}: {got} vs {want}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
