@@ -34,6 +34,8 @@
 //!    rated and 2.5 % above (at 16 m/s and 11.9° the thrust is a small difference of large
 //!    opposite element loads), for both UA settings.
 
+mod common;
+
 use gale::aero::rotor_coefficients;
 use gale::kernel::bem::{ElementInflow, polar_row, solve_element};
 use gale::kernel::types::{AERO_UA_EQUILIBRIUM, NO_HINT};
@@ -43,20 +45,9 @@ use gale::turbine::Turbine;
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/openfast/");
 
-/// A CSV of the reference folder: header names and numeric rows (`#` lines are comments).
+/// A CSV of the reference folder.
 fn table(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(format!("{DATA}{name}")).unwrap();
-    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
+    common::csv_table(&format!("{DATA}{name}"))
 }
 
 /// Column `name` of row `r`.

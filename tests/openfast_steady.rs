@@ -24,18 +24,7 @@ const DATA: &str = concat!(
 
 /// The reference table: channel names and rows (wind speed first).
 fn reference() -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(DATA).unwrap();
-    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
+    common::csv_table(DATA)
 }
 
 /// gale's means per wind speed for the channels `names`, one run of the default model over the
