@@ -98,7 +98,7 @@ const fn b(name: &'static str, from: f64, to: f64, rel: f64, abs: f64) -> Bound 
 ///   DOFs off, 0.4598 with them on; with the flap DOFs off and the edge DOF on, 0.4694). gale
 ///   turns each element's normal with the flap slope of its deflected blade (AeroDyn's
 ///   `Curve`, 10° at the tip there), which brought its 10 m/s power from +2.03 % to +1.35 %;
-///   the blades' axial foreshortening (OpenFAST's TipDzc1, −0.29 m at 10 m/s) is not modelled.
+///   the rest is not explained (the blades' axial foreshortening, tried, moves it by 0.001 %).
 /// - aerodynamic thrust at 17–19 m/s (up to +2.5 %): the rigid rotor shows the same against
 ///   AeroDyn's driver (+2.0 % at 16 m/s, pitch 11.9°, `tests/aerodyn_elements.rs`), so it is
 ///   in the rotor's aerodynamics at high pitch, not in the structure.
