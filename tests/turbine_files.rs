@@ -161,6 +161,17 @@ fn bad_tower_aero_tables_and_angles_are_named() {
             "shaft_tilt_deg = 50.0",
             "rotor.shaft_tilt_deg",
         ),
+        (
+            "DU25_A17 = { alpha0_deg = -3.2, cn_alpha_per_rad = 6.4462",
+            "DU25_A17 = { alpha0_deg = -3.2, cn_alpha_per_rad = -6.4462",
+            "airfoil_ua.DU25_A17.cn_alpha_per_rad",
+        ),
+        ("NACA64_A17 = {", "NACA65 = {", "airfoil_ua.NACA65"),
+        (
+            "speed_of_sound_m_s = 335.0",
+            "speed_of_sound_m_s = 0.0",
+            "environment.speed_of_sound_m_s",
+        ),
     ];
     for (i, (from, to, key)) in cases.iter().enumerate() {
         let dir = copy_nrel5mw(&format!("bad-tower-aero-{i}"));

@@ -32,10 +32,6 @@ fn wake_derivative(p: Params, y: array<f32, 5>, wqs: vec2<f32>, tau: vec2<f32>) 
     );
 }
 
-fn dynamic_lift(row: PolarRow, f: f32) -> f32 {
-    return row.cl + stall_lift(row, f);
-}
-
 fn stall_lift(row: PolarRow, f: f32) -> f32 {
     return (f - row.f_st) * (row.cl_inv - row.cl_fs);
 }

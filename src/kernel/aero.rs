@@ -301,6 +301,8 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     let spt = inp.pitch.sin();
     let mut wind_at = [[0.0f32; 3]; MAX_BLADES * MAX_ELEMENTS];
     let mut inflows = [ElementInflow::default(); MAX_BLADES * MAX_ELEMENTS];
+    // Each element's deflected normal, for the loads of the last pass.
+    let mut normals = [[0.0f32; 3]; MAX_BLADES * MAX_ELEMENTS];
     // Each blade's directions, for every pass below.
     let frames: [BladeFrame; MAX_BLADES] = std::array::from_fn(|b| {
         blade_frame(p, inp.azimuth + 2.0 * PI * b as f32 / p.n_blades as f32)
@@ -330,7 +332,6 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
                 hub[1] + el.r * eb[1] + dn * nrm[1] + dtn * t[1],
                 hub[2] + el.r * eb[2] + dn * nrm[2] + dtn * t[2],
             ];
-            let sn = flap_slope(&el, inp, b, cpt, spt);
             let rp = el.r * cb;
             let mut w = undisturbed_wind(p, wind, pos, inp.x_t, inp.wind_speed);
             if (p.aero_flags & AERO_TOWER_SHADOW) != 0 {
@@ -344,12 +345,13 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
                 w[2] - inp.omega * rp * t[2] - inp.hub_vel[2] - spin[2],
             ];
             // The deflected blade's normal: n turned towards the root by the flap slope.
-            let nl = deflected_normal(nrm, eb, sn);
+            let nl = deflected_normal(nrm, eb, flap_slope(&el, inp, b, cpt, spt));
             let vx = dot(rel, nl) - vn * dot(nrm, nl);
             let vy = -dot(rel, t) + vt;
             let theta = el.twist + inp.pitch;
             let j = b * p.n_elements as usize + e;
             wind_at[j] = w;
+            normals[j] = nl;
             loads.disk_vx += dot(rel, ex) - vn * cb;
             // The previous solve's angle, unless this is the first (a cold start).
             let mut hint = NO_HINT;
@@ -469,15 +471,15 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     }
     for b in 0..p.n_blades as usize {
         let fr = frames[b];
-        let (t, eb) = (fr.t, fr.eb);
+        let t = fr.t;
         for e in 0..p.n_elements as usize {
             let el = m.elements[e];
             let [pn, pt] = mode_shapes_nt(&el, cpt, spt);
-            let nl = deflected_normal(fr.nrm, eb, flap_slope(&el, inp, b, cpt, spt));
-            let nn = dot(fr.nrm, nl);
             let rp = el.r * cb;
             let arm = [el.r * fr.eb[0], el.r * fr.eb[1], el.r * fr.eb[2]];
             let j = b * p.n_elements as usize + e;
+            let nl = normals[j];
+            let nn = dot(fr.nrm, nl);
             let sol = sols[j];
             let rr = el.r / p.r_tip;
             let wqs = wqs_of[j];

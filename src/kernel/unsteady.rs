@@ -27,8 +27,7 @@
 
 use super::clampf;
 use super::lanes::V;
-use super::mathf::sincos_k;
-use super::mathf::{atan2_v, sincos_v};
+use super::mathf::{atan2_v, sincos_k, sincos_v};
 use super::types::{Element, Params, PolarRow};
 
 /// Largest wake skew angle the correction takes (rad): tan(χ/2) stays finite.
@@ -150,16 +149,16 @@ fn blend_cosine(x: f32, lo: f32, hi: f32) -> f32 {
 /// - Chordwise: C_c,pot = C_n,pot tan α, f_c = min(1.44, (C_c / C_c,pot + 0.2)²) (1.44
 ///   where C_c,pot = 0), and C_c = C_c,pot (√f_c - 0.2): the static C_c where
 ///   0 ≤ C_c / C_c,pot + 0.2 < 1.2, the line C_c,pot beyond.
-///
-/// Both are evaluated as these selections, without the square roots, and the lift and drag as
-/// the static ones plus the changes, so that the static polar comes back unrounded where the
-/// model returns it.
 /// - C_l = C_n cos α + C_c sin α and C_d = C_n sin α - C_c cos α + C_d0, blended towards the
 ///   static polar by cosine weights from |α| = 40° to 45° and below 1 m/s, as AeroDyn does.
 ///
+/// Both selections are made without the square roots, and the lift and drag are written as
+/// the static ones plus the changes, so that the static polar comes back unrounded where the
+/// model returns it.
+///
 /// Not modelled: the vortex lift that AeroDyn adds once the lagged normal force passes
-/// `Cn1` (it raised C_l by up to 0.03 on the NREL 5-MW's innermost DU 40 node in steady wind,
-/// `tests/ua_equilibrium.rs`). Where `ua_cn_alpha` is 0 the static polar is returned.
+/// `Cn1` (up to 0.042 in C_l on the NREL 5-MW's innermost DU 40 node in steady wind,
+/// `tests/aerodyn_elements.rs`). Where `ua_cn_alpha` is 0 the static polar is returned.
 pub fn ua_equilibrium(p: &Params, el: &Element, row: &PolarRow, w: f32) -> [f32; 2] {
     let alpha = row.alpha;
     let weight = (1.0 - blend_cosine(alpha.abs(), UA_BLEND_FROM, UA_CUTOUT))

@@ -336,7 +336,6 @@ pub(super) fn assemble(
         raw.environment.speed_of_sound_m_s,
     )?;
     for (name, ua) in &raw.airfoil_ua {
-        let field = |k: &str| format!("airfoil_ua.{name}.{k}");
         let Some(af) = airfoils.iter_mut().find(|a| &a.name == name) else {
             return Err(TurbineError::Value {
                 path: turbine.origin.clone(),
@@ -344,29 +343,24 @@ pub(super) fn assemble(
                 message: "no airfoil of this name is on the blade".into(),
             });
         };
-        if !(ua.alpha0_deg.is_finite() && ua.alpha0_deg.abs() <= 30.0) {
-            return Err(TurbineError::Value {
-                path: turbine.origin.clone(),
-                field: field("alpha0_deg"),
-                message: format!("expected -30..30 deg, found {}", ua.alpha0_deg),
-            });
-        }
-        if !(ua.cn_alpha_per_rad.is_finite() && (0.0..=20.0).contains(&ua.cn_alpha_per_rad)) {
-            return Err(TurbineError::Value {
-                path: turbine.origin.clone(),
-                field: field("cn_alpha_per_rad"),
-                message: format!(
-                    "expected 0..20 per rad (0: no unsteady model), found {}",
-                    ua.cn_alpha_per_rad
-                ),
-            });
-        }
-        if !(ua.cd0.is_finite() && (0.0..=2.0).contains(&ua.cd0)) {
-            return Err(TurbineError::Value {
-                path: turbine.origin.clone(),
-                field: field("cd0"),
-                message: format!("expected 0..2, found {}", ua.cd0),
-            });
+        for (key, v, lo, hi, units) in [
+            ("alpha0_deg", ua.alpha0_deg, -30.0, 30.0, " deg"),
+            (
+                "cn_alpha_per_rad",
+                ua.cn_alpha_per_rad,
+                0.0,
+                20.0,
+                " per rad (0: no model)",
+            ),
+            ("cd0", ua.cd0, 0.0, 2.0, ""),
+        ] {
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return Err(TurbineError::Value {
+                    path: turbine.origin.clone(),
+                    field: format!("airfoil_ua.{name}.{key}"),
+                    message: format!("expected {lo}..{hi}{units}, found {v}"),
+                });
+            }
         }
         af.ua = Some(*ua);
     }
