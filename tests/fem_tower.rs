@@ -165,11 +165,43 @@ fn modal_free_decay(axis: usize, channel: &str) -> f64 {
 /// modal truncation error the paper reports from six modes on (Table 1). Measured: at most
 /// 0.62 % (TTDspSS, whose static side-side deflection under the rotor torque the six modes
 /// carry 0.6 % short) and 0.50 % (RotTorq).
+///
+/// The tower's damping is taken as 1 % of each coupled mode (`damping_basis =
+/// "coupled_mode"`, the paper's setting), on a copy of the built-in turbine: with ElastoDyn's
+/// meaning of the same 1 % (the built-in `tower_alone`, 0.35 % on the first modes) the start's
+/// transient rings longer, and RotTorq's difference reached 1.00 % of scale.
 #[test]
 fn whole_turbine_on_the_fem_tower_follows_six_tower_modes() {
+    fn copy_dir(from: &std::path::Path, to: &std::path::Path) {
+        std::fs::create_dir_all(to).unwrap();
+        for entry in std::fs::read_dir(from).unwrap() {
+            let path = entry.unwrap().path();
+            let dest = to.join(path.file_name().unwrap());
+            if path.is_dir() {
+                copy_dir(&path, &dest);
+            } else {
+                std::fs::copy(&path, dest).unwrap();
+            }
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let src = concat!(env!("CARGO_MANIFEST_DIR"), "/ensembles/turbines/nrel5mw");
+    copy_dir(std::path::Path::new(src), dir.path());
+    let toml = dir.path().join("turbine.toml");
+    let text = std::fs::read_to_string(&toml).unwrap();
+    let coupled = text.replace(
+        "damping_basis = \"tower_alone\"",
+        "damping_basis = \"coupled_mode\"",
+    );
+    assert_ne!(
+        coupled, text,
+        "the built-in turbine names its damping basis"
+    );
+    std::fs::write(&toml, coupled).unwrap();
     let spec = |tower: &str| {
         format!(
-            "name = \"fem\"\nwind_speeds = [12.0]\nseeds = 1\nduration_s = 2.0\ntransient_s = 0.0\ndt_s = 1e-4\ncontroller_dt_s = 0.0125\ndecimation = 125\n[model]\n{tower}\n"
+            "name = \"fem\"\nturbine = {:?}\nwind_speeds = [12.0]\nseeds = 1\nduration_s = 2.0\ntransient_s = 0.0\ndt_s = 1e-4\ncontroller_dt_s = 0.0125\ndecimation = 125\n[model]\n{tower}\n",
+            toml.display().to_string()
         )
     };
     let fem = common::run_cpu(&common::prepared(&spec("tower = \"fem\"")), true);

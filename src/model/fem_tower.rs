@@ -3,8 +3,9 @@
 //!
 //! The tower keeps every free DOF of its FEM beam (six per node above the clamped base), with
 //! the consistent mass of the tower and the tower-top body, the beam's stiffness, and the
-//! damping that gives every natural mode the beam's damping ratio, C = M Φ diag(2ζω) Φᵀ M
-//! (Φ all mass-normalised modes). The rest of the turbine is the kernels' model: the rotor,
+//! damping that gives every natural mode the beam's damping ratio, C = M Φ diag(2ζω s) Φᵀ M
+//! (Φ all mass-normalised modes, s the factor of the turbine's damping basis,
+//! [`super::tower::DampingScale`]). The rest of the turbine is the kernels' model: the rotor,
 //! drivetrain, blades and aerodynamics see the tower through its top node, so the kernel runs
 //! with six "pseudo-modes", the top node's unit translations and rotations, whose coordinates
 //! are the top node's DOFs; [`FemTower::evaluate`] takes the kernel's generalized forces
@@ -152,6 +153,7 @@ impl FemTower {
         fem: &BeamFem,
         mass: &DMatrix<f64>,
         nodes: &[TowerNode],
+        scale: &super::tower::DampingScale,
     ) -> Result<Self, ModelError> {
         let err = |message: String| ModelError::Setting {
             field: "model.tower",
@@ -169,8 +171,13 @@ impl FemTower {
         }
         let eig = generalized_eigen(&fem.k, &fem.m, &fem.name).map_err(|e| err(e.to_string()))?;
         let mphi = &fem.m * &eig.vectors;
-        let zeta_w =
-            DVector::from_iterator(n, eig.omega.iter().map(|w| 2.0 * fem.damping_ratio * w));
+        let zeta_w = DVector::from_iterator(
+            n,
+            eig.omega.iter().enumerate().map(|(i, w)| {
+                let v = eig.vectors.column(i).into_owned();
+                2.0 * fem.damping_ratio * w * scale.factor(fem, &v)
+            }),
+        );
         let c = &mphi * DMatrix::from_diagonal(&zeta_w) * mphi.transpose();
         let highest = eig.omega.iter().copied().fold(0.0, f64::max);
         let total = n + n_rigid;

@@ -275,7 +275,8 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
     let mass0 = tower::packed(&mass)?;
     let fem = match &fem_beam {
         Some(beam) => {
-            let f = fem_tower::FemTower::new(beam, &mass, &tower)?;
+            let scale = tower::DampingScale::new(turbine)?;
+            let f = fem_tower::FemTower::new(beam, &mass, &tower, &scale)?;
             if s.dt > f.max_stable_dt {
                 return Err(ModelError::Setting {
                     field: "dt_s",

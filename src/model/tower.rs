@@ -5,13 +5,15 @@
     clippy::needless_range_loop,
     reason = "index loops kept comparable to the shader"
 )]
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 
 use super::ModelError;
 use crate::kernel::types::{MAX_DOF, MAX_TOWER_MODES, TowerMode, TowerNode};
 use crate::structure::turbine::{TOWER_ELEMENTS, TopMass, tower_fem};
-use crate::structure::{BeamFem, Component, ModalData, NODE_DOF, NodeMass, RX, RY, RZ, UX, UY, UZ};
-use crate::turbine::Turbine;
+use crate::structure::{
+    BeamFem, Component, ModalData, ModeKind, NODE_DOF, NodeMass, RX, RY, RZ, UX, UY, UZ, classify,
+};
+use crate::turbine::{DampingBasis, Turbine};
 
 /// Standard gravity (m/s²).
 pub const GRAVITY: f64 = 9.80665;
@@ -129,6 +131,7 @@ pub fn tower_data(
     }
     let top_node = fem.mesh.nodes.len() - 1;
     let body = top_body(turbine, top, top_node);
+    let basis = DampingScale::new(turbine)?;
     for (i, mode) in modes.iter_mut().take(n).enumerate() {
         let src = picked[i];
         let phi: Vec<f64> = modal.phi.iter().map(|row| row[src]).collect();
@@ -148,7 +151,7 @@ pub fn tower_data(
         let dz_cm = shape[UZ] + shape[RX] * c[1] - shape[RY] * c[0];
         *mode = TowerMode {
             w2: modal.stiffness[src][src] as f32,
-            c: modal.damping[src][src] as f32,
+            c: (modal.damping[src][src] * basis.factor(&fem, &free(&fem, &phi))) as f32,
             ux: shape[UX] as f32,
             uy: shape[UY] as f32,
             uz: shape[UZ] as f32,
@@ -193,6 +196,57 @@ pub(crate) fn top_body(
         inertia,
     }
     .matrix()
+}
+
+/// The factor on a tower mode's modal damping 2 ζ ω that the turbine's damping basis asks
+/// for: 1 for [`DampingBasis::CoupledMode`]; for [`DampingBasis::TowerAlone`] (ElastoDyn's
+/// TwrFADmp and TwrSSDmp) √(m_bare / m) on the bending modes, where m and m_bare are the
+/// mode's generalized masses on the tower with and without its top body, and 1 on the torsion
+/// and axial modes (which ElastoDyn's tower does not have).
+pub struct DampingScale {
+    /// The mass matrix of the bare tower (free DOFs), for `TowerAlone`.
+    bare: Option<DMatrix<f64>>,
+}
+
+impl DampingScale {
+    /// The scale of `turbine`'s tower (whose FEM, with or without its top body, has
+    /// `TOWER_ELEMENTS` elements).
+    pub fn new(turbine: &Turbine) -> Result<Self, ModelError> {
+        let bare = match turbine.tower_damping_basis {
+            DampingBasis::CoupledMode => None,
+            DampingBasis::TowerAlone => Some(
+                tower_fem(turbine, TopMass::None, TOWER_ELEMENTS)
+                    .map_err(|e| ModelError::Setting {
+                        field: "model.tower",
+                        message: e.to_string(),
+                    })?
+                    .m,
+            ),
+        };
+        Ok(DampingScale { bare })
+    }
+
+    /// The factor for the mode with free-DOF shape `v` of `fem`, the tower with its top body.
+    pub fn factor(&self, fem: &BeamFem, v: &DVector<f64>) -> f64 {
+        match &self.bare {
+            Some(bare)
+                if matches!(
+                    classify(fem, Component::Tower, v),
+                    ModeKind::ForeAft | ModeKind::SideSide
+                ) =>
+            {
+                (v.dot(&(bare * v)) / v.dot(&(&fem.m * v)))
+                    .clamp(0.0, 1.0)
+                    .sqrt()
+            }
+            _ => 1.0,
+        }
+    }
+}
+
+/// The free DOFs of a global shape `phi` (6 DOF per node) of `fem`.
+fn free(fem: &BeamFem, phi: &[f64]) -> DVector<f64> {
+    DVector::from_iterator(fem.free.len(), fem.free.iter().map(|&g| phi[g]))
 }
 
 /// Nodal inertial loads M φ of a mode shape `phi` (global DOF, 6 per node): the free-DOF

@@ -12,7 +12,7 @@ mod parse;
 mod structure;
 
 pub use parse::TurbineError;
-pub use structure::{BladeStructureSpec, TableFormat, TowerSpec, TowerTopSpec};
+pub use structure::{BladeStructureSpec, DampingBasis, TableFormat, TowerSpec, TowerTopSpec};
 
 use crate::structure::BeamProperties;
 
@@ -211,6 +211,8 @@ pub struct Turbine {
     pub airfoils: Vec<Airfoil>,
     /// Tower structure (section `[tower]`), if given.
     pub tower: Option<BeamProperties>,
+    /// What the tower's damping ratio is the ratio of (`[tower] damping_basis`).
+    pub tower_damping_basis: DampingBasis,
     /// Rigid body on the tower top (section `[tower_top]`), if given.
     pub tower_top: Option<TowerTopSpec>,
     /// Blade structure (section `[blade_structure]`), if given; positions from the blade root.

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use super::structure::{self, BladeStructureSpec, TowerSpec, TowerTopSpec};
+use super::structure::{self, BladeStructureSpec, DampingBasis, TowerSpec, TowerTopSpec};
 use super::{
     Airfoil, BladeElement, ControllerSpec, DrivetrainSpec, EnvironmentSpec, RotorSpec, Turbine,
 };
@@ -412,9 +412,12 @@ pub(super) fn assemble(
                 message: format!("`{name}` was not supplied"),
             })
     };
-    let tower = match &raw.tower {
-        Some(spec) => Some(structure::tower(turbine, spec, file(&spec.file)?)?),
-        None => None,
+    let (tower, tower_damping_basis) = match &raw.tower {
+        Some(spec) => {
+            let (t, basis) = structure::tower(turbine, spec, file(&spec.file)?)?;
+            (Some(t), basis)
+        }
+        None => (None, DampingBasis::CoupledMode),
     };
     let blade_structure = match &raw.blade_structure {
         Some(spec) => Some(structure::blade(
@@ -446,6 +449,7 @@ pub(super) fn assemble(
     Ok(Turbine {
         name: raw.name,
         tower,
+        tower_damping_basis,
         tower_top: raw.tower_top,
         blade_structure,
         tower_aero: raw.tower_aero,

@@ -31,6 +31,23 @@ pub struct TowerSpec {
     /// Modal damping ratio (-); required for CSV, taken from the file for ElastoDyn (TwrFADmp(1))
     /// unless given here.
     pub damping_ratio: Option<f64>,
+    /// What `damping_ratio` is the ratio of; `tower_alone` for an ElastoDyn table unless
+    /// given, `coupled_mode` for a CSV table.
+    pub damping_basis: Option<DampingBasis>,
+}
+
+/// What a tower's modal damping ratio ζ is the ratio of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DampingBasis {
+    /// Of each mode of the tower carrying its top body: damping 2 ζ ω per unit modal mass.
+    CoupledMode,
+    /// Of the tower's mode without its top body, as ElastoDyn defines TwrFADmp and TwrSSDmp:
+    /// the damping coefficient 2 ζ k / ω_bare stays when the body is added, where
+    /// ω_bare² = k / m_bare is the Rayleigh quotient of the mode shape on the tower's own
+    /// mass. Per unit modal mass that is 2 ζ ω √(m_bare / m), so the coupled mode's ratio is
+    /// ζ √(m_bare / m): about 0.45 ζ for the NREL 5-MW's first tower modes.
+    TowerAlone,
 }
 
 /// Section `[tower_top]`: the rigid body (nacelle and rotor) carried by the tower top.
@@ -167,12 +184,13 @@ fn damping(
     Ok(d)
 }
 
-/// Tower properties from `[tower]` and its table. `turbine` is the turbine file (for errors).
+/// Tower properties from `[tower]` and its table, with the basis of their damping ratio.
+/// `turbine` is the turbine file (for errors).
 pub(super) fn tower(
     turbine: &Source,
     spec: &TowerSpec,
     table: &Source,
-) -> Result<BeamProperties, TurbineError> {
+) -> Result<(BeamProperties, DampingBasis), TurbineError> {
     if !spec.height_m.is_finite() || spec.height_m <= 0.0 {
         return Err(value_err(
             turbine,
@@ -180,6 +198,10 @@ pub(super) fn tower(
             format!("expected a positive height, found {}", spec.height_m),
         ));
     }
+    let basis = spec.damping_basis.unwrap_or(match spec.format {
+        TableFormat::Csv => DampingBasis::CoupledMode,
+        TableFormat::Elastodyn => DampingBasis::TowerAlone,
+    });
     let (mut stations, axial_torsion, file_damping) = match spec.format {
         TableFormat::Csv => (csv_stations(table, &TOWER_HEADER)?, true, None),
         TableFormat::Elastodyn => {
@@ -203,7 +225,7 @@ pub(super) fn tower(
             ),
         ));
     }
-    Ok(BeamProperties {
+    let props = BeamProperties {
         name: "tower".into(),
         stations,
         axial: axial_torsion,
@@ -214,7 +236,8 @@ pub(super) fn tower(
             spec.damping_ratio,
             file_damping,
         )?,
-    })
+    };
+    Ok((props, basis))
 }
 
 /// Blade properties from `[blade_structure]` and its table; `length` is the blade length (m).
