@@ -38,6 +38,8 @@ enum Command {
     Simulate(cli::simulate::SimulateArgs),
     /// Operating curve in steady uniform wind: channel means per wind speed.
     Steady(cli::simulate::SteadyArgs),
+    /// An OpenFAST model (`.fst`) as gale's turbine files (`turbine.toml` and tables).
+    Import(cli::import::Args),
     /// Throughput of the stepper: instance-steps and simulated seconds per wall-clock second.
     Bench(cli::bench::Args),
 }
@@ -69,5 +71,6 @@ fn main() -> Result<()> {
         Command::Simulate(args) => cli::simulate::simulate(&args),
         Command::Steady(args) => cli::simulate::steady(&args),
         Command::Bench(args) => cli::bench::run_bench(&args),
+        Command::Import(args) => cli::import::run(&args),
     }
 }

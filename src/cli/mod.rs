@@ -4,6 +4,7 @@ pub mod aeromap;
 pub mod bench;
 pub mod convergence;
 pub mod fatigue;
+pub mod import;
 pub mod modes;
 pub mod run;
 pub mod simulate;

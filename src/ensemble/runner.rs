@@ -179,6 +179,17 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
         _ => spec.turbine.clone(),
     };
     let turbine = Turbine::load(&turbine_ref)?;
+    if turbine.controller.is_none() {
+        return Err(RunError::Model {
+            origin: origin.to_string(),
+            source: ModelError::Setting {
+                field: "turbine",
+                message: format!(
+                    "`{turbine_ref}` has no [controller] section (an imported OpenFAST model's controller library is not called yet): `gale import` it and add the baseline controller's [controller] keys (docs/model.md)"
+                ),
+            },
+        });
+    }
     let wind = wind_plan(spec, origin, &turbine)?;
     let chunk_samples = chunk_samples(spec, wind.as_ref(), cases.len());
     let settings = StepSettings {

@@ -349,7 +349,11 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         })
         .collect();
     let bdata = blade::blade_data(turbine, s.structure.blade_modes, &mut elements)?;
-    let c = &turbine.controller;
+    // Without a controller (an import whose controller is a library) the controller's
+    // constants stay zero and the controller is off; a time-domain run refuses such a turbine
+    // (`ensemble::runner`), `gale modes` and `gale aeromap` need none.
+    let fallback = crate::turbine::ControllerSpec::inert();
+    let c = turbine.controller.as_ref().unwrap_or(&fallback);
     let n = turbine.drivetrain.gearbox_ratio;
     let controller_dt = ctrl_every * s.dt;
     // Derived constants of the torque law, as in the baseline DISCON routine.
@@ -412,7 +416,11 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         wind_dt: s.wind.map_or(1.0, |w| w.dt) as f32,
         hub_height: turbine.rotor.hub_height_m as f32,
         aero_flags: flags,
-        ctrl_mode: CTRL_BASELINE,
+        ctrl_mode: if turbine.controller.is_some() {
+            CTRL_BASELINE
+        } else {
+            crate::kernel::types::CTRL_FIXED
+        },
         shear_law,
         n_tower: tower.len() as u32,
         shear_exp: shear_exp as f32,

@@ -50,6 +50,19 @@ fn scalar(src: &Source, lines: &[&str], name: &str) -> Result<f64, TurbineError>
     })
 }
 
+/// The value of key `v4` (`BldFlDmp(1)`), or of its v5 spelling `v5` (`BldFlDmp1`) where the
+/// file has that one.
+fn scalar_v4_v5(src: &Source, lines: &[&str], v4: &str, v5: &str) -> Result<f64, TurbineError> {
+    let has = |name: &str| {
+        lines.iter().any(|l| {
+            l.split_whitespace()
+                .nth(1)
+                .is_some_and(|k| k.eq_ignore_ascii_case(name))
+        })
+    };
+    scalar(src, lines, if !has(v4) && has(v5) { v5 } else { v4 })
+}
+
 /// The distributed-properties table after the line containing `marker`: a row of column names,
 /// a row of units, then `n` rows. Returns (1-based line, values by requested column).
 fn table(
@@ -187,7 +200,7 @@ pub(super) fn tower(src: &Source) -> Result<Imported, TurbineError> {
     }
     Ok(Imported {
         stations,
-        damping_ratio: scalar(src, &ls, "TwrFADmp(1)")? / 100.0,
+        damping_ratio: scalar_v4_v5(src, &ls, "TwrFADmp(1)", "TwrFADmp1")? / 100.0,
     })
 }
 
@@ -215,6 +228,6 @@ pub(super) fn blade(src: &Source) -> Result<Imported, TurbineError> {
     }
     Ok(Imported {
         stations,
-        damping_ratio: scalar(src, &ls, "BldFlDmp(1)")? / 100.0,
+        damping_ratio: scalar_v4_v5(src, &ls, "BldFlDmp(1)", "BldFlDmp1")? / 100.0,
     })
 }

@@ -8,6 +8,7 @@
 
 mod elastodyn;
 mod nrel5mw;
+pub mod openfast;
 mod parse;
 mod structure;
 
@@ -203,8 +204,10 @@ pub struct Turbine {
     pub drivetrain: DrivetrainSpec,
     /// Air properties.
     pub environment: EnvironmentSpec,
-    /// Baseline controller parameters.
-    pub controller: ControllerSpec,
+    /// Baseline controller parameters; `None` for a turbine without a `[controller]` section
+    /// (an OpenFAST import whose controller is a library), which `gale modes` and `gale
+    /// aeromap` take but a time-domain run refuses.
+    pub controller: Option<ControllerSpec>,
     /// Aerodynamic blade elements, root to tip.
     pub elements: Vec<BladeElement>,
     /// Airfoil polars referenced by [`BladeElement::airfoil`].
@@ -221,6 +224,32 @@ pub struct Turbine {
     pub tower_aero: Option<TowerAeroSpec>,
 }
 
+impl ControllerSpec {
+    /// Finite placeholder constants for a turbine without a controller (the controller stays
+    /// off): speeds and power of 1 so that the torque law's derived constants are finite.
+    pub fn inert() -> ControllerSpec {
+        ControllerSpec {
+            corner_frequency_rad_s: 1.0,
+            vs_cut_in_speed_rad_s: 1.0,
+            vs_region2_start_rad_s: 2.0,
+            vs_rated_speed_rad_s: 3.0,
+            vs_region2_gain_nm_s2: 0.0,
+            vs_slip_percent: 10.0,
+            vs_rated_power_w: 0.0,
+            vs_max_torque_nm: 0.0,
+            vs_max_torque_rate_nm_s: 0.0,
+            vs_region3_min_pitch_rad: 0.0,
+            pc_kp_s: 0.0,
+            pc_ki: 0.0,
+            pc_kk_rad: 1.0,
+            pc_ref_speed_rad_s: 1.0,
+            pc_min_pitch_rad: 0.0,
+            pc_max_pitch_rad: 0.0,
+            pc_max_rate_rad_s: 0.0,
+        }
+    }
+}
+
 impl Turbine {
     /// The built-in NREL 5-MW reference turbine (data embedded from
     /// `ensembles/turbines/nrel5mw/`).
@@ -228,12 +257,20 @@ impl Turbine {
         nrel5mw::load()
     }
 
-    /// Loads a turbine by name (`nrel5mw`) or from the path of a `turbine.toml`.
+    /// Loads a turbine by name (`nrel5mw`), from the path of a `turbine.toml`, or from an
+    /// OpenFAST model's `.fst` (imported in memory, as `gale import` writes it).
     pub fn load(name_or_path: &str) -> Result<Turbine, TurbineError> {
         if name_or_path == "nrel5mw" {
             return Ok(Turbine::nrel5mw());
         }
-        parse::from_dir_file(std::path::Path::new(name_or_path))
+        let path = std::path::Path::new(name_or_path);
+        if path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("fst"))
+        {
+            return openfast::import(path, &openfast::ImportOptions::default())?.turbine(path);
+        }
+        parse::from_dir_file(path)
     }
 
     /// Rotor plus generator inertia about the low-speed shaft (kg·m²).

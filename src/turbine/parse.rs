@@ -64,7 +64,7 @@ struct RawTurbine {
     rotor: RotorSpec,
     drivetrain: DrivetrainSpec,
     environment: EnvironmentSpec,
-    controller: ControllerSpec,
+    controller: Option<ControllerSpec>,
     tower: Option<TowerSpec>,
     tower_top: Option<TowerTopSpec>,
     blade_structure: Option<BladeStructureSpec>,

@@ -1,0 +1,78 @@
+//! `gale import`: an OpenFAST model as gale's own turbine files, for review and editing.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+
+use gale::io::write_atomic;
+use gale::turbine::openfast::{ImportOptions, import};
+
+/// Arguments of `gale import`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The OpenFAST glue file (`.fst`) of a land-based turbine (ElastoDyn, AeroDyn 15,
+    /// ServoDyn).
+    pub fst: PathBuf,
+    /// Folder for `turbine.toml`, `blade.csv`, `airfoils/`, the ElastoDyn tower and blade
+    /// files and `import-notes.md`.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Drop AeroDyn's prebend and sweep (BlCrvAC, BlSwpAC, BlCrvAng), which gale does not
+    /// model; the import states their size.
+    #[arg(long)]
+    pub ignore_prebend: bool,
+    /// Replace files already in `--out`.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Runs `gale import`.
+pub fn run(args: &Args) -> Result<()> {
+    let opts = ImportOptions {
+        ignore_prebend: args.ignore_prebend,
+    };
+    let imported = import(&args.fst, &opts)?;
+    // The files must assemble into a turbine before anything is written.
+    imported
+        .turbine(&args.fst)
+        .context("the imported files do not make a valid turbine")?;
+    let toml = args.out.join("turbine.toml");
+    if toml.exists() && !args.force {
+        bail!(
+            "{} exists; pass --force to replace the files of an earlier import",
+            toml.display()
+        );
+    }
+    for (name, text) in &imported.files {
+        if name.contains("..") || std::path::Path::new(name).is_absolute() {
+            bail!("refusing to write {name:?} outside {}", args.out.display());
+        }
+        let path = args.out.join(name);
+        if let Some(dir) = path.parent() {
+            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        }
+        write_atomic(&path, text.as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    let mut notes = format!(
+        "# Notes of the import of {}\n\nWhat gale reads differently, ignores or leaves to the spec:\n\n",
+        args.fst.display()
+    );
+    for n in &imported.notes {
+        notes.push_str(&format!("- {n}\n"));
+    }
+    let notes_path = args.out.join("import-notes.md");
+    write_atomic(&notes_path, notes.as_bytes())
+        .with_context(|| format!("writing {}", notes_path.display()))?;
+    eprintln!(
+        "gale: imported {} into {}: {} files; notes in {}",
+        args.fst.display(),
+        args.out.display(),
+        imported.files.len() + 1,
+        notes_path.display()
+    );
+    for n in &imported.notes {
+        eprintln!("  note: {n}");
+    }
+    Ok(())
+}
