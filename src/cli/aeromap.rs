@@ -14,7 +14,8 @@ use gale::turbine::Turbine;
 /// Arguments of `gale aeromap`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Turbine: `nrel5mw` or the path of a turbine.toml.
+    /// Turbine: `nrel5mw`, the path of a turbine.toml, or an OpenFAST `.fst` (imported as
+    /// `gale import` reads it).
     #[arg(long, default_value = "nrel5mw")]
     pub turbine: String,
     /// Tip-speed ratios, start:stop:step (stop included) (-).

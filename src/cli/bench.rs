@@ -20,6 +20,9 @@ pub enum Format {
 pub struct Args {
     #[command(flatten)]
     pub backend: BackendArgs,
+    /// Turbine: `nrel5mw`, the path of a turbine.toml, or an OpenFAST `.fst`.
+    #[arg(long, default_value = "nrel5mw")]
+    pub turbine: String,
     /// Instances stepped together (wind speeds spread over 5–24 m/s) (-).
     #[arg(long, default_value_t = 64)]
     pub instances: usize,
@@ -65,7 +68,8 @@ fn bench_spec(args: &Args, steps: u64, dt: f64) -> Result<Spec> {
         })
         .collect();
     let mut text = format!(
-        "name = \"bench\"\nwind_speeds = [{}]\nduration_s = {}\ntransient_s = 0.0\ndt_s = {dt}\ndecimation = 4\n",
+        "name = \"bench\"\nturbine = {:?}\nwind_speeds = [{}]\nduration_s = {}\ntransient_s = 0.0\ndt_s = {dt}\ndecimation = 4\n",
+        args.turbine,
         speeds.join(", "),
         steps as f64 * dt
     );

@@ -33,7 +33,8 @@ pub struct SimulateArgs {
     /// Simulated first and not written (s).
     #[arg(long, default_value_t = 0.0)]
     pub transient: f64,
-    /// Turbine: `nrel5mw` or the path of a turbine.toml.
+    /// Turbine: `nrel5mw`, the path of a turbine.toml, or an OpenFAST `.fst` (imported as
+    /// `gale import` reads it).
     #[arg(long, default_value = "nrel5mw")]
     pub turbine: String,
     /// RK4 step (s).
@@ -72,7 +73,8 @@ pub struct SteadyArgs {
     /// Averaging window (s).
     #[arg(long, default_value_t = 20.0)]
     pub average: f64,
-    /// Turbine: `nrel5mw` or the path of a turbine.toml.
+    /// Turbine: `nrel5mw`, the path of a turbine.toml, or an OpenFAST `.fst` (imported as
+    /// `gale import` reads it).
     #[arg(long, default_value = "nrel5mw")]
     pub turbine: String,
     #[command(flatten)]

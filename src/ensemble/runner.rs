@@ -175,7 +175,9 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
     }
     // A built-in name passes through; a path is relative to the spec file.
     let turbine_ref = match std::path::Path::new(origin).parent() {
-        Some(base) if spec.turbine != "nrel5mw" => base.join(&spec.turbine).display().to_string(),
+        Some(base) if !Turbine::BUILT_IN.contains(&spec.turbine.as_str()) => {
+            base.join(&spec.turbine).display().to_string()
+        }
         _ => spec.turbine.clone(),
     };
     let turbine = Turbine::load(&turbine_ref)?;
@@ -186,6 +188,18 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
                 field: "turbine",
                 message: format!(
                     "`{turbine_ref}` has no [controller] section (an imported OpenFAST model's controller library is not called yet): `gale import` it and add the baseline controller's [controller] keys (docs/model.md)"
+                ),
+            },
+        });
+    }
+    let eff = turbine.drivetrain.gearbox_efficiency;
+    if eff != 1.0 {
+        return Err(RunError::Model {
+            origin: origin.to_string(),
+            source: ModelError::Setting {
+                field: "turbine",
+                message: format!(
+                    "`{turbine_ref}` has drivetrain.gearbox_efficiency = {eff}; gale's drivetrain is lossless so far, so only 1.0 runs"
                 ),
             },
         });

@@ -7,6 +7,7 @@
 //! in the binary so that `gale` runs without any data directory.
 
 mod elastodyn;
+mod nrel2p8;
 mod nrel5mw;
 pub mod openfast;
 mod parse;
@@ -121,7 +122,8 @@ pub struct TowerAeroSpec {
 pub struct DrivetrainSpec {
     /// Gearbox ratio, generator speed over rotor speed (-).
     pub gearbox_ratio: f64,
-    /// Gearbox efficiency (-); only 1.0 is modelled so far.
+    /// Gearbox efficiency (-). The time-domain model is lossless, so a run refuses a value
+    /// below 1 (`gale modes` and `gale aeromap` take it).
     pub gearbox_efficiency: f64,
     /// Generator inertia about the high-speed shaft (kg·m²).
     pub generator_inertia_kg_m2: f64,
@@ -257,11 +259,22 @@ impl Turbine {
         nrel5mw::load()
     }
 
-    /// Loads a turbine by name (`nrel5mw`), from the path of a `turbine.toml`, or from an
-    /// OpenFAST model's `.fst` (imported in memory, as `gale import` writes it).
+    /// The built-in NREL 2.8-127 (gale's import of its OpenFAST model, embedded from
+    /// `ensembles/turbines/nrel2p8/`; no controller yet).
+    pub fn nrel2p8() -> Turbine {
+        nrel2p8::load()
+    }
+
+    /// The names of the built-in turbines.
+    pub const BUILT_IN: [&'static str; 2] = ["nrel5mw", "nrel2p8"];
+
+    /// Loads a turbine by name (`nrel5mw`, `nrel2p8`), from the path of a `turbine.toml`, or
+    /// from an OpenFAST model's `.fst` (imported in memory, as `gale import` writes it).
     pub fn load(name_or_path: &str) -> Result<Turbine, TurbineError> {
-        if name_or_path == "nrel5mw" {
-            return Ok(Turbine::nrel5mw());
+        match name_or_path {
+            "nrel5mw" => return Ok(Turbine::nrel5mw()),
+            "nrel2p8" => return Ok(Turbine::nrel2p8()),
+            _ => {}
         }
         let path = std::path::Path::new(name_or_path);
         if path

@@ -319,11 +319,12 @@ pub(super) fn assemble(
             message: format!("expected 1..={}", crate::kernel::types::MAX_BLADES),
         });
     }
-    if (raw.drivetrain.gearbox_efficiency - 1.0).abs() > 1e-12 {
+    let eff = raw.drivetrain.gearbox_efficiency;
+    if !(eff > 0.0 && eff <= 1.0) {
         return Err(TurbineError::Value {
             path: turbine.origin.clone(),
             field: "drivetrain.gearbox_efficiency".into(),
-            message: "only a lossless gearbox (1.0) is modelled so far".into(),
+            message: format!("expected 0 < efficiency <= 1, found {eff}"),
         });
     }
     let mut airfoils = airfoil_sources

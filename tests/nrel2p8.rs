@@ -1,0 +1,153 @@
+//! The built-in NREL 2.8-127 (`turbine = "nrel2p8"`, gale's import of the model in
+//! `../shared/nrel2p8/`; `ensembles/turbines/nrel2p8/README.md`) against two independent
+//! references:
+//!
+//! - its rotor-performance table `NREL-2p8-127_Cp_Ct_Cq.txt` (ROSCO 2.10.6 release, written by
+//!   the ROSCO toolbox with CCBlade from the same blade and polars; points copied below as
+//!   tip-speed ratio, pitch in deg, Cp, Ct);
+//! - the pyBModes modal code (PyPI `pybmodes` 1.19.1, `Tower.from_elastodyn` and
+//!   `RotatingBlade.from_elastodyn` on the model's ElastoDyn files with RotSpeed 0), whose
+//!   frequencies are copied below.
+
+use gale::aero::rotor_coefficients;
+use gale::structure::report::modes;
+use gale::turbine::{TowerTopSpec, Turbine};
+
+const CCBLADE: [(f64, f64, f64, f64); 12] = [
+    (4.414, 5.862, 0.209785, 0.280948),
+    (5.103, 2.241, 0.250893, 0.364797),
+    (6.138, -1.379, 0.309857, 0.515668),
+    (6.483, 4.655, 0.386195, 0.512271),
+    (7.517, 3.448, 0.439783, 0.624772),
+    (8.207, -1.379, 0.446887, 0.873286),
+    (8.552, 5.862, 0.384974, 0.529975),
+    (9.241, 2.241, 0.472160, 0.785703),
+    (9.931, -0.1724, 0.416653, 0.956073),
+    (10.28, 8.276, 0.221274, 0.327617),
+    (10.97, 5.862, 0.361007, 0.553361),
+    (6.828, 10.69, 0.212716, 0.265249),
+];
+
+/// Cp and Ct against CCBlade's, with static polars (as CCBlade computes) and the blade straight
+/// (the model's prebend, up to 2.5 m, is dropped). Over the whole table at TSR 4–11 and pitch
+/// −2° to 15° (`python3 tests/data/nrel2p8/compare_cp_table.py TABLE nrel2p8 0.3`): the 129 points with Cp > 0.3
+/// have Cp within 1.6 % and Ct within 1.1 %; the 65 more with 0.2 < Cp ≤ 0.3 (high pitch or
+/// high TSR) have Cp within 3.8 %, so the 3 % holds only where Cp > 0.3. Bounds: 3 % on
+/// Cp and Ct where the reference Cp > 0.3, 4 % below (set from that survey, not tighter than
+/// it). At these points the largest were 1.3 % (Cp > 0.3) and 3.0 % (Cp at TSR 10.28, pitch
+/// 8.3°, Cp 0.22) when this test was written.
+#[test]
+fn cp_ct_match_the_ccblade_table() {
+    let mut s = gale::model::StepSettings::default();
+    s.aero.flags &= !gale::kernel::types::AERO_UA_EQUILIBRIUM;
+    let m = gale::model::build(&Turbine::nrel2p8(), &s).unwrap();
+    let mut worst = (0.0f64, 0.0f64);
+    for (tsr, pitch, cp, ct) in CCBLADE {
+        let c = rotor_coefficients(&m, tsr, pitch.to_radians(), 10.68);
+        let (dcp, dct) = (c.cp / cp - 1.0, c.ct / ct - 1.0);
+        eprintln!(
+            "TSR {tsr:6.3} pitch {pitch:7.3}: Cp {:.4} vs {cp:.4} ({:+.2} %), Ct {:.4} vs {ct:.4} ({:+.2} %)",
+            c.cp,
+            100.0 * dcp,
+            c.ct,
+            100.0 * dct
+        );
+        let bound = if cp > 0.3 { 0.03 } else { 0.04 };
+        assert!(
+            dcp.abs() <= bound && dct.abs() <= bound,
+            "TSR {tsr} pitch {pitch}: ΔCp {dcp:+.4}, ΔCt {dct:+.4} beyond {bound}"
+        );
+        worst = (worst.0.max(dcp.abs()), worst.1.max(dct.abs()));
+    }
+    eprintln!("largest |ΔCp| {:.4}, |ΔCt| {:.4}", worst.0, worst.1);
+}
+
+/// The blade's first five modes (clamped, not rotating) within 1.5 % of pyBModes': 0.8082,
+/// 1.3171, 2.5029, 3.9043, 5.3738 Hz (flap 1, edge 1, flap 2, edge 2, flap 3); gale gave
+/// 0.8109, 1.3104, 2.5279, 3.8921, 5.4486 Hz (+0.3, −0.5, +1.0, −0.3, +1.4 %) when this test
+/// was written. Both read the same ElastoDyn blade table; pyBModes's beam element and mesh are
+/// its own.
+#[test]
+fn blade_modes_match_pybmodes() {
+    let (rows, _) = modes(&Turbine::nrel2p8(), 6, None).unwrap();
+    let blade: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.component == "blade")
+        .map(|r| r.frequency_hz)
+        .collect();
+    let kinds: Vec<&str> = rows
+        .iter()
+        .filter(|r| r.component == "blade")
+        .map(|r| r.kind.as_str())
+        .collect();
+    assert_eq!(
+        kinds[..5],
+        ["flap 1", "edge 1", "flap 2", "edge 2", "flap 3"]
+    );
+    for (k, reference) in [0.8082, 1.3171, 2.5029, 3.9043, 5.3738]
+        .into_iter()
+        .enumerate()
+    {
+        let d = blade[k] / reference - 1.0;
+        assert!(
+            d.abs() <= 0.015,
+            "blade mode {}: {} Hz vs pyBModes {reference} Hz",
+            k + 1,
+            blade[k]
+        );
+    }
+}
+
+/// The tower's first two pairs of bending modes within 2 % of pyBModes' (0.2544, 0.2548, 2.0637,
+/// 2.1538 Hz, fore-aft and side-side in pairs), with pyBModes' tower-top body given to gale:
+/// pyBModes lumps the rotor and nacelle into 159,780.3 kg with its centre of mass 1.0415 m
+/// above the tower top and inertias about the tower top of 5.667e5, 1.789e6 and 1.946e6 kg·m²
+/// (the blades as a point mass at the rotor apex, the nacelle's transverse inertia half its
+/// NacYIner; `pybmodes.io._elastodyn.adapter._tower_top_assembly_mass`), so gale's body takes
+/// that mass at that height and those inertias less m z² about x and y. gale gave 0.2506,
+/// 0.2509, 2.0385, 2.1132 Hz (−1.5, −1.5, −1.2, −1.9 %) when this test was written. With gale's
+/// own body (the blades' rotational inertia included) its first pair is at 0.2434 and 0.2457 Hz.
+#[test]
+fn tower_modes_match_pybmodes_with_its_top_body() {
+    let (m, z) = (159_780.298_105_590_98, 1.041_472_573_020_776_8);
+    let mut t = Turbine::nrel2p8();
+    t.tower_top = Some(TowerTopSpec {
+        mass_kg: m,
+        cm_offset_m: [0.0, 0.0, z],
+        inertia_kg_m2: [
+            566_725.055 - m * z * z,
+            1_788_518.276 - m * z * z,
+            1_945_819.935,
+        ],
+    });
+    let (rows, _) = modes(&t, 6, None).unwrap();
+    let tower: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.component == "tower")
+        .map(|r| r.frequency_hz)
+        .collect();
+    for (k, reference) in [0.2544, 0.2548, 2.0637, 2.1538].into_iter().enumerate() {
+        let d = tower[k] / reference - 1.0;
+        assert!(
+            d.abs() <= 0.02,
+            "tower mode {}: {} Hz vs pyBModes {reference} Hz",
+            k + 1,
+            tower[k]
+        );
+    }
+}
+
+/// The built-in has no controller (ROSCO is not called yet) and a 95.5 % gearbox: a run says so.
+#[test]
+fn a_run_of_the_builtin_is_refused_with_the_reason() {
+    let spec = gale::ensemble::Spec::parse(
+        "name = \"x\"\nturbine = \"nrel2p8\"\nwind_speeds = [8.0]\nduration_s = 1.0\ntransient_s = 0.0\ndt_s = 0.0125\n",
+        "<test>",
+    )
+    .unwrap();
+    let e = gale::ensemble::prepare(&spec, "<test>")
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(e.contains("[controller]"), "{e}");
+}
