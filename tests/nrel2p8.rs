@@ -145,9 +145,9 @@ fn a_run_of_the_builtin_is_refused_with_the_reason() {
         "<test>",
     )
     .unwrap();
-    let e = gale::ensemble::prepare(&spec, "<test>")
-        .err()
-        .expect("refused")
-        .to_string();
+    let e = match gale::ensemble::prepare(&spec, "<test>") {
+        Ok(_) => panic!("a run of the built-in NREL 2.8-127 was prepared"),
+        Err(e) => e.to_string(),
+    };
     assert!(e.contains("[controller]"), "{e}");
 }
