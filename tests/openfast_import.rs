@@ -339,6 +339,31 @@ fn gale_import_writes_a_turbine_folder() {
     ] {
         assert!(out.join(f).is_file(), "{f}");
     }
+    let spec_text = std::fs::read_to_string(out.join("spec.toml")).unwrap();
+    let spec = gale::ensemble::Spec::parse(&spec_text, "spec.toml").unwrap();
+    // The deck: every blade and tower DOF on, drivetrain DOF on, RotSpeed 12.1 rpm, BlPitch 0,
+    // DBEMT_Mod 0, UA_Mod 3, TwrPotent 1, TwrAero True; InflowWind a TurbSim field, PLExp 0.2.
+    assert_eq!(
+        (spec.model.tower_modes, spec.model.tower_torsion),
+        (4, false)
+    );
+    assert_eq!(
+        (spec.model.blade_modes, spec.model.drivetrain.as_str()),
+        (3, "torsion")
+    );
+    assert_eq!(spec.initial.rotor_speed_rpm, Some(12.1));
+    assert_eq!(spec.initial.pitch_deg, Some(0.0));
+    assert!(!spec.aero.dynamic_wake && spec.aero.dynamic_stall && spec.aero.tower_shadow);
+    assert_eq!(spec.aero.shear_exponent, 0.2);
+    let bts = spec
+        .turbulence
+        .as_ref()
+        .and_then(|t| t.bts.clone())
+        .expect("the TurbSim field");
+    assert!(
+        Path::new(&bts).is_absolute() && bts.ends_with("90m_12mps_twr.bts"),
+        "{bts}"
+    );
     let notes = std::fs::read_to_string(out.join("import-notes.md")).unwrap();
     assert!(
         notes.contains("DISCON.dll") && notes.contains("61.4999"),

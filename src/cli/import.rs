@@ -14,7 +14,7 @@ pub struct Args {
     /// ServoDyn).
     pub fst: PathBuf,
     /// Folder for `turbine.toml`, `blade.csv`, `airfoils/`, the ElastoDyn tower and blade
-    /// files and `import-notes.md`.
+    /// files, `spec.toml` (one case that follows the model's settings) and `import-notes.md`.
     #[arg(long)]
     pub out: PathBuf,
     /// Drop AeroDyn's prebend and sweep (BlCrvAC, BlSwpAC, BlCrvAng), which gale does not
@@ -61,14 +61,17 @@ pub fn run(args: &Args) -> Result<()> {
     for n in &imported.notes {
         notes.push_str(&format!("- {n}\n"));
     }
+    let spec_path = args.out.join("spec.toml");
+    write_atomic(&spec_path, imported.spec.as_bytes())
+        .with_context(|| format!("writing {}", spec_path.display()))?;
     let notes_path = args.out.join("import-notes.md");
     write_atomic(&notes_path, notes.as_bytes())
         .with_context(|| format!("writing {}", notes_path.display()))?;
     eprintln!(
-        "gale: imported {} into {}: {} files; notes in {}",
+        "gale: imported {} into {}: {} files, a spec that follows the model in spec.toml; notes in {}",
         args.fst.display(),
         args.out.display(),
-        imported.files.len() + 1,
+        imported.files.len() + 2,
         notes_path.display()
     );
     for n in &imported.notes {

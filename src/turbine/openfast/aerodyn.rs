@@ -23,6 +23,8 @@ pub(super) struct Aero {
     pub blade_csv: String,
     /// `(airfoils/NAME.csv, text)` per airfoil.
     pub airfoils: Vec<(String, String)>,
+    /// The spec's `[aero]` keys that follow AeroDyn's switches, one per line.
+    pub aero_keys: String,
 }
 
 /// A blade node closer than this to the tip is put on the tip (m): AeroDyn decks put their
@@ -53,7 +55,8 @@ pub(super) fn read(
     } else {
         speed_of_sound
     };
-    notes.push(switch_note(ad)?);
+    let (note, aero_keys) = switch_note(ad)?;
+    notes.push(note);
 
     let cols = [
         ad.integer("InCol_Alfa")?,
@@ -125,11 +128,12 @@ pub(super) fn read(
         speed_of_sound,
         blade_csv,
         airfoils,
+        aero_keys,
     })
 }
 
-/// AeroDyn's switches, and the spec's `[aero]` keys that match them.
-fn switch_note(ad: &InputFile) -> Result<String, TurbineError> {
+/// AeroDyn's switches as a note, and the spec's `[aero]` keys that match them.
+fn switch_note(ad: &InputFile) -> Result<(String, String), TurbineError> {
     let get = |keys: &[&str]| {
         keys.iter()
             .find(|k| ad.find(k).is_some())
@@ -168,17 +172,28 @@ fn switch_note(ad: &InputFile) -> Result<String, TurbineError> {
             })
             .unwrap_or(false)
     };
-    Ok(format!(
-        "{}: AeroDyn switches: {}. gale's BEM always has Prandtl tip and hub loss and tangential induction, without drag in the induction; a spec's [aero] that follows this file: tower_shadow = {}, tower_drag = {}, skew = {}, dynamic_wake = {}, dynamic_stall = {}, ua_equilibrium = {} (gale's dynamic stall is Øye's; AeroDyn's UA_Mod is its own)",
+    let keys = [
+        (
+            "tower_shadow",
+            on(&["TwrPotent"], "0") || on(&["TwrShadow"], "0"),
+        ),
+        ("tower_drag", on(&["TwrAero"], "false")),
+        ("skew", on(&["Skew_Mod", "SkewMod"], "0")),
+        (
+            "dynamic_wake",
+            on(&["DBEMT_Mod"], "0") || ad.string("WakeMod").is_ok_and(|v| v == "2"),
+        ),
+        ("dynamic_stall", on(&["UA_Mod", "UAMod"], "0")),
+        ("ua_equilibrium", on(&["UA_Mod", "UAMod"], "0")),
+    ];
+    let aero_keys: String = keys.iter().map(|(k, v)| format!("{k} = {v}\n")).collect();
+    let note = format!(
+        "{}: AeroDyn switches: {}. gale's BEM always has Prandtl tip and hub loss and tangential induction, without drag in the induction; spec.toml's [aero] follows the rest: {} (gale's dynamic stall is Øye's; AeroDyn's UA_Mod is its own)",
         ad.origin,
         list.join(", "),
-        on(&["TwrPotent"], "0") || on(&["TwrShadow"], "0"),
-        on(&["TwrAero"], "false"),
-        on(&["Skew_Mod", "SkewMod"], "0"),
-        on(&["DBEMT_Mod"], "0") || ad.string("WakeMod").is_ok_and(|v| v == "2"),
-        on(&["UA_Mod", "UAMod"], "0"),
-        on(&["UA_Mod", "UAMod"], "0"),
-    ))
+        aero_keys.trim_end().replace('\n', ", ")
+    );
+    Ok((note, aero_keys))
 }
 
 /// One airfoil file: the first table as gale's polar CSV, and its UA coefficients

@@ -243,7 +243,7 @@ pub(super) fn dof_notes(ed: &InputFile) -> Result<Vec<String>, TurbineError> {
         }
     }
     let mut notes = vec![format!(
-        "{}: ElastoDyn DOFs on: {}; off: {}. gale's [model] defaults run three modes per blade (flap 1, edge 1, flap 2), five tower modes (fore-aft and side-side 1 and 2, and torsion 1, which ElastoDyn lacks; `tower_torsion = false` drops it) and a torsional drivetrain; gale has no yaw DOF (the nacelle is held)",
+        "{}: ElastoDyn DOFs on: {}; off: {}. spec.toml's [model] follows them (gale's defaults add the tower's first torsion mode, which ElastoDyn lacks); gale has no yaw DOF (the nacelle is held)",
         ed.origin,
         if on.is_empty() {
             "none".to_string()
@@ -272,7 +272,7 @@ pub(super) fn dof_notes(ed: &InputFile) -> Result<Vec<String>, TurbineError> {
         }
     }
     notes.push(format!(
-        "{}: initial conditions RotSpeed {} rpm, BlPitch(1) {} deg: a spec's [initial] rotor_speed_rpm and pitch_deg set them; gale starts from its own steady state otherwise",
+        "{}: initial conditions RotSpeed {} rpm, BlPitch(1) {} deg: spec.toml's [initial] sets them; without [initial] gale starts from its own steady state",
         ed.origin,
         ed.string("RotSpeed")?,
         ed.string("BlPitch(1)")?

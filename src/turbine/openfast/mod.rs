@@ -12,6 +12,7 @@
 mod aerodyn;
 mod input;
 mod masses;
+mod spec;
 
 pub use input::InputFile;
 
@@ -38,6 +39,9 @@ pub struct Import {
     pub files: Vec<(String, String)>,
     /// What was read differently, ignored or left to the spec, one line each.
     pub notes: Vec<String>,
+    /// A spec (`spec.toml`) that follows the model's DOFs, initial conditions, aerodynamic
+    /// switches and inflow, for one case with `turbine = "turbine.toml"`.
+    pub spec: String,
 }
 
 impl Import {
@@ -181,6 +185,7 @@ pub fn import(fst: &Path, opts: &ImportOptions) -> Result<Import, TurbineError> 
     let aero = aerodyn::read(&ad, &fst, &geo, opts, &mut notes)?;
     let top = masses::tower_top(&ed, &geo)?;
     notes.extend(masses::dof_notes(&ed)?);
+    let spec = spec::spec(&fst, &ed, &aero.aero_keys, geo.hub_height, &mut notes)?;
 
     let gen_eff = match &srvd {
         Some(s) => s.number("GenEff")? / 100.0,
@@ -323,7 +328,7 @@ pub fn import(fst: &Path, opts: &ImportOptions) -> Result<Import, TurbineError> 
     files.extend(aero.airfoils);
     files.push((tower_name, tower_text));
     files.push((blade_name, blade_text));
-    Ok(Import { files, notes })
+    Ok(Import { files, notes, spec })
 }
 
 fn read_text(p: &Path, key: &str, by: &InputFile) -> Result<String, TurbineError> {
