@@ -60,21 +60,26 @@ pub fn make_stepper_on(
     mapping: Mapping,
 ) -> Result<Box<dyn Stepper>, RunError> {
     let choice = args.backend;
-    let cpu = || {
-        Box::new(CpuStepper::new(
-            prep.model.clone(),
-            prep.inputs.clone(),
-            prep.initial.clone(),
-            prep.initial_aero.clone(),
-        )) as Box<dyn Stepper>
-    };
+    let cpu =
+        || -> Result<Box<dyn Stepper>, RunError> { Ok(Box::new(CpuStepper::for_prepared(prep)?)) };
     if choice == BackendChoice::Cpu {
         if args.device.is_some() {
             return Err(RunError::Gpu(
                 "--device names a GPU adapter, but --backend cpu runs on the CPU".into(),
             ));
         }
-        return Ok(cpu());
+        return cpu();
+    }
+    if prep.controller_dll.is_some() {
+        if choice == BackendChoice::Gpu {
+            return Err(RunError::Gpu(
+                "a controller library ([controller] kind = \"dll\") runs on the CPU backend only; use --backend cpu or auto".into(),
+            ));
+        }
+        note(
+            "a controller library ([controller] kind = \"dll\") runs on the CPU only; running on the CPU",
+        );
+        return cpu();
     }
     if prep.model.fem_tower.is_some() {
         if choice == BackendChoice::Gpu {
@@ -83,7 +88,7 @@ pub fn make_stepper_on(
             ));
         }
         note("the FEM tower (model.tower = \"fem\") runs on the CPU only; running on the CPU");
-        return Ok(cpu());
+        return cpu();
     }
     let pick = args.device.as_deref().map(DevicePick::parse);
     let opened = match GpuContext::open(pick.as_ref(), choice == BackendChoice::Gpu) {
@@ -92,14 +97,14 @@ pub fn make_stepper_on(
         Err(e) if pick.is_some() => return Err(RunError::Gpu(e.to_string())),
         Err(e) if choice == BackendChoice::Auto => {
             note(&format!("no usable GPU ({e}); running on the CPU"));
-            return Ok(cpu());
+            return cpu();
         }
         Err(e) => return Err(RunError::Gpu(e.to_string())),
     };
     let Some(ctx) = opened.context else {
         if choice == BackendChoice::Auto {
             note(&format!("{}; running on the CPU", opened.report));
-            return Ok(cpu());
+            return cpu();
         }
         return Err(RunError::Gpu(opened.report));
     };
@@ -117,7 +122,7 @@ pub fn make_stepper_on(
                 "{}, but it cannot run the kernels ({e}); running on the CPU",
                 opened.report
             ));
-            Ok(cpu())
+            cpu()
         }
         Err(e) => Err(RunError::Gpu(e.to_string())),
     }

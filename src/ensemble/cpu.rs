@@ -5,8 +5,9 @@
 
 use rayon::prelude::*;
 
-use crate::kernel::step::step_instance;
-use crate::kernel::types::{CaseInput, Dispatch, InstanceState, N_CHANNELS};
+use crate::kernel::aero::Buffers;
+use crate::kernel::step::{rk4_step, step_instance};
+use crate::kernel::types::{CaseInput, Dispatch, InstanceState, N_CHANNELS, STATUS_OK};
 use crate::model::ModelData;
 use crate::model::fem_tower::FemState;
 
@@ -24,6 +25,8 @@ pub struct CpuStepper {
     out: Vec<f32>,
     /// Whether a submitted chunk awaits collection, and whether it recorded.
     pending: Option<bool>,
+    /// One controller library per instance (`[controller] kind = "dll"`), else empty.
+    controllers: Vec<super::dll::DllController>,
 }
 
 impl CpuStepper {
@@ -48,7 +51,91 @@ impl CpuStepper {
             fem,
             out: Vec::new(),
             pending: None,
+            controllers: Vec::new(),
         }
+    }
+
+    /// The stepper of a prepared ensemble, with its controller library where the turbine has
+    /// one.
+    pub fn for_prepared(prep: &super::Prepared) -> Result<CpuStepper, RunError> {
+        let s = CpuStepper::new(
+            prep.model.clone(),
+            prep.inputs.clone(),
+            prep.initial.clone(),
+            prep.initial_aero.clone(),
+        );
+        match &prep.controller_dll {
+            Some(spec) => s.with_controller_library(spec),
+            None => Ok(s),
+        }
+    }
+
+    /// Each instance with its own copy of the controller library `spec`, called at every
+    /// controller step instead of the kernel's controller.
+    pub fn with_controller_library(
+        mut self,
+        spec: &crate::turbine::DllSpec,
+    ) -> Result<CpuStepper, RunError> {
+        if self.model.fem_tower.is_some() {
+            return Err(RunError::Incomplete(
+                "a controller library with the FEM tower is not supported".into(),
+            ));
+        }
+        self.controllers = (0..self.states.len())
+            .map(|i| super::dll::DllController::load(spec, i))
+            .collect::<Result<_, _>>()
+            .map_err(RunError::Controller)?;
+        Ok(self)
+    }
+}
+
+/// `step_instance` with a controller library: the library is called at every controller step
+/// (the kernel's own controller is off, `CTRL_FIXED`, and holds the demands between calls).
+/// A failed call stops the instance with `STATUS_CONTROLLER` and keeps the library's message.
+#[allow(clippy::too_many_arguments)]
+fn step_with_library(
+    m: &Buffers,
+    case: &CaseInput,
+    wind: &[f32],
+    aero: &mut [f32],
+    s: &mut InstanceState,
+    d: &Dispatch,
+    out: &mut [f32],
+    ctl: &mut super::dll::DllController,
+) {
+    let p = m.p;
+    for i in 0..d.n_steps {
+        let step = d.step0 + i;
+        let record = d.record != 0 && i % p.decimation == 0;
+        let base = (d.slot0 + i / p.decimation) as usize * N_CHANNELS;
+        if s.status == STATUS_OK && step.is_multiple_of(p.ctrl_every) {
+            let time = step as f64 * p.dt as f64;
+            if let Err(msg) = ctl.step(p, s, time, case.wind_speed) {
+                eprintln!(
+                    "gale: the case at {} m/s stopped at {time} s: {msg}",
+                    case.wind_speed
+                );
+                s.status = crate::kernel::types::STATUS_CONTROLLER;
+            }
+        }
+        if s.status != STATUS_OK {
+            if record {
+                out[base..base + N_CHANNELS].fill(f32::NAN);
+            }
+            continue;
+        }
+        rk4_step(
+            m,
+            case.wind_speed,
+            wind,
+            aero,
+            s,
+            d,
+            step,
+            record,
+            out,
+            base,
+        );
     }
 }
 
@@ -103,6 +190,15 @@ impl Stepper for CpuStepper {
             .zip(out.par_chunks_mut(per))
             .zip(aero_parts.into_par_iter())
             .enumerate();
+        if !self.controllers.is_empty() {
+            instances.zip(self.controllers.par_iter_mut()).for_each(
+                |((i, (((s, c), o), a)), ctl)| {
+                    step_with_library(&buffers, c, wind_of(i), a, s, d, o, ctl)
+                },
+            );
+            self.pending = Some(d.record != 0);
+            return Ok(());
+        }
         match &m.fem_tower {
             Some(fem) => {
                 instances

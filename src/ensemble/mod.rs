@@ -4,6 +4,7 @@ pub mod aero;
 pub mod aggregate;
 pub mod cases;
 pub mod cpu;
+pub mod dll;
 pub mod inflow;
 pub mod record;
 pub mod runner;

@@ -40,6 +40,9 @@ pub enum RunError {
     /// A stepper did not take every step it was asked for.
     #[error("{0}")]
     Incomplete(String),
+    /// A controller library could not be loaded.
+    #[error("controller: {0}")]
+    Controller(String),
 }
 
 /// Advances all instances of an ensemble in lockstep, one chunk of steps at a time. A
@@ -129,6 +132,8 @@ pub struct Prepared {
     pub wohler: Vec<f64>,
     /// Turbulent inflow, if any.
     pub wind: Option<super::inflow::WindPlan>,
+    /// The turbine's controller library, if it has one (CPU backend only).
+    pub controller_dll: Option<crate::turbine::DllSpec>,
 }
 
 impl Prepared {
@@ -150,6 +155,7 @@ impl Prepared {
                 .collect(),
             wohler: self.wohler.clone(),
             wind: self.wind.clone(),
+            controller_dll: self.controller_dll.clone(),
         }
     }
 }
@@ -181,13 +187,13 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
         _ => spec.turbine.clone(),
     };
     let turbine = Turbine::load(&turbine_ref)?;
-    if turbine.controller.is_none() {
+    if turbine.controller.is_none() && turbine.controller_dll.is_none() {
         return Err(RunError::Model {
             origin: origin.to_string(),
             source: ModelError::Setting {
                 field: "turbine",
                 message: format!(
-                    "`{turbine_ref}` has no [controller] section (an imported OpenFAST model's controller library is not called yet): `gale import` it and add the baseline controller's [controller] keys (docs/model.md)"
+                    "`{turbine_ref}` has no [controller] section: add `kind = \"dll\"` with the controller library and its input, or the baseline controller's keys (docs/model.md)"
                 ),
             },
         });
@@ -219,13 +225,20 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
         origin: origin.to_string(),
         source,
     })?;
-    let over = InitialOverride {
+    let mut over = InitialOverride {
         rotor_speed: spec
             .initial
             .rotor_speed_rpm
             .map(|r| r * std::f64::consts::PI / 30.0),
         pitch: spec.initial.pitch_deg.map(f64::to_radians),
     };
+    // A library controller gives gale no torque law to find the steady state with: start at
+    // zero pitch and the rotor's best tip-speed ratio (capped as below), unless the spec
+    // says otherwise; the library takes over from its first call.
+    let dll_start = turbine.controller_dll.is_some();
+    if dll_start {
+        over.pitch = over.pitch.or(Some(0.0));
+    }
     let inputs: Vec<CaseInput> = cases
         .iter()
         .map(|c| CaseInput {
@@ -235,9 +248,19 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
             pad0: 0,
         })
         .collect();
+    let tsr_opt = if dll_start { best_tsr(&model) } else { 0.0 };
     let initial: Vec<InstanceState> = inputs
         .par_iter()
-        .map(|c| model::initial_state(&model, c.wind_speed, &over))
+        .map(|c| {
+            let mut o = over;
+            if dll_start && o.rotor_speed.is_none() {
+                // The best TSR's speed at the case's wind, at most at 11 m/s (a guess at
+                // rated wind).
+                let w = (c.wind_speed as f64).min(11.0);
+                o.rotor_speed = Some(tsr_opt * w / turbine.rotor.tip_radius_m);
+            }
+            model::initial_state(&model, c.wind_speed, &o)
+        })
         .collect();
     let initial_aero = inputs
         .par_iter()
@@ -253,7 +276,22 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
         initial_aero,
         wohler: spec.wohler_exponents(),
         wind,
+        controller_dll: turbine.controller_dll.clone(),
     })
+}
+
+/// The tip-speed ratio of the largest power coefficient at zero pitch, over 3–12 (-).
+fn best_tsr(model: &ModelData) -> f64 {
+    (0..=90)
+        .map(|k| 3.0 + 0.1 * k as f64)
+        .map(|tsr| {
+            (
+                tsr,
+                crate::aero::rotor_coefficients(model, tsr, 0.0, 10.0).cp,
+            )
+        })
+        .fold((7.0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a })
+        .0
 }
 
 /// The inflow plan of a spec: generated fields for a turbulence class, a TurbSim file, or
@@ -335,6 +373,8 @@ pub enum CaseStatus {
     NonFinite,
     /// The rotor exceeded the overspeed limit.
     Overspeed,
+    /// The controller library failed (its message is printed).
+    ControllerFailed,
 }
 
 impl CaseStatus {
@@ -344,6 +384,7 @@ impl CaseStatus {
             CaseStatus::Ok => "ok",
             CaseStatus::NonFinite => "non_finite",
             CaseStatus::Overspeed => "overspeed",
+            CaseStatus::ControllerFailed => "controller_failed",
         }
     }
 }
@@ -570,6 +611,7 @@ pub fn run(
                 STATUS_OK => CaseStatus::Ok,
                 STATUS_NON_FINITE => CaseStatus::NonFinite,
                 STATUS_OVERSPEED => CaseStatus::Overspeed,
+                crate::kernel::types::STATUS_CONTROLLER => CaseStatus::ControllerFailed,
                 _ => CaseStatus::NonFinite,
             };
             let channels = acc

@@ -97,6 +97,9 @@ pub const STATUS_OK: u32 = 0;
 pub const STATUS_NON_FINITE: u32 = 1;
 /// Instance status: the rotor exceeded [`Params::overspeed`]; the instance has stopped.
 pub const STATUS_OVERSPEED: u32 = 2;
+/// Instance status: its controller library failed (CPU backend only); the instance has
+/// stopped.
+pub const STATUS_CONTROLLER: u32 = 3;
 
 /// Run-wide parameters: turbine, integrator and controller constants.
 /// WGSL twin: `Params` in `shaders/shared/types.wgsl`.

@@ -402,7 +402,12 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         pc_min_pit: c.pc_min_pitch_rad as f32,
         pc_max_pit: c.pc_max_pitch_rad as f32,
         pc_max_rat: c.pc_max_rate_rad_s as f32,
-        overspeed: (OVERSPEED_FACTOR * c.pc_ref_speed_rad_s / n) as f32,
+        overspeed: if turbine.controller.is_some() {
+            (OVERSPEED_FACTOR * c.pc_ref_speed_rad_s / n) as f32
+        } else {
+            // No rated speed is known (a controller library): the tip at the speed of sound.
+            (turbine.environment.speed_of_sound_m_s / turbine.rotor.tip_radius_m) as f32
+        },
         wind_mode: s.wind.is_some() as u32,
         wind_ny: s.wind.map_or(0, |w| w.ny),
         wind_nz: s.wind.map_or(0, |w| w.nz),

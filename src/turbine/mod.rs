@@ -206,6 +206,9 @@ pub struct Turbine {
     pub drivetrain: DrivetrainSpec,
     /// Air properties.
     pub environment: EnvironmentSpec,
+    /// A Bladed-style controller library (`[controller] kind = "dll"`), called on the CPU
+    /// backend instead of the baseline controller.
+    pub controller_dll: Option<DllSpec>,
     /// Baseline controller parameters; `None` for a turbine without a `[controller]` section
     /// (an OpenFAST import whose controller is a library), which `gale modes` and `gale
     /// aeromap` take but a time-domain run refuses.
@@ -226,6 +229,16 @@ pub struct Turbine {
     pub tower_aero: Option<TowerAeroSpec>,
 }
 
+/// A Bladed-style controller library and its input file: `[controller] kind = "dll"`,
+/// `library` and `input`, paths relative to `turbine.toml`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DllSpec {
+    /// The library (`libdiscon.so`, `DISCON.dll`).
+    pub library: std::path::PathBuf,
+    /// The input file handed to it (`accINFILE`, ROSCO's `DISCON.IN`).
+    pub input: std::path::PathBuf,
+}
+
 impl ControllerSpec {
     /// Finite placeholder constants for a turbine without a controller (the controller stays
     /// off): speeds and power of 1 so that the torque law's derived constants are finite.
@@ -242,7 +255,7 @@ impl ControllerSpec {
             vs_max_torque_rate_nm_s: 0.0,
             vs_region3_min_pitch_rad: 0.0,
             pc_kp_s: 0.0,
-            pc_ki: 0.0,
+            pc_ki: 1.0,
             pc_kk_rad: 1.0,
             pc_ref_speed_rad_s: 1.0,
             pc_min_pitch_rad: 0.0,

@@ -64,7 +64,7 @@ struct RawTurbine {
     rotor: RotorSpec,
     drivetrain: DrivetrainSpec,
     environment: EnvironmentSpec,
-    controller: Option<ControllerSpec>,
+    controller: Option<toml::Value>,
     tower: Option<TowerSpec>,
     tower_top: Option<TowerTopSpec>,
     blade_structure: Option<BladeStructureSpec>,
@@ -447,8 +447,10 @@ pub(super) fn assemble(
             });
         }
     }
+    let (controller, controller_dll) = controller(turbine, raw.controller)?;
     Ok(Turbine {
         name: raw.name,
+        controller_dll,
         tower,
         tower_damping_basis,
         tower_top: raw.tower_top,
@@ -457,7 +459,7 @@ pub(super) fn assemble(
         rotor: raw.rotor,
         drivetrain: raw.drivetrain,
         environment: raw.environment,
-        controller: raw.controller,
+        controller,
         elements,
         airfoils,
     })
@@ -465,6 +467,77 @@ pub(super) fn assemble(
 
 /// Checks the `[tower_aero]` table: equal lengths, 2..=MAX_TOWER_NODES nodes, increasing
 /// heights from 0 or more, positive diameters, drag coefficients of 0 or more.
+/// `[controller]`: the baseline controller's keys, or `kind = "dll"` with `library` and
+/// `input` (paths relative to the turbine file's folder).
+fn controller(
+    turbine: &Source,
+    raw: Option<toml::Value>,
+) -> Result<(Option<ControllerSpec>, Option<super::DllSpec>), TurbineError> {
+    let Some(mut v) = raw else {
+        return Ok((None, None));
+    };
+    let err = |field: &str, message: String| TurbineError::Value {
+        path: turbine.origin.clone(),
+        field: field.into(),
+        message,
+    };
+    let table = v
+        .as_table_mut()
+        .ok_or_else(|| err("controller", "expected a table".into()))?;
+    let kind = match table.remove("kind") {
+        None => "baseline".to_string(),
+        Some(toml::Value::String(k)) => k,
+        Some(other) => {
+            return Err(err(
+                "controller.kind",
+                format!("expected a string, found {other}"),
+            ));
+        }
+    };
+    match kind.as_str() {
+        "baseline" => v
+            .try_into::<ControllerSpec>()
+            .map(|c| (Some(c), None))
+            .map_err(|e| err("controller", e.to_string())),
+        "dll" => {
+            let dir = Path::new(&turbine.origin)
+                .parent()
+                .map(Path::to_path_buf)
+                .unwrap_or_default();
+            let mut path = |key: &str| -> Result<PathBuf, TurbineError> {
+                match table.remove(key) {
+                    Some(toml::Value::String(p)) => Ok(dir.join(p)),
+                    Some(other) => Err(err(
+                        &format!("controller.{key}"),
+                        format!("expected a path, found {other}"),
+                    )),
+                    None => Err(err(
+                        &format!("controller.{key}"),
+                        "missing: kind = \"dll\" needs library and input".into(),
+                    )),
+                }
+            };
+            let spec = super::DllSpec {
+                library: path("library")?,
+                input: path("input")?,
+            };
+            if let Some(k) = table.keys().next() {
+                return Err(err(
+                    &format!("controller.{k}"),
+                    "unknown key for kind = \"dll\" (library, input)".into(),
+                ));
+            }
+            Ok((None, Some(spec)))
+        }
+        other => Err(err(
+            "controller.kind",
+            format!(
+                "`{other}`: expected \"baseline\" or \"dll\" (ROSCO in gale's kernels is not built yet)"
+            ),
+        )),
+    }
+}
+
 fn check_tower_aero(turbine: &Source, ta: &super::TowerAeroSpec) -> Result<(), TurbineError> {
     let err = |field: &str, message: String| TurbineError::Value {
         path: turbine.origin.clone(),

@@ -11,12 +11,7 @@ pub fn spec(text: &str) -> Spec {
 
 /// Runs a prepared ensemble on the CPU.
 pub fn run_cpu(prep: &Prepared, capture: bool) -> RunOutput {
-    let mut s = CpuStepper::new(
-        prep.model.clone(),
-        prep.inputs.clone(),
-        prep.initial.clone(),
-        prep.initial_aero.clone(),
-    );
+    let mut s = CpuStepper::for_prepared(prep).expect("CPU stepper");
     run(
         prep,
         &mut s,

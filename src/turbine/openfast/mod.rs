@@ -348,7 +348,7 @@ fn controller_note(s: &InputFile) -> Result<String, TurbineError> {
         let lib = s.string("DLL_FileName").unwrap_or_default();
         let input = s.string("DLL_InFile").unwrap_or_default();
         format!(
-            "{}: the controller is the library {lib:?} with input {input:?} (PCMode {pc}, VSContrl {vs}); gale does not call controller libraries yet, so turbine.toml has no [controller] section: add one (the NREL 5-MW baseline's keys, docs/model.md) before `gale run`",
+            "{}: the controller is the library {lib:?} with input {input:?} (PCMode {pc}, VSContrl {vs}); turbine.toml has no [controller] section: add `[controller] kind = \"dll\"` with `library` (a Linux build, such as ROSCO's libdiscon.so) and `input` (its DISCON.IN), or the baseline controller's keys (docs/model.md), before `gale run`",
             s.origin
         )
     } else {

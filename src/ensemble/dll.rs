@@ -1,0 +1,254 @@
+//! Controller libraries with the Bladed-style `DISCON` interface (ROSCO, the NREL 5-MW's
+//! DISCON), called the way OpenFAST's ServoDyn calls them: at every controller step the
+//! measurements go in through the `avrSWAP` array, the generator-torque and pitch demands come
+//! back, and the first and last calls are flagged. CPU backend only.
+//!
+//! A library's state is global, so every instance loads a private copy of the file (as
+//! FAST.Farm does), kept in a temporary folder for the case's life and removed afterwards. The
+//! original file is loaded once, never called, so that the copies find the libraries it
+//! depends on (ROSCO's wheel puts its Fortran runtime beside it through an `$ORIGIN` path).
+//! Calls are serialised by one lock: Fortran libraries share their runtime's unit table and
+//! I/O between copies.
+
+use std::collections::HashMap;
+use std::ffi::c_char;
+use std::path::{Path, PathBuf};
+use std::sync::{Mutex, OnceLock};
+
+use crate::kernel::types::{InstanceState, Params};
+pub use crate::turbine::DllSpec;
+
+/// `DISCON(avrSWAP, aviFAIL, accINFILE, avcOUTNAME, avcMSG)`.
+type Discon = unsafe extern "C" fn(*mut f32, *mut i32, *const c_char, *const c_char, *mut c_char);
+
+/// Length of `avrSWAP` (ServoDyn's is of this order; ROSCO reads the size from record 129).
+const SWAP_LEN: usize = 3000;
+/// Length of the message buffer (-).
+const MSG_LEN: usize = 1024;
+
+/// The originals, loaded once each and never called (they anchor the copies' dependencies).
+fn anchors() -> &'static Mutex<HashMap<PathBuf, libloading::Library>> {
+    static A: OnceLock<Mutex<HashMap<PathBuf, libloading::Library>>> = OnceLock::new();
+    A.get_or_init(|| Mutex::new(HashMap::new()))
+}
+
+/// The lock every call takes.
+fn call_lock() -> &'static Mutex<()> {
+    static L: OnceLock<Mutex<()>> = OnceLock::new();
+    L.get_or_init(|| Mutex::new(()))
+}
+
+/// One instance's private copy of a controller library and its `avrSWAP` state.
+pub struct DllController {
+    // Field order matters: the library is unloaded before its folder is removed.
+    lib: libloading::Library,
+    discon: Discon,
+    dir: tempfile::TempDir,
+    swap: Vec<f32>,
+    infile: Vec<u8>,
+    outname: Vec<u8>,
+    msg: Vec<u8>,
+    called: bool,
+    finished: bool,
+    /// The library's message of a failed call, if one failed.
+    pub failure: Option<String>,
+}
+
+fn nul_terminated(s: &str) -> Vec<u8> {
+    let mut v = s.as_bytes().to_vec();
+    v.push(0);
+    v
+}
+
+impl DllController {
+    /// Loads a private copy of `spec.library` for instance `instance`.
+    pub fn load(spec: &DllSpec, instance: usize) -> Result<DllController, String> {
+        let lib_path = &spec.library;
+        if !lib_path.is_file() {
+            return Err(format!(
+                "{}: the controller library does not exist",
+                lib_path.display()
+            ));
+        }
+        if !spec.input.is_file() {
+            return Err(format!(
+                "{}: the controller's input file does not exist",
+                spec.input.display()
+            ));
+        }
+        {
+            let mut a = anchors()
+                .lock()
+                .map_err(|_| "controller anchor lock poisoned".to_string())?;
+            if !a.contains_key(lib_path) {
+                // SAFETY: loading a library runs its initialisers; the user named this library as
+                // their controller, which is what OpenFAST does with it too.
+                let l = unsafe { libloading::Library::new(lib_path) }.map_err(|e| {
+                    format!(
+                        "{}: cannot load the controller library: {e}",
+                        lib_path.display()
+                    )
+                })?;
+                a.insert(lib_path.clone(), l);
+            }
+        }
+        let dir = tempfile::Builder::new()
+            .prefix(&format!("gale-controller-{instance}-"))
+            .tempdir()
+            .map_err(|e| format!("a temporary folder for the controller's copy: {e}"))?;
+        let name = lib_path
+            .file_name()
+            .map(Path::new)
+            .unwrap_or(Path::new("discon.so"));
+        let copy = dir.path().join(name);
+        std::fs::copy(lib_path, &copy).map_err(|e| {
+            format!(
+                "{}: cannot copy the controller library: {e}",
+                lib_path.display()
+            )
+        })?;
+        // SAFETY: as above, on a private copy of the same file.
+        let lib = unsafe { libloading::Library::new(&copy) }.map_err(|e| {
+            format!(
+                "{}: cannot load the controller library: {e}",
+                lib_path.display()
+            )
+        })?;
+        // SAFETY: `DISCON` has the Bladed-style signature `Discon`.
+        let discon: Discon = unsafe {
+            *lib.get::<Discon>(b"DISCON\0")
+                .map_err(|e| format!("{}: no DISCON procedure: {e}", lib_path.display()))?
+        };
+        let input = spec.input.display().to_string();
+        let outname = dir.path().join("gale").display().to_string();
+        Ok(DllController {
+            lib,
+            discon,
+            swap: vec![0.0; SWAP_LEN],
+            infile: nul_terminated(&input),
+            outname: nul_terminated(&outname),
+            msg: vec![0; MSG_LEN],
+            dir,
+            called: false,
+            finished: false,
+            failure: None,
+        })
+    }
+
+    /// One controller step at `time` (s): the measurements of `s` in, the generator torque
+    /// and collective pitch demands out into `s` (applied directly, as ServoDyn applies a
+    /// library's pitch without an actuator). `wind` is the hub-height wind speed handed to
+    /// the library (m/s). An error carries the library's message.
+    pub fn step(
+        &mut self,
+        p: &Params,
+        s: &mut InstanceState,
+        time: f64,
+        wind: f32,
+    ) -> Result<(), String> {
+        let n = p.gear_ratio;
+        let gen_speed = (s.omega - s.torsion_rate) * n;
+        let w = &mut self.swap;
+        let set = |w: &mut Vec<f32>, record: usize, v: f32| w[record - 1] = v;
+        set(w, 1, if self.called { 1.0 } else { 0.0 });
+        set(w, 2, time as f32);
+        set(w, 3, p.ctrl_dt);
+        set(w, 4, s.pitch);
+        set(w, 10, 0.0); // pitch actuator: position
+        set(w, 14, s.gen_tq * gen_speed); // measured shaft power (W)
+        set(w, 15, s.gen_tq * gen_speed * p.gen_eff); // measured electrical power (W)
+        set(w, 20, gen_speed);
+        set(w, 21, s.omega);
+        set(w, 23, s.gen_tq);
+        set(w, 24, 0.0); // yaw error
+        set(w, 27, wind);
+        set(w, 28, 0.0); // collective pitch
+        set(w, 33, s.pitch);
+        set(w, 34, s.pitch);
+        set(w, 35, 1.0); // generator contactor
+        set(w, 49, MSG_LEN as f32);
+        set(w, 50, (self.infile.len() - 1) as f32);
+        set(w, 51, (self.outname.len() - 1) as f32);
+        set(w, 60, s.azimuth.rem_euclid(std::f32::consts::TAU));
+        set(w, 61, p.n_blades as f32);
+        set(w, 129, SWAP_LEN as f32);
+        let mut fail = 0i32;
+        self.msg.fill(0);
+        {
+            let _guard = call_lock()
+                .lock()
+                .map_err(|_| "controller call lock poisoned".to_string())?;
+            // SAFETY: the buffers have the lengths records 49–51 and 129 announce, the strings
+            // are NUL-terminated, and the library is loaded for `self`'s life.
+            unsafe {
+                (self.discon)(
+                    w.as_mut_ptr(),
+                    &mut fail,
+                    self.infile.as_ptr().cast(),
+                    self.outname.as_ptr().cast(),
+                    self.msg.as_mut_ptr().cast(),
+                )
+            };
+        }
+        self.called = true;
+        if fail < 0 {
+            let end = self
+                .msg
+                .iter()
+                .position(|&b| b == 0)
+                .unwrap_or(self.msg.len());
+            let msg = String::from_utf8_lossy(&self.msg[..end]).trim().to_string();
+            let msg = format!(
+                "the controller library failed with input {} (aviFAIL {fail}): {msg}",
+                String::from_utf8_lossy(&self.infile[..self.infile.len() - 1])
+            );
+            self.failure = Some(msg.clone());
+            return Err(msg);
+        }
+        let torque = w[46];
+        let pitch = w[44];
+        if !(torque.is_finite() && pitch.is_finite()) {
+            let msg = format!(
+                "the controller library returned torque {torque} N·m and pitch {pitch} rad"
+            );
+            self.failure = Some(msg.clone());
+            return Err(msg);
+        }
+        s.gen_tq = torque;
+        s.pitch = pitch;
+        Ok(())
+    }
+
+    /// The last call (`avrSWAP(1)` = −1), once; errors are ignored, as the run is over.
+    pub fn finish(&mut self) {
+        if self.called && !self.finished && self.failure.is_none() {
+            self.finished = true;
+            self.swap[0] = -1.0;
+            let mut fail = 0i32;
+            if let Ok(_guard) = call_lock().lock() {
+                // SAFETY: as in `step`.
+                unsafe {
+                    (self.discon)(
+                        self.swap.as_mut_ptr(),
+                        &mut fail,
+                        self.infile.as_ptr().cast(),
+                        self.outname.as_ptr().cast(),
+                        self.msg.as_mut_ptr().cast(),
+                    )
+                };
+            }
+        }
+    }
+
+    /// The folder of this instance's copy (removed when the controller is dropped).
+    pub fn folder(&self) -> &Path {
+        self.dir.path()
+    }
+}
+
+impl Drop for DllController {
+    fn drop(&mut self) {
+        self.finish();
+        let _ = &self.lib;
+    }
+}

@@ -1,0 +1,176 @@
+//! A Bladed-style controller library (`[controller] kind = "dll"`) in the loop: ROSCO 2.10.6's
+//! `libdiscon.so` with its own DISCON.IN for the NREL 5-MW (`tests/data/rosco/`), on the CPU
+//! backend. Expected values come from that DISCON.IN, the targets ROSCO was tuned to: below
+//! rated the tip-speed ratio VS_TSRopt = 7.5, above rated the generator speed PC_RefSpd =
+//! 122.90967 rad/s and the rated torque VS_RtTq = 43,093.5 N·m.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+/// `libdiscon.so` of the `rosco` wheel: `GALE_ROSCO_LIB`, or where Python finds the package.
+/// `None` (the test is skipped, loudly) unless `GALE_REQUIRE_TOOLS=1`, which makes a missing
+/// library a failure, as in CI.
+fn rosco_lib() -> Option<PathBuf> {
+    let found = std::env::var_os("GALE_ROSCO_LIB").map(PathBuf::from).or_else(|| {
+        let o = std::process::Command::new("python3")
+            .args([
+                "-c",
+                "import importlib.util, os; print(os.path.dirname(importlib.util.find_spec('rosco').origin))",
+            ])
+            .output()
+            .ok()?;
+        o.status.success().then(|| {
+            PathBuf::from(String::from_utf8_lossy(&o.stdout).trim()).join("lib/libdiscon.so")
+        })
+    });
+    match found.filter(|p| p.is_file()) {
+        Some(p) => Some(p),
+        None if std::env::var("GALE_REQUIRE_TOOLS").as_deref() == Ok("1") => {
+            panic!(
+                "ROSCO's libdiscon.so not found (pip install --no-deps rosco==2.10.6, or set GALE_ROSCO_LIB)"
+            )
+        }
+        None => {
+            eprintln!(
+                "SKIPPED: ROSCO's libdiscon.so not found (pip install --no-deps rosco==2.10.6)"
+            );
+            None
+        }
+    }
+}
+
+/// The built-in NREL 5-MW in a temporary folder with `[controller]` replaced by the library.
+fn turbine_with(lib: &Path, input: &Path) -> (tempfile::TempDir, PathBuf) {
+    fn copy(from: &Path, to: &Path) {
+        std::fs::create_dir_all(to).unwrap();
+        for e in std::fs::read_dir(from).unwrap() {
+            let p = e.unwrap().path();
+            let d = to.join(p.file_name().unwrap());
+            if p.is_dir() {
+                copy(&p, &d)
+            } else {
+                std::fs::copy(&p, d).unwrap();
+            }
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    copy(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("ensembles/turbines/nrel5mw"),
+        dir.path(),
+    );
+    let toml = dir.path().join("turbine.toml");
+    let text = std::fs::read_to_string(&toml).unwrap();
+    let (i, j) = (
+        text.find("[controller]").unwrap(),
+        text.find("\n[tower]").unwrap(),
+    );
+    let text = format!(
+        "{}[controller]\nkind = \"dll\"\nlibrary = {:?}\ninput = {:?}\n{}",
+        &text[..i],
+        lib.display().to_string(),
+        input.display().to_string(),
+        &text[j..]
+    );
+    std::fs::write(&toml, text).unwrap();
+    (dir, toml)
+}
+
+fn discon_in() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/rosco/nrel5mw/DISCON.IN")
+}
+
+fn steady(toml: &Path, winds: &str) -> gale::ensemble::RunOutput {
+    let spec = common::spec(&format!(
+        "name = \"dll\"\nturbine = {:?}\nwind_speeds = {winds}\nduration_s = 20.0\ntransient_s = 60.0\ndt_s = 0.0125\ndecimation = 4\n[aero]\nshear = \"none\"\n",
+        toml.display().to_string()
+    ));
+    let prep = gale::ensemble::prepare(&spec, "<test>").unwrap();
+    common::run_cpu(&prep, false)
+}
+
+/// ROSCO closes the loop in gale at 7 m/s (below rated) and 16 m/s (above): the tip-speed
+/// ratio within 2 % of VS_TSRopt (ROSCO tracks its own wind-speed estimate, so not exactly;
+/// 7.42 when written), and above rated the rotor speed within 0.1 % of PC_RefSpd / 97 and the
+/// generator torque within 0.5 % of VS_RtTq. Every case gets its own copy of the library,
+/// removed afterwards.
+#[test]
+fn rosco_library_holds_its_targets() {
+    let Some(lib) = rosco_lib() else { return };
+    let (_dir, toml) = turbine_with(&lib, &discon_in());
+    let before = std::fs::read_dir(std::env::temp_dir())
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .starts_with("gale-controller-")
+        })
+        .count();
+    let out = steady(&toml, "[7.0, 16.0]");
+    let mean = |r: &gale::ensemble::CaseResult, name: &str| {
+        r.channels[gale::model::channels::index_of(name).unwrap()]
+            .stats
+            .mean()
+    };
+    let (low, high) = (&out.results[0], &out.results[1]);
+    assert_eq!(low.status.as_str(), "ok");
+    assert_eq!(high.status.as_str(), "ok");
+    let tsr = mean(low, "RotSpeed") * std::f64::consts::PI / 30.0 * 63.0 / 7.0;
+    eprintln!(
+        "7 m/s: TSR {tsr:.4}; 16 m/s: {:.4} rpm, {:.2} kN·m",
+        mean(high, "RotSpeed"),
+        mean(high, "GenTq")
+    );
+    assert!((tsr / 7.5 - 1.0).abs() < 0.02, "TSR {tsr}");
+    let rated_rpm = 122.90967 / 97.0 * 30.0 / std::f64::consts::PI;
+    assert!((mean(high, "RotSpeed") / rated_rpm - 1.0).abs() < 1e-3);
+    assert!((mean(high, "GenTq") / 43.0935 - 1.0).abs() < 5e-3);
+    let after = std::fs::read_dir(std::env::temp_dir())
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .starts_with("gale-controller-")
+        })
+        .count();
+    assert!(
+        after <= before,
+        "copies of the library left behind: {before} before, {after} after"
+    );
+}
+
+/// A DISCON.IN ROSCO rejects fails its case with ROSCO's message, the input file named; the
+/// run goes on. A missing library is an error naming it; the GPU backend refuses a library.
+#[test]
+fn failures_name_the_file() {
+    let Some(lib) = rosco_lib() else { return };
+    let bad_dir = tempfile::tempdir().unwrap();
+    let bad = bad_dir.path().join("DISCON.IN");
+    std::fs::write(&bad, "garbage\n").unwrap();
+    let (_d, toml) = turbine_with(&lib, &bad);
+    let out = steady(&toml, "[10.0]");
+    assert_eq!(out.results[0].status.as_str(), "controller_failed");
+
+    let missing = bad_dir.path().join("libmissing.so");
+    let (_d2, toml) = turbine_with(&missing, &discon_in());
+    let spec = common::spec(&format!(
+        "name = \"dll\"\nturbine = {:?}\nwind_speeds = [10.0]\nduration_s = 1.0\ntransient_s = 0.0\ndt_s = 0.0125\n",
+        toml.display().to_string()
+    ));
+    let prep = gale::ensemble::prepare(&spec, "<test>").unwrap();
+    let mut note = |_: &str| {};
+    let e = match gale::backend::make_stepper(gale::backend::BackendChoice::Cpu, &prep, &mut note) {
+        Ok(_) => panic!("a missing library loaded"),
+        Err(e) => e.to_string(),
+    };
+    assert!(e.contains("libmissing.so"), "{e}");
+    let e = match gale::backend::make_stepper(gale::backend::BackendChoice::Gpu, &prep, &mut note) {
+        Ok(_) => panic!("the GPU backend took a controller library"),
+        Err(e) => e.to_string(),
+    };
+    assert!(e.contains("CPU backend only"), "{e}");
+}
