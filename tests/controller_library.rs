@@ -82,7 +82,7 @@ fn discon_in() -> PathBuf {
 
 fn steady(toml: &Path, winds: &str) -> gale::ensemble::RunOutput {
     let spec = common::spec(&format!(
-        "name = \"dll\"\nturbine = {:?}\nwind_speeds = {winds}\nduration_s = 20.0\ntransient_s = 60.0\ndt_s = 0.0125\ndecimation = 4\n[aero]\nshear = \"none\"\n",
+        "name = \"dll\"\nturbine = {:?}\nwind_speeds = {winds}\nduration_s = 20.0\ntransient_s = 90.0\ndt_s = 0.0125\ndecimation = 4\n[aero]\nshear = \"none\"\n",
         toml.display().to_string()
     ));
     let prep = gale::ensemble::prepare(&spec, "<test>").unwrap();
@@ -173,4 +173,89 @@ fn failures_name_the_file() {
         Err(e) => e.to_string(),
     };
     assert!(e.contains("CPU backend only"), "{e}");
+}
+
+/// The NREL 2.8-127 (built in) with its own ROSCO DISCON.IN (`tests/data/rosco/nrel2p8/`, the
+/// ROSCO 2.10.6 release's, IPC enabled: gale pitches the blades together to the mean of the
+/// three demands) and its 95.5 % gearbox, against the steady schedule that DISCON.IN was tuned
+/// to (`NREL-2.8-127_pitch-speed.csv`, ROSCO toolbox, from CCBlade). Above rated (12, 16,
+/// 20 m/s) the pitch within 0.3° and the rotor speed within 1 % of the schedule; below rated
+/// (6 m/s) the rotor speed within 3 % (ROSCO tracks its estimate of the wind, made with the
+/// CCBlade table, on gale's rotor). When written: pitch +0.10°, +0.07°, +0.02°; rotor speed
+/// +0.65 %, +0.76 %, +0.91 % (the schedule's 12.039 rpm; PC_RefSpd is 12.1 rpm) and +2.2 % at
+/// 6 m/s. Not met and not asserted: at 8–9 m/s the schedule's peak shaving (0.6° and 4.1°)
+/// does not start in gale (0°), and at 4 m/s the rotor is 3.1 % slow.
+#[test]
+fn nrel2p8_with_its_rosco_follows_its_schedule() {
+    let Some(lib) = rosco_lib() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("ensembles/turbines/nrel2p8");
+    std::fs::create_dir_all(dir.path().join("airfoils")).unwrap();
+    for e in std::fs::read_dir(&src)
+        .unwrap()
+        .chain(std::fs::read_dir(src.join("airfoils")).unwrap())
+    {
+        let p = e.unwrap().path();
+        if p.is_file() {
+            let rel = p.strip_prefix(&src).unwrap();
+            std::fs::copy(&p, dir.path().join(rel)).unwrap();
+        }
+    }
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/rosco/nrel2p8");
+    let toml = dir.path().join("turbine.toml");
+    let mut text = std::fs::read_to_string(&toml).unwrap();
+    text.push_str(&format!(
+        "\n[controller]\nkind = \"dll\"\nlibrary = {:?}\ninput = {:?}\n",
+        lib.display().to_string(),
+        data.join("NREL-2p8-127_DISCON.IN").display().to_string()
+    ));
+    std::fs::write(&toml, text).unwrap();
+    let schedule = std::fs::read_to_string(data.join("NREL-2.8-127_pitch-speed.csv")).unwrap();
+    let rows: Vec<[f64; 3]> = schedule
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.trim().parse().unwrap()).collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect();
+    let at = |w: f64, k: usize| {
+        let i = rows.partition_point(|r| r[0] <= w).clamp(1, rows.len() - 1);
+        let (a, b) = (rows[i - 1], rows[i]);
+        a[k] + (w - a[0]) / (b[0] - a[0]) * (b[k] - a[k])
+    };
+    let out = steady(&toml, "[6.0, 12.0, 16.0, 20.0]");
+    for r in &out.results {
+        let w = r.case.wind_speed;
+        let mean = |name: &str| {
+            r.channels[gale::model::channels::index_of(name).unwrap()]
+                .stats
+                .mean()
+        };
+        let (rpm, pitch) = (mean("RotSpeed"), mean("BldPitch1"));
+        eprintln!(
+            "{w} m/s: {rpm:.3} rpm (schedule {:.3}), pitch {pitch:.2}° ({:.2}°)",
+            at(w, 2),
+            at(w, 1)
+        );
+        assert_eq!(r.status.as_str(), "ok");
+        if w > 11.0 {
+            assert!(
+                (pitch - at(w, 1)).abs() < 0.3,
+                "{w} m/s: pitch {pitch} vs {}",
+                at(w, 1)
+            );
+            assert!(
+                (rpm / at(w, 2) - 1.0).abs() < 0.01,
+                "{w} m/s: {rpm} rpm vs {}",
+                at(w, 2)
+            );
+        } else {
+            assert!(
+                (rpm / at(w, 2) - 1.0).abs() < 0.03,
+                "{w} m/s: {rpm} rpm vs {}",
+                at(w, 2)
+            );
+        }
+    }
 }

@@ -137,7 +137,7 @@ fn tower_modes_match_pybmodes_with_its_top_body() {
     }
 }
 
-/// The built-in has no controller (ROSCO is not called yet) and a 95.5 % gearbox: a run says so.
+/// The built-in has no `[controller]` (its ROSCO is a library the user names): a run says so.
 #[test]
 fn a_run_of_the_builtin_is_refused_with_the_reason() {
     let spec = gale::ensemble::Spec::parse(

@@ -350,10 +350,10 @@ fn forces(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 34>,
         if torsion {
             f[nt] = q_aero - shaft;
             if n_dof > nt + 1u {
-                f[nt + 1u] = shaft - p.gear_ratio * gen_tq;
+                f[nt + 1u] = shaft - p.gear_ratio * gen_tq / p.gear_eff;
             }
         } else {
-            f[nt] = q_aero - p.gear_ratio * gen_tq;
+            f[nt] = q_aero - p.gear_ratio * gen_tq / p.gear_eff;
         }
     }
     let om = y[1];

@@ -54,6 +54,7 @@ struct Params {
     inertia_rotor: f32,
     gear_ratio: f32,
     gen_eff: f32,
+    gear_eff: f32,
     dt: f32,
     ctrl_dt: f32,
     filt_alpha: f32,

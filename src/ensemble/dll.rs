@@ -136,8 +136,9 @@ impl DllController {
     }
 
     /// One controller step at `time` (s): the measurements of `s` in, the generator torque
-    /// and collective pitch demands out into `s` (applied directly, as ServoDyn applies a
-    /// library's pitch without an actuator). `wind` is the hub-height wind speed handed to
+    /// and pitch demands out into `s` (applied directly, as ServoDyn applies a library's pitch
+    /// without an actuator; the blades' individual demands, records 42–44, averaged, as gale
+    /// pitches the blades together). `wind` is the hub-height wind speed handed to
     /// the library (m/s). An error carries the library's message.
     pub fn step(
         &mut self,
@@ -162,7 +163,9 @@ impl DllController {
         set(w, 23, s.gen_tq);
         set(w, 24, 0.0); // yaw error
         set(w, 27, wind);
-        set(w, 28, 0.0); // collective pitch
+        // Individual pitch announced (ROSCO refuses an IPC-enabled DISCON.IN otherwise); gale
+        // pitches the blades together, to the mean of the three demands.
+        set(w, 28, 1.0);
         set(w, 33, s.pitch);
         set(w, 34, s.pitch);
         set(w, 35, 1.0); // generator contactor
@@ -206,7 +209,8 @@ impl DllController {
             return Err(msg);
         }
         let torque = w[46];
-        let pitch = w[44];
+        let nb = (p.n_blades as usize).clamp(1, 3);
+        let pitch = w[41..41 + nb].iter().sum::<f32>() / nb as f32;
         if !(torque.is_finite() && pitch.is_finite()) {
             let msg = format!(
                 "the controller library returned torque {torque} N·m and pitch {pitch} rad"

@@ -198,18 +198,6 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
             },
         });
     }
-    let eff = turbine.drivetrain.gearbox_efficiency;
-    if eff != 1.0 {
-        return Err(RunError::Model {
-            origin: origin.to_string(),
-            source: ModelError::Setting {
-                field: "turbine",
-                message: format!(
-                    "`{turbine_ref}` has drivetrain.gearbox_efficiency = {eff}; gale's drivetrain is lossless so far, so only 1.0 runs"
-                ),
-            },
-        });
-    }
     let wind = wind_plan(spec, origin, &turbine)?;
     let chunk_samples = chunk_samples(spec, wind.as_ref(), cases.len());
     let settings = StepSettings {

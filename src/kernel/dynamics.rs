@@ -508,10 +508,10 @@ pub fn forces(
         if torsion {
             f[nt] = q_aero - shaft;
             if n_dof > nt + 1 {
-                f[nt + 1] = shaft - p.gear_ratio * gen_tq;
+                f[nt + 1] = shaft - p.gear_ratio * gen_tq / p.gear_eff;
             }
         } else {
-            f[nt] = q_aero - p.gear_ratio * gen_tq;
+            f[nt] = q_aero - p.gear_ratio * gen_tq / p.gear_eff;
         }
     }
     // Blade modes: their loads, and the velocity terms of the azimuth-dependent coupling.

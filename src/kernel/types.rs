@@ -131,6 +131,10 @@ pub struct Params {
     pub gear_ratio: f32,
     /// Generator efficiency (-).
     pub gen_eff: f32,
+    /// Gearbox efficiency (-): the generator's torque reaches the low-speed shaft divided by
+    /// it, as ElastoDyn's GBoxEff with power flowing from rotor to generator. Keep in sync
+    /// with `types.wgsl`.
+    pub gear_eff: f32,
     /// Integrator time step (s).
     pub dt: f32,
     /// Controller time step, `ctrl_every * dt` (s).
@@ -281,8 +285,12 @@ pub struct Params {
 }
 
 impl Default for Params {
+    /// Zero, but for a lossless gearbox (`gear_eff` 1).
     fn default() -> Self {
-        Zeroable::zeroed()
+        Params {
+            gear_eff: 1.0,
+            ..Zeroable::zeroed()
+        }
     }
 }
 

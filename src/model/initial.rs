@@ -99,7 +99,9 @@ fn bisect(mut lo: f32, mut hi: f32, f: impl Fn(f32) -> f32) -> f32 {
 pub fn steady_state(m: &ModelData, wind: f32) -> (f32, f32) {
     let p = &m.params;
     let n = p.gear_ratio;
-    let balance = |omega: f32| aero_torque(m, wind, omega, 0.0) - n * torque_law(p, omega * n, 0.0);
+    let balance = |omega: f32| {
+        aero_torque(m, wind, omega, 0.0) - n * torque_law(p, omega * n, 0.0) / p.gear_eff
+    };
     let lo = p.vs_ctin_sp / n;
     let hi = p.vs_rtgn_sp / n;
     if balance(lo) <= 0.0 {
@@ -109,7 +111,7 @@ pub fn steady_state(m: &ModelData, wind: f32) -> (f32, f32) {
         return (bisect(lo, hi, balance), 0.0);
     }
     let omega = p.pc_ref_spd / n;
-    let rated_torque = p.vs_rt_pwr / omega;
+    let rated_torque = p.vs_rt_pwr / omega / p.gear_eff;
     let excess = |pitch: f32| aero_torque(m, wind, omega, pitch) - rated_torque;
     if excess(p.pc_min_pit) <= 0.0 {
         return (omega, p.pc_min_pit);
@@ -146,7 +148,7 @@ pub fn initial_state(m: &ModelData, wind: f32, over: &InitialOverride) -> Instan
         bqd: [0.0; N_BLADE_DOF],
     };
     if p.drivetrain == DRIVETRAIN_TORSION && p.dt_stiffness > 0.0 {
-        s.torsion = p.gear_ratio * gen_tq / p.dt_stiffness;
+        s.torsion = p.gear_ratio * gen_tq / p.gear_eff / p.dt_stiffness;
     }
     if p.gen_locked != 0 {
         s.torsion_rate = s.omega;

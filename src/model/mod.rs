@@ -380,6 +380,7 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         inertia_rotor: turbine.rotor.inertia_kg_m2 as f32,
         gear_ratio: n as f32,
         gen_eff: turbine.drivetrain.generator_efficiency as f32,
+        gear_eff: turbine.drivetrain.gearbox_efficiency as f32,
         dt: s.dt as f32,
         ctrl_dt: controller_dt as f32,
         filt_alpha: (-controller_dt * c.corner_frequency_rad_s).exp() as f32,

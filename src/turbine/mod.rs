@@ -122,8 +122,8 @@ pub struct TowerAeroSpec {
 pub struct DrivetrainSpec {
     /// Gearbox ratio, generator speed over rotor speed (-).
     pub gearbox_ratio: f64,
-    /// Gearbox efficiency (-). The time-domain model is lossless, so a run refuses a value
-    /// below 1 (`gale modes` and `gale aeromap` take it).
+    /// Gearbox efficiency (-): the generator torque reaches the low-speed shaft divided by it
+    /// (ElastoDyn's GBoxEff for power flowing from rotor to generator).
     pub gearbox_efficiency: f64,
     /// Generator inertia about the high-speed shaft (kg·m²).
     pub generator_inertia_kg_m2: f64,
