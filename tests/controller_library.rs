@@ -42,20 +42,8 @@ fn rosco_lib() -> Option<PathBuf> {
 
 /// The built-in NREL 5-MW in a temporary folder with `[controller]` replaced by the library.
 fn turbine_with(lib: &Path, input: &Path) -> (tempfile::TempDir, PathBuf) {
-    fn copy(from: &Path, to: &Path) {
-        std::fs::create_dir_all(to).unwrap();
-        for e in std::fs::read_dir(from).unwrap() {
-            let p = e.unwrap().path();
-            let d = to.join(p.file_name().unwrap());
-            if p.is_dir() {
-                copy(&p, &d)
-            } else {
-                std::fs::copy(&p, d).unwrap();
-            }
-        }
-    }
     let dir = tempfile::tempdir().unwrap();
-    copy(
+    common::copy_dir(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("ensembles/turbines/nrel5mw"),
         dir.path(),
     );
@@ -74,6 +62,20 @@ fn turbine_with(lib: &Path, input: &Path) -> (tempfile::TempDir, PathBuf) {
     );
     std::fs::write(&toml, text).unwrap();
     (dir, toml)
+}
+
+/// The folders of controller-library copies in the temporary directory (-).
+fn library_copies() -> usize {
+    std::fs::read_dir(std::env::temp_dir())
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .starts_with("gale-controller-")
+        })
+        .count()
 }
 
 fn discon_in() -> PathBuf {
@@ -98,16 +100,7 @@ fn steady(toml: &Path, winds: &str) -> gale::ensemble::RunOutput {
 fn rosco_library_holds_its_targets() {
     let Some(lib) = rosco_lib() else { return };
     let (_dir, toml) = turbine_with(&lib, &discon_in());
-    let before = std::fs::read_dir(std::env::temp_dir())
-        .unwrap()
-        .filter(|e| {
-            e.as_ref()
-                .unwrap()
-                .file_name()
-                .to_string_lossy()
-                .starts_with("gale-controller-")
-        })
-        .count();
+    let before = library_copies();
     let out = steady(&toml, "[7.0, 16.0]");
     let mean = |r: &gale::ensemble::CaseResult, name: &str| {
         r.channels[gale::model::channels::index_of(name).unwrap()]
@@ -127,16 +120,7 @@ fn rosco_library_holds_its_targets() {
     let rated_rpm = 122.90967 / 97.0 * 30.0 / std::f64::consts::PI;
     assert!((mean(high, "RotSpeed") / rated_rpm - 1.0).abs() < 1e-3);
     assert!((mean(high, "GenTq") / 43.0935 - 1.0).abs() < 5e-3);
-    let after = std::fs::read_dir(std::env::temp_dir())
-        .unwrap()
-        .filter(|e| {
-            e.as_ref()
-                .unwrap()
-                .file_name()
-                .to_string_lossy()
-                .starts_with("gale-controller-")
-        })
-        .count();
+    let after = library_copies();
     assert!(
         after <= before,
         "copies of the library left behind: {before} before, {after} after"
@@ -189,18 +173,10 @@ fn failures_name_the_file() {
 fn nrel2p8_with_its_rosco_follows_its_schedule() {
     let Some(lib) = rosco_lib() else { return };
     let dir = tempfile::tempdir().unwrap();
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("ensembles/turbines/nrel2p8");
-    std::fs::create_dir_all(dir.path().join("airfoils")).unwrap();
-    for e in std::fs::read_dir(&src)
-        .unwrap()
-        .chain(std::fs::read_dir(src.join("airfoils")).unwrap())
-    {
-        let p = e.unwrap().path();
-        if p.is_file() {
-            let rel = p.strip_prefix(&src).unwrap();
-            std::fs::copy(&p, dir.path().join(rel)).unwrap();
-        }
-    }
+    common::copy_dir(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("ensembles/turbines/nrel2p8"),
+        dir.path(),
+    );
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/rosco/nrel2p8");
     let toml = dir.path().join("turbine.toml");
     let mut text = std::fs::read_to_string(&toml).unwrap();

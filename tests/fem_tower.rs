@@ -172,21 +172,9 @@ fn modal_free_decay(axis: usize, channel: &str) -> f64 {
 /// transient rings longer, and RotTorq's difference reached 1.00 % of scale.
 #[test]
 fn whole_turbine_on_the_fem_tower_follows_six_tower_modes() {
-    fn copy_dir(from: &std::path::Path, to: &std::path::Path) {
-        std::fs::create_dir_all(to).unwrap();
-        for entry in std::fs::read_dir(from).unwrap() {
-            let path = entry.unwrap().path();
-            let dest = to.join(path.file_name().unwrap());
-            if path.is_dir() {
-                copy_dir(&path, &dest);
-            } else {
-                std::fs::copy(&path, dest).unwrap();
-            }
-        }
-    }
     let dir = tempfile::tempdir().unwrap();
     let src = concat!(env!("CARGO_MANIFEST_DIR"), "/ensembles/turbines/nrel5mw");
-    copy_dir(std::path::Path::new(src), dir.path());
+    common::copy_dir(std::path::Path::new(src), dir.path());
     let toml = dir.path().join("turbine.toml");
     let text = std::fs::read_to_string(&toml).unwrap();
     let coupled = text.replace(

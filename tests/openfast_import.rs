@@ -3,6 +3,8 @@
 //! written by hand from the same deck and the published report (NREL/TP-500-38060). Every
 //! difference of the two is stated where it is asserted.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use gale::turbine::Turbine;
@@ -174,20 +176,8 @@ fn structure_matches_the_builtin_where_elastodyn_defines_it() {
 
 /// Copies the deck into a temporary folder with `edit` applied to the file `name`.
 fn edited(name: &str, edit: impl Fn(&str) -> String) -> (tempfile::TempDir, PathBuf) {
-    fn copy(from: &Path, to: &Path) {
-        std::fs::create_dir_all(to).unwrap();
-        for e in std::fs::read_dir(from).unwrap() {
-            let p = e.unwrap().path();
-            let d = to.join(p.file_name().unwrap());
-            if p.is_dir() {
-                copy(&p, &d)
-            } else {
-                std::fs::copy(&p, d).unwrap();
-            }
-        }
-    }
     let dir = tempfile::tempdir().unwrap();
-    copy(deck().parent().unwrap().parent().unwrap(), dir.path());
+    common::copy_dir(deck().parent().unwrap().parent().unwrap(), dir.path());
     let land = dir.path().join("5MW_Land_DLL_WTurb");
     let path = std::fs::read_dir(&land)
         .unwrap()

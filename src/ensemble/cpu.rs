@@ -6,8 +6,8 @@
 use rayon::prelude::*;
 
 use crate::kernel::aero::Buffers;
-use crate::kernel::step::{rk4_step, step_instance};
-use crate::kernel::types::{CaseInput, Dispatch, InstanceState, N_CHANNELS, STATUS_OK};
+use crate::kernel::step::{step_instance, step_instance_with};
+use crate::kernel::types::{CaseInput, Dispatch, InstanceState, N_CHANNELS};
 use crate::model::ModelData;
 use crate::model::fem_tower::FemState;
 
@@ -91,7 +91,7 @@ impl CpuStepper {
 
 /// `step_instance` with a controller library: the library is called at every controller step
 /// (the kernel's own controller is off, `CTRL_FIXED`, and holds the demands between calls).
-/// A failed call stops the instance with `STATUS_CONTROLLER` and keeps the library's message.
+/// A failed call stops the instance with `STATUS_CONTROLLER`; the library's message is printed.
 #[allow(clippy::too_many_arguments)]
 fn step_with_library(
     m: &Buffers,
@@ -104,39 +104,20 @@ fn step_with_library(
     ctl: &mut super::dll::DllController,
 ) {
     let p = m.p;
-    for i in 0..d.n_steps {
-        let step = d.step0 + i;
-        let record = d.record != 0 && i % p.decimation == 0;
-        let base = (d.slot0 + i / p.decimation) as usize * N_CHANNELS;
-        if s.status == STATUS_OK && step.is_multiple_of(p.ctrl_every) {
-            let time = step as f64 * p.dt as f64;
-            if let Err(msg) = ctl.step(p, s, time, case.wind_speed) {
-                eprintln!(
-                    "gale: the case at {} m/s stopped at {time} s: {msg}",
-                    case.wind_speed
-                );
-                s.status = crate::kernel::types::STATUS_CONTROLLER;
-            }
+    let mut call = |step: u32, s: &mut InstanceState| {
+        if !step.is_multiple_of(p.ctrl_every) {
+            return;
         }
-        if s.status != STATUS_OK {
-            if record {
-                out[base..base + N_CHANNELS].fill(f32::NAN);
-            }
-            continue;
+        let time = step as f64 * p.dt as f64;
+        if let Err(msg) = ctl.step(p, s, time, case.wind_speed) {
+            eprintln!(
+                "gale: the case at {} m/s stopped at {time} s: {msg}",
+                case.wind_speed
+            );
+            s.status = crate::kernel::types::STATUS_CONTROLLER;
         }
-        rk4_step(
-            m,
-            case.wind_speed,
-            wind,
-            aero,
-            s,
-            d,
-            step,
-            record,
-            out,
-            base,
-        );
-    }
+    };
+    step_instance_with(m, case, wind, aero, s, d, out, &mut call);
 }
 
 impl Stepper for CpuStepper {

@@ -142,11 +142,30 @@ pub fn step_instance(
     d: &Dispatch,
     out: &mut [f32],
 ) {
+    step_instance_with(m, case, wind, aero, s, d, out, &mut |_, _| {});
+}
+
+/// [`step_instance`] with `before(step, state)` called before each step of an instance still
+/// running (the CPU's hook for a controller library; the shader has none).
+#[allow(clippy::too_many_arguments)]
+pub fn step_instance_with(
+    m: &Buffers,
+    case: &CaseInput,
+    wind: &[f32],
+    aero: &mut [f32],
+    s: &mut InstanceState,
+    d: &Dispatch,
+    out: &mut [f32],
+    before: &mut dyn FnMut(u32, &mut InstanceState),
+) {
     let p = m.p;
     for i in 0..d.n_steps {
         let step = d.step0 + i;
         let record = d.record != 0 && i % p.decimation == 0;
         let base = (d.slot0 + i / p.decimation) as usize * N_CHANNELS;
+        if s.status == STATUS_OK {
+            before(step, s);
+        }
         if s.status != STATUS_OK {
             if record {
                 for c in 0..N_CHANNELS {
