@@ -235,3 +235,43 @@ fn nrel2p8_with_its_rosco_follows_its_schedule() {
         }
     }
 }
+
+/// `gale import --controller-library LIB --controller-input DISCON.IN` writes
+/// `[controller] kind = "dll"`, and the imported turbine runs with it: the r-test 5-MW deck
+/// with ROSCO at 16 m/s holds PC_RefSpd (within 0.1 %) as in `rosco_library_holds_its_targets`.
+#[test]
+fn an_import_names_its_controller_library() {
+    let Some(lib) = rosco_lib() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t");
+    let fst = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/openfast/r-test-5mw/5MW_Land_DLL_WTurb/5MW_Land_DLL_WTurb.fst");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_gale"))
+        .args([
+            "import",
+            fst.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--ignore-prebend",
+        ])
+        .arg("--controller-library")
+        .arg(&lib)
+        .arg("--controller-input")
+        .arg(discon_in())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let toml = out.join("turbine.toml");
+    assert!(
+        std::fs::read_to_string(&toml)
+            .unwrap()
+            .contains("kind = \"dll\"")
+    );
+    let r = &steady(&toml, "[16.0]").results[0];
+    assert_eq!(r.status.as_str(), "ok");
+    let rpm = r.channels[gale::model::channels::index_of("RotSpeed").unwrap()]
+        .stats
+        .mean();
+    let rated_rpm = 122.90967 / 97.0 * 30.0 / std::f64::consts::PI;
+    assert!((rpm / rated_rpm - 1.0).abs() < 1e-3, "{rpm} rpm");
+}

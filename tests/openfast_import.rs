@@ -18,6 +18,7 @@ fn deck() -> PathBuf {
 fn imported() -> Turbine {
     let opts = ImportOptions {
         ignore_prebend: true,
+        ..ImportOptions::default()
     };
     import(&deck(), &opts).unwrap().turbine(&deck()).unwrap()
 }
@@ -208,6 +209,7 @@ fn error_of(fst: &Path, opts: ImportOptions) -> String {
 fn unsupported_features_are_named() {
     let all = ImportOptions {
         ignore_prebend: true,
+        ..ImportOptions::default()
     };
     let fst = "5MW_Land_DLL_WTurb.fst";
     let ed = "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat";
@@ -270,7 +272,7 @@ fn unsupported_features_are_named() {
     ];
     for (file, from, to, key) in cases {
         let (_dir, path) = edited(file, |t: &str| t.replace(from, to));
-        let msg = error_of(&path, all);
+        let msg = error_of(&path, all.clone());
         assert!(msg.contains(key), "{key}: {msg}");
         let named = if key == "TwrFile" {
             "missing_tower.dat"

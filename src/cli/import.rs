@@ -24,12 +24,21 @@ pub struct Args {
     /// Replace files already in `--out`.
     #[arg(long)]
     pub force: bool,
+    /// Call this Bladed-style controller library (such as ROSCO's `libdiscon.so`) instead of
+    /// ServoDyn's `DLL_FileName`: `[controller] kind = "dll"` in turbine.toml.
+    #[arg(long)]
+    pub controller_library: Option<PathBuf>,
+    /// The controller's input file (ROSCO's DISCON.IN) instead of ServoDyn's `DLL_InFile`.
+    #[arg(long, requires = "controller_library")]
+    pub controller_input: Option<PathBuf>,
 }
 
 /// Runs `gale import`.
 pub fn run(args: &Args) -> Result<()> {
     let opts = ImportOptions {
         ignore_prebend: args.ignore_prebend,
+        controller_library: args.controller_library.clone(),
+        controller_input: args.controller_input.clone(),
     };
     let imported = import(&args.fst, &opts)?;
     // The files must assemble into a turbine before anything is written.

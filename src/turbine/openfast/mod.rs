@@ -23,11 +23,16 @@ use super::TurbineError;
 use super::parse::Source;
 
 /// Choices of an import.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct ImportOptions {
     /// Drop AeroDyn's prebend and sweep (BlCrvAC, BlSwpAC, BlCrvAng), which gale does not
     /// model; without this such a blade is an error that states their size.
     pub ignore_prebend: bool,
+    /// The controller library to call (`[controller] kind = "dll"`), in place of ServoDyn's
+    /// `DLL_FileName` (often a Windows build or a placeholder).
+    pub controller_library: Option<PathBuf>,
+    /// The controller's input file, in place of ServoDyn's `DLL_InFile`.
+    pub controller_input: Option<PathBuf>,
 }
 
 /// gale's turbine files made from an OpenFAST model.
@@ -191,9 +196,41 @@ pub fn import(fst: &Path, opts: &ImportOptions) -> Result<Import, TurbineError> 
         Some(s) => s.number("GenEff")? / 100.0,
         None => 1.0,
     };
-    if let Some(s) = &srvd {
-        notes.push(controller_note(s)?);
-    }
+    let controller = match (&srvd, &opts.controller_library) {
+        (_, Some(lib)) => {
+            let input = match (&opts.controller_input, &srvd) {
+                (Some(i), _) => i.clone(),
+                (None, Some(s)) => s.path("DLL_InFile")?.ok_or_else(|| {
+                    s.err(
+                        "DLL_InFile",
+                        "names no input file; give --controller-input".into(),
+                    )
+                })?,
+                (None, None) => {
+                    return Err(fst.err(
+                        "CompServo",
+                        "no ServoDyn, so no DLL_InFile: give the controller's input file".into(),
+                    ));
+                }
+            };
+            let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+            notes.push(format!(
+                "the controller is the library {} with input {} ([controller] kind = \"dll\", absolute paths)",
+                abs(lib).display(),
+                abs(&input).display()
+            ));
+            format!(
+                "\n[controller]   # a Bladed-style library, called on the CPU backend\nkind = \"dll\"\nlibrary = {}\ninput = {}\n",
+                quoted(&abs(lib).display().to_string()),
+                quoted(&abs(&input).display().to_string())
+            )
+        }
+        (Some(s), None) => {
+            notes.push(controller_note(s)?);
+            String::new()
+        }
+        (None, None) => String::new(),
+    };
 
     let tower_path = first_path(&ed, &["TwrFile"])?
         .ok_or_else(|| ed.err("TwrFile", "names no tower file".into()))?;
@@ -317,6 +354,7 @@ pub fn import(fst: &Path, opts: &ImportOptions) -> Result<Import, TurbineError> 
         num(top.inertia[1]),
         num(top.inertia[2])
     );
+    toml.push_str(&controller);
     let _ = writeln!(toml, "\n[blade_structure]");
     let _ = writeln!(toml, "file = {}", quoted(&blade_name));
     let _ = writeln!(toml, "format = \"elastodyn\"");
