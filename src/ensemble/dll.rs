@@ -40,10 +40,10 @@ fn call_lock() -> &'static Mutex<()> {
 
 /// One instance's private copy of a controller library and its `avrSWAP` state.
 pub struct DllController {
-    // Field order matters: the library is unloaded before its folder is removed.
-    lib: libloading::Library,
+    // Held for their drop, in this order: the library is unloaded before its folder is removed.
+    _lib: libloading::Library,
     discon: Discon,
-    dir: tempfile::TempDir,
+    _dir: tempfile::TempDir,
     swap: Vec<f32>,
     infile: Vec<u8>,
     outname: Vec<u8>,
@@ -122,13 +122,13 @@ impl DllController {
         let input = spec.input.display().to_string();
         let outname = dir.path().join("gale").display().to_string();
         Ok(DllController {
-            lib,
+            _lib: lib,
             discon,
             swap: vec![0.0; SWAP_LEN],
             infile: nul_terminated(&input),
             outname: nul_terminated(&outname),
             msg: vec![0; MSG_LEN],
-            dir,
+            _dir: dir,
             called: false,
             finished: false,
             failure: None,
@@ -243,16 +243,11 @@ impl DllController {
             }
         }
     }
-
-    /// The folder of this instance's copy (removed when the controller is dropped).
-    pub fn folder(&self) -> &Path {
-        self.dir.path()
-    }
 }
 
 impl Drop for DllController {
+    /// The last call; then the fields drop in order, the library before its folder.
     fn drop(&mut self) {
         self.finish();
-        let _ = &self.lib;
     }
 }

@@ -2,7 +2,7 @@
 //! provenance in its README), embedded at compile time.
 
 use super::Turbine;
-use super::parse::{Source, assemble};
+use super::parse;
 
 macro_rules! turbine_file {
     ($name:literal) => {
@@ -149,29 +149,7 @@ const AIRFOILS: [(&str, &str); 30] = [
     ),
 ];
 
-fn source(name: &str, path: &str, text: &str) -> Source {
-    Source {
-        name: name.to_string(),
-        origin: format!("<built-in nrel2p8>/{path}"),
-        text: text.to_string(),
-    }
-}
-
-/// Parses the embedded files. They are part of the binary and covered by tests, so a parse
-/// failure is a build defect, not a user error.
+/// Parses the embedded files ([`parse::embedded`]).
 pub(super) fn load() -> Turbine {
-    let airfoils: Vec<Source> = AIRFOILS
-        .iter()
-        .map(|(name, text)| source(name, &format!("airfoils/{name}.csv"), text))
-        .collect();
-    let structure: Vec<Source> = STRUCTURE
-        .iter()
-        .map(|(name, text)| source(name, name, text))
-        .collect();
-    let turbine = source("turbine.toml", "turbine.toml", TURBINE);
-    let blade = source("blade.csv", "blade.csv", BLADE);
-    match assemble(&turbine, &blade, &airfoils, &structure) {
-        Ok(t) => t,
-        Err(e) => panic!("built-in NREL 2.8-127 data is invalid: {e}"),
-    }
+    parse::embedded("nrel2p8", TURBINE, BLADE, &STRUCTURE, &AIRFOILS)
 }

@@ -1,7 +1,7 @@
 //! The built-in NREL 5-MW: the project's own data files, embedded at compile time.
 
 use super::Turbine;
-use super::parse::{Source, assemble};
+use super::parse;
 
 macro_rules! turbine_file {
     ($name:literal) => {
@@ -30,37 +30,7 @@ const AIRFOILS: [(&str, &str); 8] = [
     ("NACA64_A17", turbine_file!("airfoils/NACA64_A17.csv")),
 ];
 
-/// Parses the embedded files. They are part of the binary and covered by tests, so a parse
-/// failure is a build defect, not a user error.
+/// Parses the embedded files ([`parse::embedded`]).
 pub(super) fn load() -> Turbine {
-    let airfoils: Vec<Source> = AIRFOILS
-        .iter()
-        .map(|(name, text)| Source {
-            name: (*name).to_string(),
-            origin: format!("<built-in nrel5mw>/airfoils/{name}.csv"),
-            text: (*text).to_string(),
-        })
-        .collect();
-    let turbine = Source {
-        name: "turbine.toml".into(),
-        origin: "<built-in nrel5mw>/turbine.toml".into(),
-        text: TURBINE.into(),
-    };
-    let blade = Source {
-        name: "blade.csv".into(),
-        origin: "<built-in nrel5mw>/blade.csv".into(),
-        text: BLADE.into(),
-    };
-    let structure: Vec<Source> = STRUCTURE
-        .iter()
-        .map(|(name, text)| Source {
-            name: (*name).to_string(),
-            origin: format!("<built-in nrel5mw>/{name}"),
-            text: (*text).to_string(),
-        })
-        .collect();
-    match assemble(&turbine, &blade, &airfoils, &structure) {
-        Ok(t) => t,
-        Err(e) => panic!("built-in NREL 5-MW data is invalid: {e}"),
-    }
+    parse::embedded("nrel5mw", TURBINE, BLADE, &STRUCTURE, &AIRFOILS)
 }

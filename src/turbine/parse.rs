@@ -283,6 +283,38 @@ fn node_weights(nodes: &[(f64, f64, f64, usize)], blade_len: f64) -> Vec<BladeEl
     out
 }
 
+/// A built-in turbine from its embedded files: `turbine.toml`, `blade.csv`, the structure
+/// tables `(file name, text)` and the polars `(airfoil name, text)`, reported as
+/// `<built-in LABEL>/…`. They are part of the binary and covered by tests, so a parse failure
+/// is a build defect, not a user error.
+pub(super) fn embedded(
+    label: &str,
+    turbine: &str,
+    blade: &str,
+    structure: &[(&str, &str)],
+    airfoils: &[(&str, &str)],
+) -> Turbine {
+    let source = |name: &str, path: &str, text: &str| Source {
+        name: name.to_string(),
+        origin: format!("<built-in {label}>/{path}"),
+        text: text.to_string(),
+    };
+    let airfoils: Vec<Source> = airfoils
+        .iter()
+        .map(|(name, text)| source(name, &format!("airfoils/{name}.csv"), text))
+        .collect();
+    let structure: Vec<Source> = structure
+        .iter()
+        .map(|(name, text)| source(name, name, text))
+        .collect();
+    let turbine = source("turbine.toml", "turbine.toml", turbine);
+    let blade = source("blade.csv", "blade.csv", blade);
+    match assemble(&turbine, &blade, &airfoils, &structure) {
+        Ok(t) => t,
+        Err(e) => panic!("built-in {label} data is invalid: {e}"),
+    }
+}
+
 /// Builds a turbine from the text of its files, validating every field.
 pub(super) fn assemble(
     turbine: &Source,

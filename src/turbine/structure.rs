@@ -46,7 +46,7 @@ pub enum DampingBasis {
     /// the damping coefficient 2 ζ k / ω_bare stays when the body is added, where
     /// ω_bare² = k / m_bare is the Rayleigh quotient of the mode shape on the tower's own
     /// mass. Per unit modal mass that is 2 ζ ω √(m_bare / m), so the coupled mode's ratio is
-    /// ζ √(m_bare / m): about 0.45 ζ for the NREL 5-MW's first tower modes.
+    /// ζ √(m_bare / m): 0.35 ζ for the NREL 5-MW's first tower modes.
     TowerAlone,
 }
 

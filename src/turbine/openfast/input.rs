@@ -275,8 +275,8 @@ impl InputFile {
         Ok(rows)
     }
 
-    /// The 0-based index of the `k`-th line (0-based) at or after `from` whose tokens include
-    /// `key`, for files with repeated keys (an airfoil file's tables).
+    /// The 0-based index of the `k`-th line (0-based) that holds the key `key`, for files with
+    /// repeated keys (an airfoil file's tables).
     pub fn nth_line_of(&self, key: &str, k: usize) -> Option<usize> {
         self.lines
             .iter()

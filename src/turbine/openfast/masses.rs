@@ -33,7 +33,8 @@ pub(super) struct Geometry {
     pub tower_base: f64,
 }
 
-/// Reads the geometry, refusing what gale does not model (teeter, furl, unequal precone).
+/// Reads the geometry, refusing what gale does not model (platform motion, teeter, furl,
+/// unequal precone).
 pub(super) fn geometry(ed: &InputFile) -> Result<Geometry, TurbineError> {
     let blades = ed.integer("NumBl")?;
     if !(1..=crate::kernel::types::MAX_BLADES as i64).contains(&blades) {
@@ -50,6 +51,21 @@ pub(super) fn geometry(ed: &InputFile) -> Result<Geometry, TurbineError> {
             "TeetDOF",
             "a teetering rotor is not modelled by gale".into(),
         ));
+    }
+    for k in [
+        "PtfmSgDOF",
+        "PtfmSwDOF",
+        "PtfmHvDOF",
+        "PtfmRDOF",
+        "PtfmPDOF",
+        "PtfmYDOF",
+    ] {
+        if ed.find(k).is_some() && ed.flag(k)? {
+            return Err(ed.err(
+                k,
+                "platform motion is not modelled by gale (land turbines only)".into(),
+            ));
+        }
     }
     if ed.flag_or("Furling", false)? {
         return Err(ed.err(
@@ -110,26 +126,8 @@ pub(super) struct TopBody {
 /// over ElastoDyn's BldNodes equal elements with the mass per length interpolated at their
 /// centres, as ElastoDyn integrates them (its summary's "Mass", "First Mass Moment", "Second
 /// Mass Moment"); the tip-brake mass at the tip.
-fn blade_moments(ed: &InputFile, length: f64) -> Result<[f64; 3], TurbineError> {
-    let path = ed
-        .path(if ed.find("BldFile(1)").is_some() {
-            "BldFile(1)"
-        } else {
-            "BldFile1"
-        })?
-        .ok_or_else(|| ed.err("BldFile(1)", "names no blade file".into()))?;
-    let text = std::fs::read(&path)
-        .map(|b| String::from_utf8_lossy(&b).into_owned())
-        .map_err(|source| TurbineError::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
-    let src = Source {
-        name: path.display().to_string(),
-        origin: path.display().to_string(),
-        text,
-    };
-    let stations = crate::turbine::elastodyn::blade(&src)?.stations;
+fn blade_moments(ed: &InputFile, blade: &Source, length: f64) -> Result<[f64; 3], TurbineError> {
+    let stations = crate::turbine::elastodyn::blade(blade)?.stations;
     let n = ed.integer("BldNodes")?;
     if !(1..=10_000).contains(&n) {
         return Err(ed.err("BldNodes", format!("{n}: expected 1 to 10000 nodes")));
@@ -170,9 +168,14 @@ fn blade_moments(ed: &InputFile, length: f64) -> Result<[f64; 3], TurbineError> 
 /// no inertia about the other axes, and neither does this. The rotor's inertias are taken
 /// about x and z, not the tilted shaft's axes (0.8 % of the rotor's, sin² of 5°, for the
 /// NREL 5-MW), as gale's tower-top body takes the shaft along x.
-pub(super) fn tower_top(ed: &InputFile, g: &Geometry) -> Result<TopBody, TurbineError> {
+/// `blade` is the ElastoDyn blade file.
+pub(super) fn tower_top(
+    ed: &InputFile,
+    g: &Geometry,
+    blade: &Source,
+) -> Result<TopBody, TurbineError> {
     let length = g.tip_radius - g.hub_radius;
-    let [mb, fm, sm] = blade_moments(ed, length)?;
+    let [mb, fm, sm] = blade_moments(ed, blade, length)?;
     let nb = g.blades as f64;
     let beta = g.precone_deg.to_radians();
     let (ct, st) = (
@@ -256,21 +259,6 @@ pub(super) fn dof_notes(ed: &InputFile) -> Result<Vec<String>, TurbineError> {
             off.join(", ")
         },
     )];
-    for k in [
-        "PtfmSgDOF",
-        "PtfmSwDOF",
-        "PtfmHvDOF",
-        "PtfmRDOF",
-        "PtfmPDOF",
-        "PtfmYDOF",
-    ] {
-        if ed.find(k).is_some() && ed.flag(k)? {
-            return Err(ed.err(
-                k,
-                "platform motion is not modelled by gale (land turbines only)".into(),
-            ));
-        }
-    }
     notes.push(format!(
         "{}: initial conditions RotSpeed {} rpm, BlPitch(1) {} deg: spec.toml's [initial] sets them; without [initial] gale starts from its own steady state",
         ed.origin,

@@ -188,7 +188,6 @@ pub fn import(fst: &Path, opts: &ImportOptions) -> Result<Import, TurbineError> 
 
     let geo = masses::geometry(&ed)?;
     let aero = aerodyn::read(&ad, &fst, &geo, opts, &mut notes)?;
-    let top = masses::tower_top(&ed, &geo)?;
     notes.extend(masses::dof_notes(&ed)?);
     let spec = spec::spec(&fst, &ed, &aero.aero_keys, geo.hub_height, &mut notes)?;
 
@@ -246,6 +245,13 @@ pub fn import(fst: &Path, opts: &ImportOptions) -> Result<Import, TurbineError> 
     }
     let tower_text = read_text(&tower_path, "TwrFile", &ed)?;
     let blade_text = read_text(&blade_path, "BldFile(1)", &ed)?;
+    let blade_src = Source {
+        name: blade_path.display().to_string(),
+        origin: blade_path.display().to_string(),
+        text: blade_text,
+    };
+    let top = masses::tower_top(&ed, &geo, &blade_src)?;
+    let blade_text = blade_src.text;
     let (tower_name, mut blade_name) = (base_name(&tower_path), base_name(&blade_path));
     if blade_name == tower_name {
         blade_name = format!("blade_{blade_name}");
