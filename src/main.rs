@@ -42,6 +42,17 @@ enum Command {
     Import(cli::import::Args),
     /// Throughput of the stepper: instance-steps and simulated seconds per wall-clock second.
     Bench(cli::bench::Args),
+    /// Internal: runs one controller library for `[controller] isolation = "process"`,
+    /// answering gale on its standard input and output.
+    #[command(hide = true)]
+    ControllerWorker {
+        /// The library.
+        library: std::path::PathBuf,
+        /// Its input file (`accINFILE`).
+        input: String,
+        /// Its output name (`avcOUTNAME`).
+        outname: String,
+    },
 }
 
 /// Where `XDG_RUNTIME_DIR` is unset, Mesa's Vulkan drivers print "error: XDG_RUNTIME_DIR is
@@ -58,7 +69,9 @@ fn quiet_mesa() {
 }
 
 fn main() -> Result<()> {
-    quiet_mesa();
+    if std::env::args().nth(1).as_deref() != Some("controller-worker") {
+        quiet_mesa();
+    }
     let cli = Cli::parse();
     match cli.command {
         Command::Run(args) => cli::run::run(&args),
@@ -72,5 +85,12 @@ fn main() -> Result<()> {
         Command::Steady(args) => cli::simulate::steady(&args),
         Command::Bench(args) => cli::bench::run_bench(&args),
         Command::Import(args) => cli::import::run(&args),
+        Command::ControllerWorker {
+            library,
+            input,
+            outname,
+        } => std::process::exit(gale::ensemble::dll_worker::worker_main(
+            &library, &input, &outname,
+        )),
     }
 }

@@ -8,6 +8,7 @@ use anyhow::Result;
 
 use gale::backend::{BackendArgs, make_stepper_on};
 use gale::ensemble::Spec;
+use gale::ensemble::preflight;
 use gale::ensemble::sweep::{Shard, SweepOptions, SweepProgress, merge, run_sweep};
 use gale::io::summary::Summary;
 
@@ -31,6 +32,13 @@ pub struct Args {
     /// No progress on stderr (the final one-line JSON on stdout stays).
     #[arg(long)]
     pub quiet: bool,
+    /// Print the case table and the run's estimated disk, memory and time, and run nothing.
+    #[arg(long)]
+    pub dry_run: bool,
+    /// Run even where the pre-flight refuses: beyond its sanity bounds (docs/run.md), or
+    /// with less free disk than the estimate.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Arguments of `gale merge`.
@@ -42,6 +50,43 @@ pub struct MergeArgs {
     /// Output directory.
     #[arg(long)]
     pub out: PathBuf,
+}
+
+/// The pre-flight of running `cases` (of which `done` are finished) into `out`: prints the
+/// estimates (unless `quiet`) and refuses, with them, a run beyond the bounds or the free
+/// disk, unless `force`.
+pub fn check_resources(
+    spec: &Spec,
+    cases: &[gale::ensemble::Case],
+    done: usize,
+    batch: usize,
+    out: &std::path::Path,
+    force: bool,
+    quiet: bool,
+) -> Result<()> {
+    let est = preflight::estimate(spec, cases, done, batch, rayon::current_num_threads());
+    let free = preflight::free_space(out);
+    let lines = est.lines(&free);
+    let refusals = est.refusals(&free);
+    if !quiet || !refusals.is_empty() {
+        for l in &lines {
+            eprintln!("gale: estimate: {l}");
+        }
+    }
+    if refusals.is_empty() {
+        return Ok(());
+    }
+    if force {
+        for r in &refusals {
+            eprintln!("gale: warning: running anyway (--force): {r}");
+        }
+        return Ok(());
+    }
+    anyhow::bail!(
+        "`{}` was not started: {}. Check the spec, or give --force to run it anyway",
+        spec.name,
+        refusals.join("; ")
+    )
 }
 
 fn final_line(summary: &Summary, out: &std::path::Path) {
@@ -67,6 +112,44 @@ pub fn run(args: &Args) -> Result<()> {
         None => (Spec::quick(), "<built-in ensembles/quick.toml>".to_string()),
     };
     anyhow::ensure!(args.batch >= 1, "--batch: expected at least 1 case");
+    let shard = args.shard.unwrap_or(Shard::ALL);
+    let cases =
+        preflight::shard_cases(&spec, &origin, shard.k, shard.n).map_err(|e| anyhow::anyhow!(e))?;
+    let done = cases
+        .iter()
+        .filter(|c| {
+            args.out
+                .join("cases")
+                .join(format!("{}.json", c.id))
+                .is_file()
+        })
+        .count();
+    if args.dry_run {
+        println!("case,wind_speed,seed_index,seed,done");
+        for c in &cases {
+            let d = args
+                .out
+                .join("cases")
+                .join(format!("{}.json", c.id))
+                .is_file();
+            println!(
+                "{},{},{},{},{}",
+                c.id, c.wind_speed, c.seed_index, c.seed, d
+            );
+        }
+    }
+    check_resources(
+        &spec,
+        &cases,
+        done,
+        args.batch,
+        &args.out,
+        args.force,
+        args.quiet && !args.dry_run,
+    )?;
+    if args.dry_run {
+        return Ok(());
+    }
     let quiet = args.quiet;
     let mut last = Instant::now() - std::time::Duration::from_secs(10);
     let mut announced = false;

@@ -59,6 +59,9 @@ pub struct SimulateArgs {
     /// OpenFAST binary output (file format 4) if it ends in `.outb`.
     #[arg(long, default_value = "simulate.csv")]
     pub out: PathBuf,
+    /// Run even beyond the pre-flight's sanity bounds or the free disk (docs/run.md).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Arguments of `gale steady`.
@@ -157,15 +160,28 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
         );
     }
     let spec = Spec::parse(&text, "<gale simulate>")?;
-    let out = execute(&spec, &args.backend, true)?;
-    let samples = &out.timeseries.as_ref().context("no time series captured")?[0];
-    let n = CHANNELS.len();
-    let (time, rows) = gale::ensemble::sweep::sample_table(&spec, samples);
     let format = match args.out.extension().and_then(|e| e.to_str()) {
         Some(e) if e.eq_ignore_ascii_case("out") => TimeseriesFormat::Out,
         Some(e) if e.eq_ignore_ascii_case("outb") => TimeseriesFormat::Outb,
         _ => TimeseriesFormat::Csv,
     };
+    {
+        let cases = gale::ensemble::preflight::shard_cases(&spec, "<gale simulate>", 1, 1)
+            .map_err(|e| anyhow::anyhow!(e))?;
+        let mut written = spec.clone();
+        written.timeseries = cases.iter().map(|c| c.id.clone()).collect();
+        written.timeseries_format = vec![format];
+        let dir = args
+            .out
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(std::path::Path::new("."));
+        super::run::check_resources(&written, &cases, 0, 1, dir, args.force, true)?;
+    }
+    let out = execute(&spec, &args.backend, true)?;
+    let samples = &out.timeseries.as_ref().context("no time series captured")?[0];
+    let n = CHANNELS.len();
+    let (time, rows) = gale::ensemble::sweep::sample_table(&spec, samples);
     let desc = format!("gale simulate, {} m/s", args.wind);
     let bytes = gale::ensemble::sweep::timeseries_bytes(format, &desc, &time, &rows)
         .with_context(|| format!("writing {}", args.out.display()))?;

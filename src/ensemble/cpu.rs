@@ -212,4 +212,11 @@ impl Stepper for CpuStepper {
     fn states(&mut self) -> Result<Vec<InstanceState>, RunError> {
         Ok(self.states.clone())
     }
+
+    fn failures(&mut self) -> Vec<Option<(super::CaseStatus, String)>> {
+        self.controllers
+            .iter()
+            .map(|c| c.failure.as_ref().map(|f| (f.status, f.message.clone())))
+            .collect()
+    }
 }

@@ -77,6 +77,11 @@ pub trait Stepper {
     }
     /// The current instance states, once every submitted chunk is collected.
     fn states(&mut self) -> Result<Vec<InstanceState>, RunError>;
+    /// Per instance, how a failed controller library stopped it (status and message); empty
+    /// where the stepper calls none.
+    fn failures(&mut self) -> Vec<Option<(CaseStatus, String)>> {
+        Vec::new()
+    }
 }
 
 /// Most output samples per instance per chunk: 100 samples (5 s at 20 Hz) keep the output
@@ -361,8 +366,13 @@ pub enum CaseStatus {
     NonFinite,
     /// The rotor exceeded the overspeed limit.
     Overspeed,
-    /// The controller library failed (its message is printed).
+    /// The controller library returned an error (`aviFAIL` < 0) or non-finite demands.
     ControllerFailed,
+    /// The controller library's worker process died: a signal (segmentation fault, abort)
+    /// or an exit (Fortran `STOP`).
+    ControllerCrashed,
+    /// The controller library's worker process did not answer a call within its timeout.
+    ControllerTimeout,
 }
 
 impl CaseStatus {
@@ -373,6 +383,8 @@ impl CaseStatus {
             CaseStatus::NonFinite => "non_finite",
             CaseStatus::Overspeed => "overspeed",
             CaseStatus::ControllerFailed => "controller_failed",
+            CaseStatus::ControllerCrashed => "controller_crashed",
+            CaseStatus::ControllerTimeout => "controller_timeout",
         }
     }
 }
@@ -397,6 +409,8 @@ pub struct CaseResult {
     pub case: Case,
     /// How it ended.
     pub status: CaseStatus,
+    /// Why it stopped, where more is known than the status (a controller library's message).
+    pub message: Option<String>,
     /// One entry per channel of [`CHANNELS`].
     pub channels: Vec<ChannelResult>,
 }
@@ -579,6 +593,7 @@ pub fn run(
         });
     }
     let states = stepper.states()?;
+    let failures = stepper.failures();
     if let Some(s) = states
         .iter()
         .find(|s| s.status == STATUS_OK && s.steps_done as u64 != total)
@@ -594,12 +609,15 @@ pub fn run(
         .into_iter()
         .enumerate()
         .map(|(i, acc)| {
+            let failure = failures.get(i).cloned().flatten();
             let status = match states[i].status {
                 STATUS_OK if non_finite[i] => CaseStatus::NonFinite,
                 STATUS_OK => CaseStatus::Ok,
                 STATUS_NON_FINITE => CaseStatus::NonFinite,
                 STATUS_OVERSPEED => CaseStatus::Overspeed,
-                crate::kernel::types::STATUS_CONTROLLER => CaseStatus::ControllerFailed,
+                crate::kernel::types::STATUS_CONTROLLER => failure
+                    .as_ref()
+                    .map_or(CaseStatus::ControllerFailed, |f| f.0),
                 _ => CaseStatus::NonFinite,
             };
             let channels = acc
@@ -618,6 +636,7 @@ pub fn run(
             CaseResult {
                 case: prep.cases[i].clone(),
                 status,
+                message: failure.map(|f| f.1),
                 channels,
             }
         })

@@ -305,6 +305,9 @@ fn default_lifetime() -> f64 {
     20.0
 }
 
+/// Most wind speeds in one spec (-): a step of 1 mm/s over gale's 0.5–60 m/s.
+pub const MAX_WIND_SPEEDS: usize = 60_000;
+
 /// Turbulence classes of IEC 61400-1 ed. 3 (with ed. 4's A+).
 pub const TURBULENCE_CLASSES: [&str; 4] = ["A+", "A", "B", "C"];
 
@@ -374,10 +377,22 @@ impl Spec {
                         )));
                     }
                 };
-                let count = ((nums[1] - nums[0]) / nums[2] + 1e-9).floor() as usize + 1;
+                let count = ((nums[1] - nums[0]) / nums[2] + 1e-9).floor() + 1.0;
+                if count.is_nan() || count > MAX_WIND_SPEEDS as f64 {
+                    return Err(bad(format!(
+                        "\"{s}\" gives {count:.0} wind speeds, more than {MAX_WIND_SPEEDS}: is the step right?"
+                    )));
+                }
+                let count = count as usize;
                 (0..count).map(|i| nums[0] + nums[2] * i as f64).collect()
             }
         };
+        if list.len() > MAX_WIND_SPEEDS {
+            return Err(bad(format!(
+                "{} wind speeds, more than {MAX_WIND_SPEEDS}",
+                list.len()
+            )));
+        }
         if list.is_empty() {
             return Err(bad("at least one wind speed is needed".into()));
         }
@@ -396,6 +411,9 @@ impl Spec {
             message,
         };
         self.wind_speed_list(origin)?;
+        for id in &self.timeseries {
+            crate::io::names::check_name(id).map_err(|e| bad("timeseries", e))?;
+        }
         if !self.timeseries.is_empty() && self.timeseries_format.is_empty() {
             return Err(bad(
                 "timeseries_format",

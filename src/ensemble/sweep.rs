@@ -46,6 +46,24 @@ fn file_err(path: &Path, e: impl std::fmt::Display) -> SweepError {
     }
 }
 
+/// A write that failed, with what to do where the cause is the disk: full, over a quota or
+/// a size limit, read-only, or not ours to write.
+fn write_err(path: &Path, e: std::io::Error) -> SweepError {
+    let hint = match e.raw_os_error() {
+        Some(libc::ENOSPC) | Some(libc::EDQUOT) => {
+            " (the disk is full: free space, or choose another --out, and run the same command again; every case finished so far is kept and is not run again)"
+        }
+        Some(libc::EFBIG) => {
+            " (a file size limit was reached: raise it (ulimit -f), and run the same command again; every case finished so far is kept)"
+        }
+        Some(libc::EROFS) | Some(libc::EACCES) | Some(libc::EPERM) => {
+            " (the output directory cannot be written: choose another --out; a directory holding finished cases can be copied there and resumed)"
+        }
+        _ => "",
+    };
+    file_err(path, format!("{e}{hint}"))
+}
+
 /// `run.json`: which spec and shard a directory holds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
@@ -149,11 +167,14 @@ fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, SweepError>
 fn write_json<T: Serialize>(path: &Path, v: &T) -> Result<(), SweepError> {
     let mut bytes = serde_json::to_vec_pretty(v).map_err(|e| file_err(path, e))?;
     bytes.push(b'\n');
-    write_atomic(path, &bytes).map_err(|e| file_err(path, e))
+    write_atomic(path, &bytes).map_err(|e| write_err(path, e))
 }
 
-fn case_path(dir: &Path, id: &str) -> PathBuf {
-    dir.join("cases").join(format!("{id}.json"))
+/// `dir/cases/<id>.json`; an id that is not a plain file name is refused (it cannot come
+/// from a spec today, as ids are made by `cases::expand`, but the check keeps it so).
+fn case_path(dir: &Path, id: &str) -> Result<PathBuf, SweepError> {
+    crate::io::names::confined(&dir.join("cases"), id, "json")
+        .map_err(|e| SweepError::Mismatch(format!("case id {e}")))
 }
 
 /// Checks or creates `run.json` in `dir`.
@@ -183,7 +204,7 @@ fn claim(dir: &Path, manifest: &Manifest) -> Result<(), SweepError> {
         }
         return Ok(());
     }
-    std::fs::create_dir_all(dir.join("cases")).map_err(|e| file_err(dir, e))?;
+    std::fs::create_dir_all(dir.join("cases")).map_err(|e| write_err(dir, e))?;
     write_json(&path, manifest)
 }
 
@@ -208,14 +229,14 @@ pub fn run_sweep(
         cases: mine.iter().map(|&i| prep.cases[i].id.clone()).collect(),
     };
     let dir = &options.out;
-    std::fs::create_dir_all(dir).map_err(|e| file_err(dir, e))?;
+    std::fs::create_dir_all(dir).map_err(|e| write_err(dir, e))?;
     claim(dir, &manifest)?;
-    std::fs::create_dir_all(dir.join("cases")).map_err(|e| file_err(dir, e))?;
+    std::fs::create_dir_all(dir.join("cases")).map_err(|e| write_err(dir, e))?;
     remove_stale_temporaries(&dir.join("cases"));
     let mut todo = Vec::new();
     let mut resumed = 0;
     for &i in &mine {
-        let p = case_path(dir, &prep.cases[i].id);
+        let p = case_path(dir, &prep.cases[i].id)?;
         if p.exists() && read_json::<CaseRecord>(&p).is_ok_and(|r| r.id == prep.cases[i].id) {
             resumed += 1;
         } else {
@@ -279,14 +300,20 @@ pub fn run_sweep(
             let rec = CaseRecord::new(r, spec.duration_s);
             if !rec.ok() {
                 (options.note)(&format!(
-                    "warning: case {} ended `{}`; it is flagged in cases.csv and left out of the lifetime sums",
-                    rec.id, rec.status
+                    "warning: case {} ended `{}`{}; it is flagged in cases.csv and left out of the lifetime sums",
+                    rec.id,
+                    rec.status,
+                    rec.message
+                        .as_ref()
+                        .map_or(String::new(), |m| format!(" ({m})"))
                 ));
             }
-            write_json(&case_path(dir, &rec.id), &rec)?;
+            // The time series first: the record marks the case finished, so a run stopped
+            // between the two (a full disk) runs the case again on resumption.
             if let Some(ts) = out.timeseries.as_ref().filter(|_| capture.contains(&k)) {
                 write_timeseries(dir, spec, &rec.id, &ts[k])?;
             }
+            write_json(&case_path(dir, &rec.id)?, &rec)?;
         }
         done += batch.len();
     }
@@ -294,7 +321,7 @@ pub fn run_sweep(
     let records = manifest
         .cases
         .iter()
-        .map(|id| read_json::<CaseRecord>(&case_path(dir, id)))
+        .map(|id| read_json::<CaseRecord>(&case_path(dir, id)?))
         .collect::<Result<Vec<_>, _>>()?;
     let agg = aggregate(spec, &winds, &records);
     let summary = summarize(
@@ -360,6 +387,15 @@ fn summarize(spec: &Spec, records: &[CaseRecord], agg: &Aggregate, inv: Invocati
             .filter(|r| !r.ok())
             .map(|r| r.id.clone())
             .collect(),
+        failures: records
+            .iter()
+            .filter(|r| !r.ok())
+            .map(|r| crate::io::summary::FailedCase {
+                id: r.id.clone(),
+                status: r.status.clone(),
+                message: r.message.clone(),
+            })
+            .collect(),
         steps: spec.transient_steps() + spec.analysed_steps(),
         dt_s: spec.dt_s,
         wall_s: inv.wall_s,
@@ -417,13 +453,14 @@ pub fn sample_table(spec: &Spec, samples: &[f32]) -> (Vec<f64>, Vec<Vec<f64>>) {
 fn write_timeseries(dir: &Path, spec: &Spec, id: &str, samples: &[f32]) -> Result<(), SweepError> {
     let (time, rows) = sample_table(spec, samples);
     let ts_dir = dir.join("timeseries");
-    std::fs::create_dir_all(&ts_dir).map_err(|e| file_err(&ts_dir, e))?;
+    std::fs::create_dir_all(&ts_dir).map_err(|e| write_err(&ts_dir, e))?;
     let desc = format!("gale sweep `{}`, case {id}", spec.name);
     for &format in &spec.timeseries_format {
-        let path = ts_dir.join(format!("{id}.{}", format.extension()));
+        let path = crate::io::names::confined(&ts_dir, id, format.extension())
+            .map_err(|e| file_err(&ts_dir, format!("time series of case {e}")))?;
         let bytes =
             timeseries_bytes(format, &desc, &time, &rows).map_err(|e| file_err(&path, e))?;
-        write_atomic(&path, &bytes).map_err(|e| file_err(&path, e))?;
+        write_atomic(&path, &bytes).map_err(|e| write_err(&path, e))?;
     }
     Ok(())
 }
@@ -456,16 +493,16 @@ fn write_outputs(
         &p,
         &cases_csv::to_bytes(records).map_err(|e| file_err(&p, e))?,
     )
-    .map_err(|e| file_err(&p, e))?;
+    .map_err(|e| write_err(&p, e))?;
     let p = dir.join("bins.csv");
     write_atomic(&p, &results::bins_csv(agg).map_err(|e| file_err(&p, e))?)
-        .map_err(|e| file_err(&p, e))?;
+        .map_err(|e| write_err(&p, e))?;
     let p = dir.join("lifetime.csv");
     write_atomic(
         &p,
         &results::lifetime_csv(agg).map_err(|e| file_err(&p, e))?,
     )
-    .map_err(|e| file_err(&p, e))?;
+    .map_err(|e| write_err(&p, e))?;
     write_json(&dir.join("summary.json"), summary)
 }
 
@@ -528,7 +565,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, SweepError> {
             .iter()
             .find(|(_, m)| Shard { k: m.shard_k, n }.holds(i))
             .ok_or_else(|| SweepError::Mismatch(format!("no shard holds case {}", c.id)))?;
-        let p = case_path(d, &c.id);
+        let p = case_path(d, &c.id)?;
         if !p.exists() {
             return Err(SweepError::Mismatch(format!(
                 "shard {}/{} in {} has not finished case {}: run it to the end first",
@@ -550,7 +587,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Summary, SweepError> {
     };
     claim(out, &manifest)?;
     for r in &records {
-        write_json(&case_path(out, &r.id), r)?;
+        write_json(&case_path(out, &r.id)?, r)?;
     }
     let agg = aggregate(&spec, &winds, &records);
     let shard_summaries: Vec<Summary> = manifests

@@ -3,6 +3,7 @@
 
 pub mod atomic;
 pub mod cases_csv;
+pub mod names;
 pub mod openfast;
 pub mod results;
 pub mod summary;

@@ -15,6 +15,17 @@ pub struct ChannelInfo {
     pub wohler_m: f64,
 }
 
+/// A case that did not end `ok`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FailedCase {
+    /// Case id.
+    pub id: String,
+    /// Its status (`non_finite`, `overspeed`, `controller_crashed` …).
+    pub status: String,
+    /// Why it stopped, where known (the controller library's message, its signal).
+    pub message: Option<String>,
+}
+
 /// The summary of a sweep directory.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
@@ -38,6 +49,9 @@ pub struct Summary {
     pub cases_resumed: usize,
     /// Cases that did not end `ok`, by id; left out of bins.csv and lifetime.csv.
     pub failed_cases: Vec<String>,
+    /// Each failed case's status and, where known, why it stopped.
+    #[serde(default)]
+    pub failures: Vec<FailedCase>,
     /// Integrator steps per case (-).
     pub steps: u64,
     /// RK4 time step (s).

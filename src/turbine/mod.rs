@@ -237,6 +237,21 @@ pub struct DllSpec {
     pub library: std::path::PathBuf,
     /// The input file handed to it (`accINFILE`, ROSCO's `DISCON.IN`).
     pub input: std::path::PathBuf,
+    /// Where the library runs: in gale's process (the default, fastest) or in a worker
+    /// process per instance (`isolation = "process"`), so that a crash fails only its case.
+    pub isolation: Isolation,
+    /// How long one call may take in a worker process before the case is failed (s);
+    /// `timeout_s`, default 10.
+    pub timeout_s: f64,
+}
+
+/// Where a controller library runs (`[controller] isolation`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Isolation {
+    /// `"in_process"`: a private copy loaded into gale.
+    InProcess,
+    /// `"process"`: a `gale controller-worker` process per instance.
+    Process,
 }
 
 impl ControllerSpec {

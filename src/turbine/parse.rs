@@ -549,14 +549,41 @@ fn controller(
                     )),
                 }
             };
+            let library = path("library")?;
+            let input = path("input")?;
+            let isolation = match table.remove("isolation") {
+                None => super::Isolation::InProcess,
+                Some(toml::Value::String(s)) if s == "in_process" => super::Isolation::InProcess,
+                Some(toml::Value::String(s)) if s == "process" => super::Isolation::Process,
+                Some(other) => {
+                    return Err(err(
+                        "controller.isolation",
+                        format!("expected \"in_process\" or \"process\", found {other}"),
+                    ));
+                }
+            };
+            let timeout_s = match table.remove("timeout_s") {
+                None => 10.0,
+                Some(v) => match v.as_float().or(v.as_integer().map(|i| i as f64)) {
+                    Some(t) if t > 0.0 && t <= 86_400.0 => t,
+                    _ => {
+                        return Err(err(
+                            "controller.timeout_s",
+                            format!("expected seconds in (0, 86400], found {v}"),
+                        ));
+                    }
+                },
+            };
             let spec = super::DllSpec {
-                library: path("library")?,
-                input: path("input")?,
+                library,
+                input,
+                isolation,
+                timeout_s,
             };
             if let Some(k) = table.keys().next() {
                 return Err(err(
                     &format!("controller.{k}"),
-                    "unknown key for kind = \"dll\" (library, input)".into(),
+                    "unknown key for kind = \"dll\" (library, input, isolation, timeout_s)".into(),
                 ));
             }
             Ok((None, Some(spec)))
