@@ -68,9 +68,22 @@ fn quiet_mesa() {
     }
 }
 
+/// Controller workers (`isolation = "process"`) are this same program: say so, whatever the
+/// executable is called.
+fn name_worker_exe() {
+    let var = gale::ensemble::dll_worker::WORKER_EXE_VAR;
+    if std::env::var_os(var).is_none()
+        && let Ok(me) = std::env::current_exe()
+    {
+        // SAFETY: called first thing in `main`, before any other thread exists.
+        unsafe { std::env::set_var(var, me) };
+    }
+}
+
 fn main() -> Result<()> {
     if std::env::args().nth(1).as_deref() != Some("controller-worker") {
         quiet_mesa();
+        name_worker_exe();
     }
     let cli = Cli::parse();
     match cli.command {

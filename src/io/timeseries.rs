@@ -221,7 +221,7 @@ struct Reader<'a> {
 
 impl Reader<'_> {
     fn take(&mut self, n: usize, what: &str) -> Result<&[u8], ReadError> {
-        if self.at + n > self.bytes.len() {
+        if n > self.bytes.len().saturating_sub(self.at) {
             return Err(format_err(
                 self.path,
                 None,
@@ -276,7 +276,15 @@ pub fn parse_outb(path: &str, bytes: &[u8]) -> Result<TimeSeries, ReadError> {
         ));
     }
     let len_name = if id == 4 {
-        r.i16("the name length")? as usize
+        let n = r.i16("the name length")?;
+        if n < 1 {
+            return Err(format_err(
+                path,
+                None,
+                format!("channel names of length {n}"),
+            ));
+        }
+        n as usize
     } else {
         10
     };
@@ -313,6 +321,25 @@ pub fn parse_outb(path: &str, bytes: &[u8]) -> Result<TimeSeries, ReadError> {
                 .map(|u| u.trim_matches(|c| c == '(' || c == ')').to_string())
         })
         .collect::<Result<_, _>>()?;
+    // The data must be in the file before anything is sized by the header's counts.
+    let width = match id {
+        3 => 8,
+        _ => 2,
+    };
+    let need = nt
+        .checked_mul(n_ch)
+        .and_then(|v| v.checked_mul(width))
+        .and_then(|v| v.checked_add(if id == 1 { nt.checked_mul(4)? } else { 0 }));
+    let left = bytes.len().saturating_sub(r.at);
+    if need.is_none_or(|n| n > left) {
+        return Err(format_err(
+            path,
+            None,
+            format!(
+                "{n_ch} channels × {nt} time steps need more data than the {left} bytes left in the file"
+            ),
+        ));
+    }
     let time: Vec<f64> = if id == 1 {
         let packed = (0..nt)
             .map(|_| r.i32("the packed time"))

@@ -81,6 +81,26 @@ fn read(path: &Path) -> Result<String, TurbineError> {
 }
 
 /// Reads `turbine.toml` at `path` and the blade and airfoil files it names.
+/// The accepted ranges of the Beddoes–Leishman coefficients of `[airfoil_ua]`: key, least,
+/// greatest, units. The OpenFAST import checks an airfoil file's alpha0, C_nalpha and Cd0
+/// against the same ranges, so that an error names that file.
+pub(crate) const UA_BOUNDS: [(&str, f64, f64, &str); 3] = [
+    ("alpha0_deg", -30.0, 30.0, " deg"),
+    ("cn_alpha_per_rad", 0.0, 20.0, " per rad (0: no model)"),
+    ("cd0", 0.0, 2.0, ""),
+];
+
+/// [`read`], with the file that named `path` in the error.
+fn read_named(path: &Path, by: &str) -> Result<String, TurbineError> {
+    read(path).map_err(|e| match e {
+        TurbineError::Io { path, source } => TurbineError::Io {
+            path: format!("{path} (named by {by})"),
+            source,
+        },
+        other => other,
+    })
+}
+
 pub(super) fn from_dir_file(path: &Path) -> Result<Turbine, TurbineError> {
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let turbine = Source {
@@ -93,7 +113,10 @@ pub(super) fn from_dir_file(path: &Path) -> Result<Turbine, TurbineError> {
     let blade = Source {
         name: raw.rotor.blade_file.clone(),
         origin: blade_path.display().to_string(),
-        text: read(&blade_path)?,
+        text: read_named(
+            &blade_path,
+            &format!("rotor.blade_file of {}", turbine.origin),
+        )?,
     };
     let names = airfoil_names(&blade)?;
     let af_dir: PathBuf = dir.join(&raw.rotor.airfoil_dir);
@@ -101,7 +124,7 @@ pub(super) fn from_dir_file(path: &Path) -> Result<Turbine, TurbineError> {
     for name in names {
         let p = af_dir.join(format!("{name}.csv"));
         airfoils.push(Source {
-            text: read(&p)?,
+            text: read_named(&p, &format!("the airfoil column of {}", blade.origin))?,
             origin: p.display().to_string(),
             name,
         });
@@ -114,7 +137,7 @@ pub(super) fn from_dir_file(path: &Path) -> Result<Turbine, TurbineError> {
     for name in named.into_iter().flatten() {
         let p = dir.join(&name);
         structure_files.push(Source {
-            text: read(&p)?,
+            text: read_named(&p, &format!("a `file` key of {}", turbine.origin))?,
             origin: p.display().to_string(),
             name,
         });
@@ -368,35 +391,6 @@ pub(super) fn assemble(
         "environment.speed_of_sound_m_s",
         raw.environment.speed_of_sound_m_s,
     )?;
-    for (name, ua) in &raw.airfoil_ua {
-        let Some(af) = airfoils.iter_mut().find(|a| &a.name == name) else {
-            return Err(TurbineError::Value {
-                path: turbine.origin.clone(),
-                field: format!("airfoil_ua.{name}"),
-                message: "no airfoil of this name is on the blade".into(),
-            });
-        };
-        for (key, v, lo, hi, units) in [
-            ("alpha0_deg", ua.alpha0_deg, -30.0, 30.0, " deg"),
-            (
-                "cn_alpha_per_rad",
-                ua.cn_alpha_per_rad,
-                0.0,
-                20.0,
-                " per rad (0: no model)",
-            ),
-            ("cd0", ua.cd0, 0.0, 2.0, ""),
-        ] {
-            if !(v.is_finite() && (lo..=hi).contains(&v)) {
-                return Err(TurbineError::Value {
-                    path: turbine.origin.clone(),
-                    field: format!("airfoil_ua.{name}.{key}"),
-                    message: format!("expected {lo}..{hi}{units}, found {v}"),
-                });
-            }
-        }
-        af.ua = Some(*ua);
-    }
     let blade_len = r.tip_radius_m - r.hub_radius_m;
     // Nodes: (span, twist, chord, airfoil index).
     let mut nodes: Vec<(f64, f64, f64, usize)> = Vec::new();
@@ -434,6 +428,35 @@ pub(super) fn assemble(
                 elements.len()
             ),
         });
+    }
+    // After the blade table, so that an empty or broken table is named first.
+    for (name, ua) in &raw.airfoil_ua {
+        let Some(af) = airfoils.iter_mut().find(|a| &a.name == name) else {
+            return Err(TurbineError::Value {
+                path: turbine.origin.clone(),
+                field: format!("airfoil_ua.{name}"),
+                message: format!(
+                    "no airfoil of this name is on the blade: {} names {}",
+                    blade.origin,
+                    airfoils
+                        .iter()
+                        .map(|a| a.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            });
+        };
+        let values = [ua.alpha0_deg, ua.cn_alpha_per_rad, ua.cd0];
+        for ((key, lo, hi, units), v) in UA_BOUNDS.into_iter().zip(values) {
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return Err(TurbineError::Value {
+                    path: turbine.origin.clone(),
+                    field: format!("airfoil_ua.{name}.{key}"),
+                    message: format!("expected {lo}..{hi}{units}, found {v}"),
+                });
+            }
+        }
+        af.ua = Some(*ua);
     }
     let file = |name: &str| {
         structure_files

@@ -214,6 +214,16 @@ pub(super) fn tower(
             s.s *= spec.height_m;
         }
     }
+    if stations.len() < 2 {
+        return Err(value_err(
+            table,
+            "stations",
+            format!(
+                "{} station(s); the tower needs at least 2, from the base to the top",
+                stations.len()
+            ),
+        ));
+    }
     let top = stations.last().map_or(0.0, |s| s.s);
     if (top - spec.height_m).abs() > 1e-6 * spec.height_m || stations[0].s.abs() > 1e-9 {
         return Err(value_err(
@@ -280,6 +290,16 @@ pub(super) fn blade(
     for s in &mut stations {
         s.mass *= factor;
         s.polar_inertia *= factor;
+    }
+    if stations.len() < 2 {
+        return Err(value_err(
+            table,
+            "stations",
+            format!(
+                "{} station(s); the blade needs at least 2, from the root to the tip",
+                stations.len()
+            ),
+        ));
     }
     let tip = stations.last().map_or(0.0, |s| s.s);
     if (tip - length).abs() > 1e-3 || stations[0].s.abs() > 1e-9 {

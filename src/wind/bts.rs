@@ -169,7 +169,21 @@ impl Bts {
         let description =
             String::from_utf8_lossy(&bytes[c.at..c.at + n_desc as usize]).into_owned();
         c.at += n_desc as usize;
-        let expected = c.at + 2 * 3 * nt * (ny * nz + n_tower);
+        // Checked: the four sizes come from the header, and their product must not wrap
+        // round to a length that happens to fit.
+        let expected = ny
+            .checked_mul(nz)
+            .and_then(|p| p.checked_add(n_tower))
+            .and_then(|p| p.checked_mul(6))
+            .and_then(|p| p.checked_mul(nt))
+            .and_then(|p| p.checked_add(c.at));
+        let Some(expected) = expected.filter(|&e| e == bytes.len()) else {
+            return Err(bad(format!(
+                "{} bytes; a {nz} × {ny} grid with {n_tower} tower points over {nt} steps needs {}",
+                bytes.len(),
+                expected.map_or("more than can be addressed".to_string(), |e| e.to_string())
+            )));
+        };
         if bytes.len() != expected {
             return Err(bad(format!(
                 "{} bytes; a {nz} × {ny} grid with {n_tower} tower points over {nt} steps needs {expected}",

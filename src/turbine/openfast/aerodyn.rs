@@ -21,8 +21,12 @@ pub(super) struct Aero {
     pub speed_of_sound: f64,
     /// `blade.csv`.
     pub blade_csv: String,
+    /// The AeroDyn blade file it was made from.
+    pub blade_source: String,
     /// `(airfoils/NAME.csv, text)` per airfoil.
     pub airfoils: Vec<(String, String)>,
+    /// `(airfoils/NAME.csv, the AeroDyn airfoil file it was made from)` per airfoil.
+    pub airfoil_sources: Vec<(String, String)>,
     /// The spec's `[aero]` keys that follow AeroDyn's switches, one per line.
     pub aero_keys: String,
 }
@@ -80,10 +84,17 @@ pub(super) fn read(
     let af_files = ad.list_from("AFNames", n_af as usize)?;
     let mut names = Vec::new();
     let mut airfoils = Vec::new();
+    let mut airfoil_sources = Vec::new();
     let mut ua = String::new();
     for f in &af_files {
         let path = ad.dir.join(f);
-        let file = InputFile::read(&path)?;
+        let file = InputFile::read(&path).map_err(|e| match e {
+            TurbineError::Io { path, source } => TurbineError::Io {
+                path: format!("{path} (named by AFNames in {})", ad.origin),
+                source,
+            },
+            other => other,
+        })?;
         let name = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -100,6 +111,7 @@ pub(super) fn read(
             );
         }
         airfoils.push((format!("airfoils/{name}.csv"), csv));
+        airfoil_sources.push((format!("airfoils/{name}.csv"), file.origin.clone()));
         names.push(name);
     }
     let airfoil_ua = if ua.is_empty() {
@@ -127,6 +139,8 @@ pub(super) fn read(
         air_density,
         speed_of_sound,
         blade_csv,
+        blade_source: blade.origin.clone(),
+        airfoil_sources,
         airfoils,
         aero_keys,
     })
@@ -257,6 +271,16 @@ fn airfoil(
             ));
             None
         } else {
+            let keys = ["alpha0", "C_nalpha", "Cd0"];
+            for ((key, v), (_, lo, hi, units)) in keys
+                .into_iter()
+                .zip([a0, cn, cd0])
+                .zip(crate::turbine::parse::UA_BOUNDS)
+            {
+                if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                    return Err(t.err(key, format!("expected {lo}..{hi}{units}, found {v}")));
+                }
+            }
             Some((a0, cn, cd0))
         }
     } else {
@@ -352,6 +376,29 @@ fn tower_table(ad: &InputFile, geo: &Geometry) -> Result<String, TurbineError> {
         return Err(ad.err("NumTwrNds", format!("{n}: expected 0 or 2 to 1000 nodes")));
     }
     let rows = ad.table_after("NumTwrNds", 2, n as usize, 3)?;
+    let mut last = f64::NEG_INFINITY;
+    for (line, r) in &rows {
+        let z = r[0] - geo.tower_base;
+        if !(z.is_finite() && z >= -1e-6 && z > last) {
+            return Err(ad.line_err(
+                *line,
+                format!(
+                    "TwrElev {}: the tower nodes must start at the tower base (TowerBsHt = {} m) or above and rise from node to node",
+                    r[0], geo.tower_base
+                ),
+            ));
+        }
+        last = z;
+        if !(r[1].is_finite() && r[1] > 0.0 && r[2].is_finite() && r[2] >= 0.0) {
+            return Err(ad.line_err(
+                *line,
+                format!(
+                    "TwrDiam {} and TwrCd {}: expected a positive diameter and a drag coefficient of 0 or more",
+                    r[1], r[2]
+                ),
+            ));
+        }
+    }
     let list = |c: usize, shift: f64| {
         rows.iter()
             .map(|(_, r)| num(r[c] - shift))

@@ -218,7 +218,7 @@ impl InputFile {
                 continue;
             }
             let t = tokens(line);
-            out.push(t[0].clone());
+            out.push(t.first().cloned().unwrap_or_default());
         }
         Ok(out)
     }

@@ -42,6 +42,9 @@ pub struct Import {
     /// table, the airfoil polars (`airfoils/NAME.csv`) and the ElastoDyn tower and blade
     /// files it names.
     pub files: Vec<(String, String)>,
+    /// `(path relative to the turbine folder, the OpenFAST file it was made from)`, so that
+    /// an error in an imported table names the file the user can fix.
+    pub sources: Vec<(String, String)>,
     /// What was read differently, ignored or left to the spec, one line each.
     pub notes: Vec<String>,
     /// A spec (`spec.toml`) that follows the model's DOFs, initial conditions, aerodynamic
@@ -62,7 +65,10 @@ impl Import {
     pub fn turbine(&self, origin: &Path) -> Result<super::Turbine, TurbineError> {
         let src = |name: &str, rel: &str| Source {
             name: name.to_string(),
-            origin: format!("{} (imported: {rel})", origin.display()),
+            origin: match self.sources.iter().find(|(r, _)| r == rel) {
+                Some((_, from)) => format!("{from} (imported as {rel})"),
+                None => format!("{} (imported: {rel})", origin.display()),
+            },
             text: self.file(rel).unwrap_or_default().to_string(),
         };
         let turbine = src("turbine.toml", "turbine.toml");
@@ -369,10 +375,22 @@ pub fn import(fst: &Path, opts: &ImportOptions) -> Result<Import, TurbineError> 
         ("turbine.toml".to_string(), toml),
         (BLADE_FILE.to_string(), aero.blade_csv),
     ];
+    let mut sources = vec![
+        ("turbine.toml".to_string(), fst.origin.clone()),
+        (BLADE_FILE.to_string(), aero.blade_source),
+        (tower_name.clone(), tower_path.display().to_string()),
+        (blade_name.clone(), blade_path.display().to_string()),
+    ];
+    sources.extend(aero.airfoil_sources);
     files.extend(aero.airfoils);
     files.push((tower_name, tower_text));
     files.push((blade_name, blade_text));
-    Ok(Import { files, notes, spec })
+    Ok(Import {
+        files,
+        sources,
+        notes,
+        spec,
+    })
 }
 
 fn read_text(p: &Path, key: &str, by: &InputFile) -> Result<String, TurbineError> {
