@@ -166,3 +166,57 @@ fn a_full_tmpfs_mid_run_stops_cleanly_and_resumes() {
     assert!(copy.unwrap().success());
     check_stopped_then_resume(&spec, &moved, &err, &reference);
 }
+
+/// A directory that turns read-only between cases (a remounted tmpfs, where this process may
+/// mount one): the run stops with a message saying the directory cannot be written, the
+/// finished records stay, and once it is writable again the same command finishes the run.
+#[test]
+fn a_directory_turned_read_only_stops_cleanly_and_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let (spec, reference) = reference(dir.path());
+    let mnt = dir.path().join("ro");
+    std::fs::create_dir(&mnt).unwrap();
+    let mount = |opts: &str| {
+        Command::new("mount")
+            .args(["-t", "tmpfs", "-o", opts, "tmpfs"])
+            .arg(&mnt)
+            .status()
+            .is_ok_and(|s| s.success())
+    };
+    if !mount("size=4m") {
+        eprintln!("SKIPPED: cannot mount a tmpfs here (needs root)");
+        return;
+    }
+    let out = mnt.join("out");
+    // The first two cases finished, as an interrupted run leaves them.
+    std::fs::create_dir_all(out.join("cases")).unwrap();
+    let src = dir.path().join("reference");
+    std::fs::copy(src.join("run.json"), out.join("run.json")).unwrap();
+    for id in ["ws06.00_s0", "ws08.00_s0"] {
+        let f = format!("{id}.json");
+        std::fs::copy(src.join("cases").join(&f), out.join("cases").join(&f)).unwrap();
+    }
+    let remount = |opts: &str| {
+        Command::new("mount")
+            .args(["-o", &format!("remount,{opts}")])
+            .arg(&mnt)
+            .status()
+            .is_ok_and(|s| s.success())
+    };
+    assert!(remount("ro"));
+    let (ok, err) = gale(&spec, &out, None);
+    assert!(remount("rw"));
+    let moved = dir.path().join("moved");
+    let copied = Command::new("cp").arg("-a").arg(&out).arg(&moved).status();
+    let _ = Command::new("umount").arg(&mnt).status();
+    assert!(!ok, "the run should have stopped");
+    assert!(
+        err.contains("cannot be written") && err.contains("Read-only file system"),
+        "{err}"
+    );
+    assert!(copied.unwrap().success());
+    assert!(!moved.join("cases/ws10.00_s0.json").exists());
+    let (ok, err) = gale(&spec, &moved, None);
+    assert!(ok, "resumption failed: {err}");
+    assert_eq!(outputs(&moved), reference, "the resumed outputs differ");
+}

@@ -4,6 +4,7 @@
 //! airfoil files in the AirfoilInfo layout (one table or several, with or without UA data).
 
 use std::fmt::Write as _;
+use std::path::PathBuf;
 
 use super::masses::Geometry;
 use super::{ImportOptions, InputFile, named_file, num, quoted};
@@ -86,8 +87,31 @@ pub(super) fn read(
     let mut airfoils = Vec::new();
     let mut airfoil_sources = Vec::new();
     let mut ua = String::new();
+    let mut seen: Vec<(String, PathBuf)> = Vec::new();
     for f in &af_files {
         let path = ad.dir.join(f);
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        // The same file listed twice (AeroDyn allows it: the blade refers to airfoils by
+        // number) is converted once; two files of one name in different folders cannot
+        // both be airfoils/NAME.csv.
+        if let Some((_, p)) = seen.iter().find(|(n, _)| *n == stem) {
+            if *p == path {
+                names.push(stem);
+                continue;
+            }
+            return Err(ad.err(
+                "AFNames",
+                format!(
+                    "{} and {} have the same name; gale names its polars by file name, so rename one",
+                    p.display(),
+                    path.display()
+                ),
+            ));
+        }
+        seen.push((stem, path.clone()));
         let file = InputFile::read(&path).map_err(|e| match e {
             TurbineError::Io { path, source } => TurbineError::Io {
                 path: format!("{path} (named by AFNames in {})", ad.origin),

@@ -94,10 +94,23 @@ pub(super) fn geometry(ed: &InputFile) -> Result<Geometry, TurbineError> {
             format!("{tower_ht} m must exceed TowerBsHt = {tower_base} m"),
         ));
     }
+    let (tip_radius, hub_radius) = (ed.number("TipRad")?, ed.number("HubRad")?);
+    if !(hub_radius >= 0.0 && tip_radius > hub_radius) {
+        return Err(ed.err(
+            "HubRad",
+            format!("{hub_radius} m: expected 0 <= HubRad < TipRad = {tip_radius} m"),
+        ));
+    }
+    if !(-90.0..=90.0).contains(&precone) || !(-90.0..=90.0).contains(&tilt) {
+        return Err(ed.err(
+            "ShftTilt",
+            format!("ShftTilt {tilt} deg and PreCone(1) {precone} deg: expected -90..90 deg"),
+        ));
+    }
     Ok(Geometry {
         blades: blades as u32,
-        tip_radius: ed.number("TipRad")?,
-        hub_radius: ed.number("HubRad")?,
+        tip_radius,
+        hub_radius,
         hub_height: tower_ht + twr2shft + overhang * tilt.to_radians().sin(),
         shft_tilt_deg: tilt,
         precone_deg: precone,
@@ -224,6 +237,19 @@ pub(super) fn tower_top(
         inertia[0] += m * (r[1] * r[1] + r[2] * r[2]);
         inertia[1] += m * (r[0] * r[0] + r[2] * r[2]);
         inertia[2] += m * (r[0] * r[0] + r[1] * r[1]);
+    }
+    let finite = [mass, rotor_inertia]
+        .into_iter()
+        .chain(cm)
+        .chain(inertia)
+        .all(f64::is_finite);
+    if !finite || mass <= 0.0 || inertia.iter().any(|&i| i < 0.0) {
+        return Err(ed.err(
+            "NacMass",
+            format!(
+                "the hub, nacelle, yaw bearing and blades give a tower-top mass of {mass} kg at {cm:?} m with inertias {inertia:?} kg·m²; check HubMass, HubIner, NacMass, NacYIner, NacCMxn/yn/zn, YawBrMass and the blade file's masses"
+            ),
+        ));
     }
     Ok(TopBody {
         mass,
