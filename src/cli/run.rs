@@ -52,24 +52,124 @@ pub struct MergeArgs {
     pub out: PathBuf,
 }
 
-/// The pre-flight of running `cases` (of which `done` are finished) into `out`: prints the
-/// estimates (unless `quiet`) and refuses, with them, a run beyond the bounds or the free
-/// disk, unless `force`.
-pub fn check_resources(
+/// `gale run` of a spec with a `[[dlc]]` table: every DLC's sweep into `--out/dlc/<id>/`,
+/// then the lifetime over them.
+fn run_dlc_table(args: &Args, spec: &Spec, origin: &str) -> Result<()> {
+    let shard = args.shard.unwrap_or(Shard::ALL);
+    let mut parts = Vec::new();
+    if args.dry_run {
+        println!("dlc,case,wind_speed,seed_index,seed,done");
+    }
+    for (d, sub) in spec.dlc_sweeps() {
+        let cases = preflight::shard_cases(&sub, origin, shard.k, shard.n)
+            .map_err(|e| anyhow::anyhow!(e))?;
+        let dir = gale::ensemble::dlc::dlc_dir(&args.out, &d.id).join("cases");
+        let done: Vec<bool> = cases
+            .iter()
+            .map(|c| dir.join(format!("{}.json", c.id)).is_file())
+            .collect();
+        if args.dry_run {
+            for (c, f) in cases.iter().zip(&done) {
+                println!(
+                    "{},{},{},{},{},{}",
+                    d.id, c.id, c.wind_speed, c.seed_index, c.seed, f
+                );
+            }
+        }
+        let n_done = done.iter().filter(|f| **f).count();
+        parts.push(preflight::estimate(
+            &sub,
+            &cases,
+            n_done,
+            args.batch,
+            rayon::current_num_threads(),
+        ));
+    }
+    let est = preflight::Estimate::sequence(&parts);
+    report_estimate(
+        spec,
+        &est,
+        &args.out,
+        args.force,
+        args.quiet && !args.dry_run,
+    )?;
+    if args.dry_run {
+        return Ok(());
+    }
+    let backend = args.backend.clone();
+    let quiet = args.quiet;
+    let mut make = |prep: &gale::ensemble::Prepared| {
+        make_stepper_on(&backend, prep, &mut |_| {}, gale::gpu::Mapping::Auto)
+    };
+    let mut last = Instant::now() - std::time::Duration::from_secs(10);
+    let mut progress = |p: SweepProgress| {
+        if quiet || last.elapsed().as_secs_f64() < 1.0 {
+            return;
+        }
+        last = Instant::now();
+        eprintln!(
+            "gale: {}/{} cases of this DLC done, {:.1} s elapsed, {:.1} simulated s per wall-clock s",
+            p.cases_done, p.cases_total, p.elapsed_s, p.sim_s_per_wall_s
+        );
+    };
+    let mut note = |m: &str| {
+        if !quiet || m.starts_with("warning") {
+            eprintln!("gale: {m}")
+        }
+    };
+    let s = gale::ensemble::dlc::run_table(
+        spec,
+        origin,
+        SweepOptions {
+            out: args.out.clone(),
+            shard,
+            batch: args.batch,
+            make_stepper: &mut make,
+            progress: &mut progress,
+            note: &mut note,
+        },
+    )?;
+    for w in &s.warnings {
+        eprintln!("gale: warning: {w}");
+    }
+    if !quiet {
+        eprintln!(
+            "gale: wrote dlc_damage.csv, lifetime.csv and summary.json in {} over {} DLCs",
+            args.out.display(),
+            s.dlcs.len()
+        );
+    }
+    let failed: Vec<String> = s
+        .dlcs
+        .iter()
+        .flat_map(|d| d.failures.iter().map(move |f| format!("{}/{}", d.id, f.id)))
+        .collect();
+    let v = serde_json::json!({
+        "spec": s.spec,
+        "out": args.out.display().to_string(),
+        "shard": s.shard,
+        "dlcs": s.dlcs.iter().map(|d| d.id.clone()).collect::<Vec<_>>(),
+        "cases": s.dlcs.iter().map(|d| d.cases).sum::<usize>(),
+        "failed_cases": failed,
+        "sim_s_per_wall_s": s.sim_s_per_wall_s,
+    });
+    println!("{v}");
+    Ok(())
+}
+
+/// Prints an estimate (unless `quiet`) and refuses, with it, a run beyond the bounds or the
+/// free disk, unless `force`.
+fn report_estimate(
     spec: &Spec,
-    cases: &[gale::ensemble::Case],
-    done: usize,
-    batch: usize,
+    est: &preflight::Estimate,
     out: &std::path::Path,
     force: bool,
     quiet: bool,
 ) -> Result<()> {
-    let est = preflight::estimate(spec, cases, done, batch, rayon::current_num_threads());
     let free = preflight::free_space(out);
-    let lines = est.lines(&free);
     let refusals = est.refusals(&free);
     if !quiet || !refusals.is_empty() {
-        for l in &lines {
+        for l in est.lines(&free) {
             eprintln!("gale: estimate: {l}");
         }
     }
@@ -87,6 +187,22 @@ pub fn check_resources(
         spec.name,
         refusals.join("; ")
     )
+}
+
+/// The pre-flight of running `cases` (of which `done` are finished) into `out`: prints the
+/// estimates (unless `quiet`) and refuses, with them, a run beyond the bounds or the free
+/// disk, unless `force`.
+pub fn check_resources(
+    spec: &Spec,
+    cases: &[gale::ensemble::Case],
+    done: usize,
+    batch: usize,
+    out: &std::path::Path,
+    force: bool,
+    quiet: bool,
+) -> Result<()> {
+    let est = preflight::estimate(spec, cases, done, batch, rayon::current_num_threads());
+    report_estimate(spec, &est, out, force, quiet)
 }
 
 fn final_line(summary: &Summary, out: &std::path::Path) {
@@ -112,6 +228,9 @@ pub fn run(args: &Args) -> Result<()> {
         None => (Spec::quick(), "<built-in ensembles/quick.toml>".to_string()),
     };
     anyhow::ensure!(args.batch >= 1, "--batch: expected at least 1 case");
+    if !spec.dlc.is_empty() {
+        return run_dlc_table(args, &spec, &origin);
+    }
     let shard = args.shard.unwrap_or(Shard::ALL);
     let cases =
         preflight::shard_cases(&spec, &origin, shard.k, shard.n).map_err(|e| anyhow::anyhow!(e))?;
@@ -231,6 +350,18 @@ pub fn run(args: &Args) -> Result<()> {
 
 /// Runs `gale merge`.
 pub fn merge_cmd(args: &MergeArgs) -> Result<()> {
+    if gale::ensemble::dlc::is_table_dir(&args.dirs[0]) {
+        let spec = gale::ensemble::dlc::table_spec(&args.dirs[0])?;
+        let s = gale::ensemble::dlc::merge_table(&spec, &args.dirs, &args.out)?;
+        eprintln!(
+            "gale: merged {} shards of DLC table `{}` into {}: {} DLCs",
+            args.dirs.len(),
+            s.spec,
+            args.out.display(),
+            s.dlcs.len()
+        );
+        return Ok(());
+    }
     let s = merge(&args.dirs, &args.out)?;
     for w in &s.warnings {
         eprintln!("gale: warning: {w}");

@@ -4,6 +4,7 @@ pub mod aero;
 pub mod aggregate;
 pub mod cases;
 pub mod cpu;
+pub mod dlc;
 pub mod dll;
 pub mod dll_worker;
 pub mod inflow;

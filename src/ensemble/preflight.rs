@@ -218,6 +218,36 @@ pub fn human_seconds(s: f64) -> String {
 }
 
 impl Estimate {
+    /// The estimate of running several sweeps one after another (a DLC table): the counts,
+    /// disk and time add up; the spill, memory and the per-case sizes are the largest.
+    pub fn sequence(parts: &[Estimate]) -> Estimate {
+        let mut e = Estimate {
+            cases: 0,
+            cases_done: 0,
+            steps_per_case: 0,
+            case_s: 0.0,
+            out_bytes: 0,
+            timeseries_bytes: 0,
+            spill_bytes: 0,
+            memory_bytes: 0,
+            cpu_time_s: 0.0,
+            grid_points: 0,
+        };
+        for p in parts {
+            e.cases += p.cases;
+            e.cases_done += p.cases_done;
+            e.steps_per_case = e.steps_per_case.max(p.steps_per_case);
+            e.case_s = e.case_s.max(p.case_s);
+            e.out_bytes = e.out_bytes.saturating_add(p.out_bytes);
+            e.timeseries_bytes = e.timeseries_bytes.saturating_add(p.timeseries_bytes);
+            e.spill_bytes = e.spill_bytes.max(p.spill_bytes);
+            e.memory_bytes = e.memory_bytes.max(p.memory_bytes);
+            e.cpu_time_s += p.cpu_time_s;
+            e.grid_points = e.grid_points.max(p.grid_points);
+        }
+        e
+    }
+
     /// The figures, one line each, as `gale run` prints them.
     pub fn lines(&self, free: &FreeSpace) -> Vec<String> {
         let free_of = |f: Option<u64>| f.map_or("unknown".into(), |b| human_bytes(b) + " free");

@@ -15,7 +15,7 @@ use crate::model::{self, InitialOverride, ModelData, ModelError, StepSettings};
 use crate::turbine::{Turbine, TurbineError};
 
 use super::cases::{Case, expand};
-use super::spec::{Spec, SpecError};
+use super::spec::{FEATHER_PITCH_DEG, OperatingMode, Spec, SpecError};
 
 /// Errors of a run.
 #[derive(Debug, thiserror::Error)]
@@ -191,8 +191,13 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
         }
         _ => spec.turbine.clone(),
     };
-    let turbine = Turbine::load(&turbine_ref)?;
-    if turbine.controller.is_none() && turbine.controller_dll.is_none() {
+    let mut turbine = Turbine::load(&turbine_ref)?;
+    let operating = spec.mode == OperatingMode::PowerProduction;
+    if !operating {
+        // Idling and parked: the controller is off; no library is called.
+        turbine.controller_dll = None;
+    }
+    if operating && turbine.controller.is_none() && turbine.controller_dll.is_none() {
         return Err(RunError::Model {
             origin: origin.to_string(),
             source: ModelError::Setting {
@@ -212,9 +217,12 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
         chunk_samples,
         wind: wind.as_ref().map(|w| w.layout),
         aero: spec.aero.settings(),
-        structure: spec.model.settings(),
+        structure: crate::model::StructureSettings {
+            gen_locked: spec.mode == OperatingMode::Parked,
+            ..spec.model.settings()
+        },
     };
-    let model = model::build(&turbine, &settings).map_err(|source| RunError::Model {
+    let mut model = model::build(&turbine, &settings).map_err(|source| RunError::Model {
         origin: origin.to_string(),
         source,
     })?;
@@ -224,7 +232,16 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
             .rotor_speed_rpm
             .map(|r| r * std::f64::consts::PI / 30.0),
         pitch: spec.initial.pitch_deg.map(f64::to_radians),
+        gen_torque: None,
     };
+    if !operating {
+        model.params.ctrl_mode = crate::kernel::types::CTRL_FIXED;
+        over.pitch = over.pitch.or(Some(FEATHER_PITCH_DEG.to_radians()));
+        over.gen_torque = Some(0.0);
+        if spec.mode == OperatingMode::Parked {
+            over.rotor_speed = Some(0.0);
+        }
+    }
     // A library controller gives gale no torque law to find the steady state with: start at
     // zero pitch and the rotor's best tip-speed ratio (capped as below), unless the spec
     // says otherwise; the library takes over from its first call.
@@ -246,6 +263,10 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
         .par_iter()
         .map(|c| {
             let mut o = over;
+            if spec.mode == OperatingMode::Idling && o.rotor_speed.is_none() {
+                let pitch = o.pitch.unwrap_or(0.0) as f32;
+                o.rotor_speed = Some(model::idle_speed(&model, c.wind_speed, pitch) as f64);
+            }
             if dll_start && o.rotor_speed.is_none() {
                 // The best TSR's speed at the case's wind, at most at 11 m/s (a guess at
                 // rated wind).

@@ -196,6 +196,60 @@ impl ModelSpec {
     }
 }
 
+/// What the turbine does in a sweep's cases (a DLC's operating mode).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OperatingMode {
+    /// Power production under the turbine's controller (DLC 1.2).
+    #[default]
+    PowerProduction,
+    /// Idling (DLC 6.4): blades at the feathered pitch, generator off, rotor free; it starts
+    /// at the speed where the feathered rotor's aerodynamic torque is zero.
+    Idling,
+    /// Parked: blades feathered and the rotor locked (the generator side held).
+    Parked,
+}
+
+fn is_default_mode(m: &OperatingMode) -> bool {
+    *m == OperatingMode::PowerProduction
+}
+
+/// One design load case of a spec's `[[dlc]]` table: its own operating mode, wind speeds,
+/// seeds and turbulence, and its share of the lifetime. Keys left out take the spec's
+/// top-level values.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DlcSpec {
+    /// Identifier, e.g. `1.2` or `6.4`: the DLC's folder `dlc/<id>/` in the output.
+    pub id: String,
+    /// Operating mode.
+    #[serde(default)]
+    pub mode: OperatingMode,
+    /// Hub-height wind speeds (m/s).
+    pub wind_speeds: Option<WindSpeeds>,
+    /// Seeds per wind speed (-).
+    pub seeds: Option<u32>,
+    /// IEC turbulence class, or `"none"` for steady wind.
+    pub turbulence_class: Option<String>,
+    /// Analysed duration (s).
+    pub duration_s: Option<f64>,
+    /// Transient (s).
+    pub transient_s: Option<f64>,
+    /// Initial conditions.
+    pub initial: Option<InitialSpec>,
+    /// Fraction of the lifetime's time spent in this DLC (-): availability for power
+    /// production, the rest for idling or parked. The DLC's wind-speed bins share it by the
+    /// spec's wind distribution.
+    pub time_share: f64,
+    /// Case ids of this DLC whose time series are written.
+    #[serde(default)]
+    pub timeseries: Vec<String>,
+}
+
+/// The feathered pitch of idling and parked cases unless `initial.pitch_deg` sets one (deg):
+/// 90°, where the NREL 5-MW's and ROSCO's controllers feather the blades.
+pub const FEATHER_PITCH_DEG: f64 = 90.0;
+
 /// A sweep, as written in `ensembles/*.toml`.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -213,6 +267,10 @@ pub struct Spec {
     /// Sweep seed from which every case's seed is derived (-).
     #[serde(default)]
     pub sweep_seed: u64,
+    /// What the turbine does: `power_production` (default), `idling` or `parked`. Left out
+    /// of the spec's hash while it is the default.
+    #[serde(default, skip_serializing_if = "is_default_mode")]
+    pub mode: OperatingMode,
     /// Analysed duration after the transient (s).
     pub duration_s: f64,
     /// Transient simulated and discarded before the analysed window (s).
@@ -265,6 +323,10 @@ pub struct Spec {
         skip_serializing_if = "is_default_timeseries_format"
     )]
     pub timeseries_format: Vec<TimeseriesFormat>,
+    /// Design load cases, each run as a sweep of its own into `dlc/<id>/`, with the lifetime
+    /// damage summed over them. Empty: the spec is one sweep (a DLC 1.2).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub dlc: Vec<DlcSpec>,
 }
 
 /// A format that a spec's time series are written in.
@@ -344,6 +406,39 @@ impl Spec {
         Spec::parse(&text, &path.display().to_string())
     }
 
+    /// The sweeps of the `[[dlc]]` table, each a spec of its own (named `<name>-<id>`, with
+    /// the DLC's keys over the top-level ones). Empty without a table.
+    pub fn dlc_sweeps(&self) -> Vec<(DlcSpec, Spec)> {
+        self.dlc
+            .iter()
+            .map(|d| {
+                let mut s = self.clone();
+                s.dlc = Vec::new();
+                s.name = format!("{}-{}", self.name, d.id);
+                s.mode = d.mode;
+                if let Some(w) = &d.wind_speeds {
+                    s.wind_speeds = w.clone();
+                }
+                s.seeds = d.seeds.unwrap_or(self.seeds);
+                match d.turbulence_class.as_deref() {
+                    Some("none") => {
+                        s.turbulence_class = None;
+                        s.turbulence = s.turbulence.filter(|t| t.bts.is_some());
+                    }
+                    Some(c) => s.turbulence_class = Some(c.to_string()),
+                    None => {}
+                }
+                s.duration_s = d.duration_s.unwrap_or(self.duration_s);
+                s.transient_s = d.transient_s.unwrap_or(self.transient_s);
+                if let Some(i) = &d.initial {
+                    s.initial = i.clone();
+                }
+                s.timeseries = d.timeseries.clone();
+                (d.clone(), s)
+            })
+            .collect()
+    }
+
     /// The built-in default ensemble.
     pub fn quick() -> Spec {
         match Spec::parse(QUICK, "<built-in ensembles/quick.toml>") {
@@ -411,6 +506,7 @@ impl Spec {
             message,
         };
         self.wind_speed_list(origin)?;
+        self.validate_dlc(origin)?;
         for id in &self.timeseries {
             crate::io::names::check_name(id).map_err(|e| bad("timeseries", e))?;
         }
@@ -610,6 +706,50 @@ impl Spec {
                 "initial.pitch_deg",
                 format!("expected -10..90 deg, found {p}"),
             ));
+        }
+        Ok(())
+    }
+
+    fn validate_dlc(&self, origin: &str) -> Result<(), SpecError> {
+        let bad = |key: &'static str, message: String| SpecError::Value {
+            path: origin.to_string(),
+            key,
+            message,
+        };
+        if self.dlc.is_empty() {
+            return Ok(());
+        }
+        if !self.timeseries.is_empty() {
+            return Err(bad(
+                "timeseries",
+                "with a [[dlc]] table, list the time series in each [[dlc]]".into(),
+            ));
+        }
+        let mut total = 0.0;
+        for (k, d) in self.dlc.iter().enumerate() {
+            crate::io::names::check_name(&d.id).map_err(|e| bad("dlc.id", e))?;
+            if self.dlc[..k].iter().any(|o| o.id == d.id) {
+                return Err(bad("dlc.id", format!("`{}` is given twice", d.id)));
+            }
+            if !(d.time_share > 0.0 && d.time_share <= 1.0) {
+                return Err(bad(
+                    "dlc.time_share",
+                    format!(
+                        "DLC {}: expected a fraction of the lifetime in (0, 1], found {}",
+                        d.id, d.time_share
+                    ),
+                ));
+            }
+            total += d.time_share;
+        }
+        if total > 1.0 + 1e-9 {
+            return Err(bad(
+                "dlc.time_share",
+                format!("the DLCs' time shares add up to {total}, more than the whole lifetime"),
+            ));
+        }
+        for (d, sub) in self.dlc_sweeps() {
+            sub.validate(&format!("{origin} [[dlc]] {}", d.id))?;
         }
         Ok(())
     }

@@ -32,6 +32,26 @@ pub struct InitialOverride {
     pub rotor_speed: Option<f64>,
     /// Initial collective pitch (rad).
     pub pitch: Option<f64>,
+    /// Initial generator torque (N·m), held where the kernel's controller is off
+    /// (`CTRL_FIXED`: idling and parked cases set 0).
+    pub gen_torque: Option<f64>,
+}
+
+/// The rotor speed (rad/s) at which the aerodynamic torque of the rotor at `pitch` (rad) is
+/// zero in steady wind `wind` (m/s): where an idling rotor with its generator off settles.
+/// 0 where the torque is not positive even at rest; at most a tip-speed ratio of 15.
+pub fn idle_speed(m: &ModelData, wind: f32, pitch: f32) -> f32 {
+    let p = &m.params;
+    let lo = 1e-3;
+    let hi = 15.0 * wind.max(1.0) / p.r_tip;
+    let torque = |omega: f32| aero_torque(m, wind, omega, pitch);
+    if torque(lo) <= 0.0 {
+        return 0.0;
+    }
+    if torque(hi) > 0.0 {
+        return hi;
+    }
+    bisect(lo, hi, torque)
 }
 
 /// Aerodynamic torque (N·m) at a rotor speed (rad/s) and pitch (rad), azimuth 0.
@@ -130,7 +150,9 @@ pub fn initial_state(m: &ModelData, wind: f32, over: &InitialOverride) -> Instan
     let omega = over.rotor_speed.map_or(omega_ss, |v| v as f32);
     let pitch = over.pitch.map_or(pitch_ss, |v| v as f32);
     let gk = 1.0 / (1.0 + pitch / p.pc_kk);
-    let gen_tq = torque_law(p, omega * p.gear_ratio, pitch);
+    let gen_tq = over
+        .gen_torque
+        .map_or_else(|| torque_law(p, omega * p.gear_ratio, pitch), |t| t as f32);
     let mut s = InstanceState {
         azimuth: 0.0,
         omega,

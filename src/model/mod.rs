@@ -13,7 +13,9 @@ mod initial;
 pub mod linear;
 pub mod tower;
 
-pub use initial::{InitialOverride, initial_aero, initial_fem, initial_state, steady_state};
+pub use initial::{
+    InitialOverride, idle_speed, initial_aero, initial_fem, initial_state, steady_state,
+};
 pub use tower::StructureSettings;
 
 use crate::kernel::types::{

@@ -95,10 +95,10 @@ pub(super) fn geometry(ed: &InputFile) -> Result<Geometry, TurbineError> {
         ));
     }
     let (tip_radius, hub_radius) = (ed.number("TipRad")?, ed.number("HubRad")?);
-    if !(hub_radius >= 0.0 && tip_radius > hub_radius) {
+    if !(hub_radius > 0.0 && tip_radius > hub_radius) {
         return Err(ed.err(
             "HubRad",
-            format!("{hub_radius} m: expected 0 <= HubRad < TipRad = {tip_radius} m"),
+            format!("{hub_radius} m: expected 0 < HubRad < TipRad = {tip_radius} m"),
         ));
     }
     if !(-90.0..=90.0).contains(&precone) || !(-90.0..=90.0).contains(&tilt) {
@@ -247,7 +247,8 @@ pub(super) fn tower_top(
         return Err(ed.err(
             "NacMass",
             format!(
-                "the hub, nacelle, yaw bearing and blades give a tower-top mass of {mass} kg at {cm:?} m with inertias {inertia:?} kg·m²; check HubMass, HubIner, NacMass, NacYIner, NacCMxn/yn/zn, YawBrMass and the blade file's masses"
+                "the hub, nacelle, yaw bearing and blades give a tower-top mass of {mass} kg at {cm:?} m with inertias {inertia:?} kg·m²; check HubMass, HubIner, NacMass, NacYIner, NacCMxn/yn/zn, YawBrMass and the masses of the blade file {}",
+                blade.origin
             ),
         ));
     }
