@@ -167,10 +167,7 @@ fn table_errors_name_the_key() {
             "time_share = 0.9\n[[dlc]]\nid = \"1.2\"\ntime_share = 0.05",
             "given twice",
         ),
-        (
-            "time_share = 0.9\n[[dlc]]\nid = \"x\"\ntime_share = 0.2",
-            "more than the whole lifetime",
-        ),
+        ("time_share = 1.5", "dlc.time_share"),
         ("time_share = 0.5\nmode = \"startup\"", "unknown variant"),
     ] {
         let text = format!(

@@ -5,9 +5,10 @@
 //! **The rule.** For channel k with Wöhler exponent m, a DLC d's sweep gives its lifetime
 //! damage sum D_d,k = Σ_bins P_b · T · r_b,k (`lifetime.csv`'s `damage_sum` in `dlc/<id>/`):
 //! the bins' probabilities P_b of the spec's wind distribution, the lifetime T (s) and each
-//! bin's damage rate r_b,k (Σ nᵢ Sᵢᵐ per analysed second, pooled over its seeds). A DLC spends
-//! the fraction f_d of the lifetime (its `time_share`: the availability for power
-//! production, the rest for idling or parked), so
+//! bin's damage rate r_b,k (Σ nᵢ Sᵢᵐ per analysed second, pooled over its seeds). The turbine
+//! spends the fraction f_d of the time in those bins in DLC d (its `time_share`: the
+//! availability for power production, the rest for idling or parked at the same winds, 1 for
+//! idling above cut-out), so
 //!
 //!   D_k = Σ_d f_d · D_d,k,   DEL_k = (D_k / T)^(1/m),   share_d,k = f_d · D_d,k / D_k,
 //!
@@ -80,8 +81,6 @@ pub struct DlcSummary {
     pub dlcs: Vec<DlcRun>,
     /// Design lifetime (years).
     pub lifetime_years: f64,
-    /// The DLCs' time shares together (-).
-    pub time_covered: f64,
     /// Simulated seconds per wall-clock second over the DLCs run now (-).
     pub sim_s_per_wall_s: f64,
     /// Lifetime DEL of every channel over the DLCs.
@@ -391,7 +390,6 @@ fn write_table(
             })
             .collect(),
         lifetime_years: spec.lifetime_years,
-        time_covered: shares.iter().sum(),
         sim_s_per_wall_s: if wall > 0.0 { sim / wall } else { 0.0 },
         lifetime,
         warnings: done

@@ -237,9 +237,15 @@ pub struct DlcSpec {
     pub transient_s: Option<f64>,
     /// Initial conditions.
     pub initial: Option<InitialSpec>,
-    /// Fraction of the lifetime's time spent in this DLC (-): availability for power
-    /// production, the rest for idling or parked. The DLC's wind-speed bins share it by the
-    /// spec's wind distribution.
+    /// Yaw misalignment (deg): the wind turned from +x towards +y by this angle, steady or
+    /// turbulent (`aero.inflow_horizontal_deg`; the BEM's Pitt–Peters skew correction
+    /// applies).
+    pub yaw_misalignment_deg: Option<f64>,
+    /// Fraction of the time in this DLC's wind-speed bins that the turbine spends in it (-):
+    /// the availability for power production, the rest for idling or parked at the same
+    /// winds, 1 for idling above cut-out. The bins are the DLC's wind speeds (edges halfway
+    /// between them, the outer ones half a spacing beyond), weighted by the spec's wind
+    /// distribution; a DLC of one wind speed takes the whole distribution.
     pub time_share: f64,
     /// Case ids of this DLC whose time series are written.
     #[serde(default)]
@@ -432,6 +438,9 @@ impl Spec {
                 s.transient_s = d.transient_s.unwrap_or(self.transient_s);
                 if let Some(i) = &d.initial {
                     s.initial = i.clone();
+                }
+                if let Some(y) = d.yaw_misalignment_deg {
+                    s.aero.inflow_horizontal_deg = y;
                 }
                 s.timeseries = d.timeseries.clone();
                 (d.clone(), s)
@@ -725,7 +734,6 @@ impl Spec {
                 "with a [[dlc]] table, list the time series in each [[dlc]]".into(),
             ));
         }
-        let mut total = 0.0;
         for (k, d) in self.dlc.iter().enumerate() {
             crate::io::names::check_name(&d.id).map_err(|e| bad("dlc.id", e))?;
             if self.dlc[..k].iter().any(|o| o.id == d.id) {
@@ -740,13 +748,6 @@ impl Spec {
                     ),
                 ));
             }
-            total += d.time_share;
-        }
-        if total > 1.0 + 1e-9 {
-            return Err(bad(
-                "dlc.time_share",
-                format!("the DLCs' time shares add up to {total}, more than the whole lifetime"),
-            ));
         }
         for (d, sub) in self.dlc_sweeps() {
             sub.validate(&format!("{origin} [[dlc]] {}", d.id))?;

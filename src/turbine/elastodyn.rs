@@ -34,13 +34,14 @@ fn scalar(src: &Source, lines: &[&str], name: &str) -> Result<f64, TurbineError>
             continue;
         };
         if k.eq_ignore_ascii_case(name) {
-            return v.parse::<f64>().map_err(|_| {
-                table_err(
+            return match v.parse::<f64>() {
+                Ok(x) if x.is_finite() => Ok(x),
+                _ => Err(table_err(
                     src,
                     i + 1,
-                    format!("{name}: expected a number, found `{v}`"),
-                )
-            });
+                    format!("{name}: expected a finite number, found `{v}`"),
+                )),
+            };
         }
     }
     Err(TurbineError::Value {

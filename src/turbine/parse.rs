@@ -90,6 +90,10 @@ pub(crate) const UA_BOUNDS: [(&str, f64, f64, &str); 3] = [
     ("cd0", 0.0, 2.0, ""),
 ];
 
+/// Largest tip radius accepted (m): twice the IEA 22-MW's 142 m, so that a typo such as
+/// `1e3` is an error and not a rotor.
+pub const MAX_TIP_RADIUS_M: f64 = 300.0;
+
 /// [`read`], with the file that named `path` in the error.
 fn read_named(path: &Path, by: &str) -> Result<String, TurbineError> {
     read(path).map_err(|e| match e {
@@ -348,6 +352,16 @@ pub(super) fn assemble(
     let raw = parse_toml(turbine)?;
     let r = &raw.rotor;
     positive(turbine, "rotor.tip_radius_m", r.tip_radius_m)?;
+    if r.tip_radius_m > MAX_TIP_RADIUS_M {
+        return Err(TurbineError::Value {
+            path: turbine.origin.clone(),
+            field: "rotor.tip_radius_m".into(),
+            message: format!(
+                "{} m: beyond {MAX_TIP_RADIUS_M} m, larger than any turbine",
+                r.tip_radius_m
+            ),
+        });
+    }
     positive(turbine, "rotor.hub_radius_m", r.hub_radius_m)?;
     positive(turbine, "rotor.inertia_kg_m2", r.inertia_kg_m2)?;
     positive(

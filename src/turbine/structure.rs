@@ -307,8 +307,8 @@ pub(super) fn blade(
             table,
             "span_m",
             format!(
-                "the stations must run from the root (0 m) to the tip ({length} m = tip radius - hub radius), found {} to {tip} m",
-                stations[0].s
+                "the stations must run from the root (0 m) to the tip ({length} m = rotor.tip_radius_m - rotor.hub_radius_m of {}), found {} to {tip} m",
+                turbine.origin, stations[0].s
             ),
         ));
     }
