@@ -163,6 +163,44 @@ fn gpu_matches_cpu_in_turbulence() {
     compare(TURBULENT, "turbulent", false);
 }
 
+/// Idling (the kernels' fixed control: 60° pitch, generator off, rotor free) and parked
+/// (the locked generator) cases, paths that power production never takes (issue 22's modes).
+const IDLING: &str = r#"
+name = "parity-idling"
+mode = "idling"
+wind_speeds = [8.0, 20.0]
+duration_s = 2.0
+transient_s = 0.0
+dt_s = 0.0125
+decimation = 2
+[initial]
+pitch_deg = 60.0
+"#;
+
+const PARKED: &str = r#"
+name = "parity-parked"
+mode = "parked"
+wind_speeds = [10.0, 30.0]
+duration_s = 2.0
+transient_s = 0.0
+dt_s = 0.0125
+decimation = 2
+"#;
+
+#[test]
+fn gpu_matches_cpu_idling_and_parked() {
+    compare(PARKED, "parked", false);
+    compare_within(IDLING, "idling", false, IDLING_TOL);
+}
+
+/// The idling ensemble's tolerance (of each channel's scale). An idling rotor's aerodynamic
+/// torque (RtAeroMxh, about 2.7 kN·m here) is the small remainder of the blade elements'
+/// torques of both signs along the feathered blade, so the f32 rounding of the sum, which
+/// scales with the elements' torques, is large against the remainder: the largest
+/// difference, on lavapipe, was 2.9e-4 of RtAeroMxh's scale (-2659.40 against -2658.63 N·m);
+/// the parked ensemble stays within the production ensembles' 2.5e-5 (5.0e-6).
+const IDLING_TOL: f64 = 5e-4;
+
 /// The turbulent ensemble in chunks of at most 4 instances of GPU buffers (two chunks, the
 /// second part full), over more than one dispatch: the same bits in every sample, statistic
 /// and DEL as in one chunk. Chunking changes which buffers hold an instance, never what it
@@ -262,6 +300,11 @@ fn gpu_mappings_compute_the_same_function() {
 /// GPU against CPU on `spec`; with `early`, the first [`EARLY_SAMPLES`] samples of every case
 /// are held to [`EARLY_TOL`] as well (the steady ensemble, whose cases outlast that window).
 fn compare(spec: &str, tag: &str, early_check: bool) {
+    compare_within(spec, tag, early_check, REL_TOL);
+}
+
+/// [`compare`] with the tolerance `tol` (of each channel's scale) over the whole run.
+fn compare_within(spec: &str, tag: &str, early_check: bool, tol: f64) {
     let prep = common::prepared(spec);
     let cpu = common::run_cpu(&prep, true);
     let Some(gpu) = common::run_gpu(&prep, true) else {
@@ -273,11 +316,11 @@ fn compare(spec: &str, tag: &str, early_check: bool) {
         "{tag}: largest GPU-CPU difference: {:.3e} of scale at {}; over the first {EARLY_SAMPLES} samples {:.3e} at {}",
         diff.worst, diff.what, early.worst, early.what
     );
-    if diff.worst > REL_TOL || (early_check && early.worst > EARLY_TOL) {
+    if diff.worst > tol || (early_check && early.worst > EARLY_TOL) {
         let a = dump(&format!("{tag}-cpu"), cpu.timeseries.as_ref().unwrap());
         let b = dump(&format!("{tag}-gpu"), gpu.timeseries.as_ref().unwrap());
         panic!(
-            "GPU and CPU differ by {:.3e} of the channel scale (tolerance {REL_TOL:e}) at {}, and by {:.3e} over the first {EARLY_SAMPLES} samples (tolerance {EARLY_TOL:e}) at {}; series in {a} and {b}",
+            "GPU and CPU differ by {:.3e} of the channel scale (tolerance {tol:e}) at {}, and by {:.3e} over the first {EARLY_SAMPLES} samples (tolerance {EARLY_TOL:e}) at {}; series in {a} and {b}",
             diff.worst, diff.what, early.worst, early.what
         );
     }

@@ -10,7 +10,9 @@
 //! time-series readers (`.out`, `.outb`, CSV). DISCON.IN is not read by gale (it is handed to
 //! the controller library as it is), so it has no reader here.
 //!
-//! The number of cases per reader is in [`CASES`]; `PROPTEST_CASES` overrides it. Inputs
+//! The number of cases per reader is in [`CASES`]; `PROPTEST_CASES` overrides it. The inputs
+//! come from a fixed seed ([`SEED`]), so every run tries the same ones; `PROPTEST_RNG_SEED`
+//! picks others (sessions ran several thousand per reader that way while fixing). Inputs
 //! that once broke a reader are kept in `tests/corpus/` and run by `corpus_inputs_are_refused`.
 
 use std::path::{Path, PathBuf};
@@ -18,9 +20,12 @@ use std::sync::mpsc;
 use std::time::Duration;
 
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 
 /// Cases per reader (-) where `PROPTEST_CASES` is not set.
 const CASES: u32 = 500;
+/// The seed of the inputs where `PROPTEST_RNG_SEED` is not set (-).
+const SEED: u64 = 20_261_218;
 /// Longest a reader may take on one input (s).
 const LIMIT_S: u64 = 20;
 
@@ -29,11 +34,18 @@ fn config() -> ProptestConfig {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(CASES);
+    let base = ProptestConfig::default();
     ProptestConfig {
         cases,
         // Failures found are kept in tests/corpus/ by hand, not in proptest's own files.
         failure_persistence: None,
-        ..ProptestConfig::default()
+        // The same inputs on every run, so that CI passes or fails reproducibly;
+        // `PROPTEST_RNG_SEED=N` explores others.
+        rng_seed: match base.rng_seed {
+            RngSeed::Random => RngSeed::Fixed(SEED),
+            fixed => fixed,
+        },
+        ..base
     }
 }
 

@@ -336,7 +336,7 @@ pub fn parse_outb(path: &str, bytes: &[u8]) -> Result<TimeSeries, ReadError> {
             path,
             None,
             format!(
-                "{n_ch} channels × {nt} time steps need more data than the {left} bytes left in the file"
+                "the file ends before the channel data: {n_ch} channels × {nt} time steps need more than the {left} bytes left"
             ),
         ));
     }

@@ -149,6 +149,15 @@ fn count(src: &Source, lines: &[&str], name: &str) -> Result<usize, TurbineError
             message: format!("expected a whole number of stations >= 2, found {v}"),
         });
     }
+    // Each station is a line of the file: a count beyond them is a broken file, not a
+    // size to allocate.
+    if v > lines.len() as f64 {
+        return Err(TurbineError::Value {
+            path: src.origin.clone(),
+            field: name.into(),
+            message: format!("{v} stations, but the file has only {} lines", lines.len()),
+        });
+    }
     Ok(v as usize)
 }
 

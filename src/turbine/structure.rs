@@ -161,11 +161,14 @@ fn csv_stations(src: &Source, header: &[&str]) -> Result<Vec<BeamStation>, Turbi
     Ok(out.into_iter().map(|(_, s)| s).collect())
 }
 
+/// The damping ratio: `given` in the turbine file `src` under `field`, else `from_file`, the
+/// first mode's damping of the ElastoDyn table `table` (whose name an error then gives).
 fn damping(
     src: &Source,
     field: &str,
     given: Option<f64>,
     from_file: Option<f64>,
+    table: &Source,
 ) -> Result<f64, TurbineError> {
     let d = given.or(from_file).ok_or_else(|| {
         value_err(
@@ -175,9 +178,13 @@ fn damping(
         )
     })?;
     if !(0.0..1.0).contains(&d) {
+        let (at, what) = match given {
+            Some(_) => (src, field.to_string()),
+            None => (table, format!("{field} (its first mode's damping, in %)")),
+        };
         return Err(value_err(
-            src,
-            field,
+            at,
+            &what,
             format!("expected 0 <= ratio < 1, found {d}"),
         ));
     }
@@ -245,6 +252,7 @@ pub(super) fn tower(
             "tower.damping_ratio",
             spec.damping_ratio,
             file_damping,
+            table,
         )?,
     };
     Ok((props, basis))
@@ -325,6 +333,7 @@ pub(super) fn blade(
             "blade_structure.damping_ratio",
             spec.damping_ratio,
             file_damping,
+            table,
         )?,
     })
 }

@@ -95,6 +95,13 @@ pub(super) fn geometry(ed: &InputFile) -> Result<Geometry, TurbineError> {
         ));
     }
     let (tip_radius, hub_radius) = (ed.number("TipRad")?, ed.number("HubRad")?);
+    let most = crate::turbine::parse::MAX_TIP_RADIUS_M;
+    if tip_radius > most {
+        return Err(ed.err(
+            "TipRad",
+            format!("{tip_radius} m: beyond {most} m, larger than any turbine"),
+        ));
+    }
     if !(hub_radius > 0.0 && tip_radius > hub_radius) {
         return Err(ed.err(
             "HubRad",
