@@ -52,6 +52,63 @@ pub struct MergeArgs {
     pub out: PathBuf,
 }
 
+/// The stepper of each batch, saying once (unless `quiet`) which backend and device run it.
+fn announcing_stepper(
+    backend: BackendArgs,
+    quiet: bool,
+) -> impl FnMut(
+    &gale::ensemble::Prepared,
+) -> Result<Box<dyn gale::ensemble::Stepper>, gale::ensemble::RunError> {
+    let mut announced = false;
+    move |prep: &gale::ensemble::Prepared| {
+        // A stepper is made for every batch; the adapter choice is said once.
+        let mut notes = Vec::new();
+        let s = make_stepper_on(
+            &backend,
+            prep,
+            &mut |m| notes.push(m.to_string()),
+            gale::gpu::Mapping::Auto,
+        )?;
+        if !announced {
+            for m in &notes {
+                eprintln!("gale: {m}");
+            }
+        }
+        if !announced && !quiet {
+            eprintln!(
+                "gale: `{}` on {} ({}), {} steps of {} s per case",
+                prep.spec.name,
+                s.backend(),
+                s.device(),
+                prep.spec.transient_steps() + prep.spec.analysed_steps(),
+                prep.spec.dt_s
+            );
+        }
+        announced = true;
+        Ok(s)
+    }
+}
+
+/// Progress on stderr about once a second, nothing where `quiet`.
+fn progress_printer(quiet: bool) -> impl FnMut(SweepProgress) {
+    let mut last = Instant::now() - std::time::Duration::from_secs(10);
+    move |p: SweepProgress| {
+        if quiet || last.elapsed().as_secs_f64() < 1.0 {
+            return;
+        }
+        last = Instant::now();
+        eprintln!(
+            "gale: {}/{} cases done, batch at {:.0} %, {:.1} s elapsed, ~{:.0} s left, {:.1} simulated s per wall-clock s",
+            p.cases_done,
+            p.cases_total,
+            100.0 * p.batch_steps.0 as f64 / p.batch_steps.1.max(1) as f64,
+            p.elapsed_s,
+            p.eta_s,
+            p.sim_s_per_wall_s
+        );
+    }
+}
+
 /// `gale run` of a spec with a `[[dlc]]` table: every DLC's sweep into `--out/dlc/<id>/`,
 /// then the lifetime over them.
 fn run_dlc_table(args: &Args, spec: &Spec, origin: &str) -> Result<()> {
@@ -96,22 +153,9 @@ fn run_dlc_table(args: &Args, spec: &Spec, origin: &str) -> Result<()> {
     if args.dry_run {
         return Ok(());
     }
-    let backend = args.backend.clone();
     let quiet = args.quiet;
-    let mut make = |prep: &gale::ensemble::Prepared| {
-        make_stepper_on(&backend, prep, &mut |_| {}, gale::gpu::Mapping::Auto)
-    };
-    let mut last = Instant::now() - std::time::Duration::from_secs(10);
-    let mut progress = |p: SweepProgress| {
-        if quiet || last.elapsed().as_secs_f64() < 1.0 {
-            return;
-        }
-        last = Instant::now();
-        eprintln!(
-            "gale: {}/{} cases of this DLC done, {:.1} s elapsed, {:.1} simulated s per wall-clock s",
-            p.cases_done, p.cases_total, p.elapsed_s, p.sim_s_per_wall_s
-        );
-    };
+    let mut make = announcing_stepper(args.backend.clone(), quiet);
+    let mut progress = progress_printer(quiet);
     let mut note = |m: &str| {
         if !quiet || m.starts_with("warning") {
             eprintln!("gale: {m}")
@@ -270,51 +314,8 @@ pub fn run(args: &Args) -> Result<()> {
         return Ok(());
     }
     let quiet = args.quiet;
-    let mut last = Instant::now() - std::time::Duration::from_secs(10);
-    let mut announced = false;
-    let backend = args.backend.clone();
-    let mut make = |prep: &gale::ensemble::Prepared| {
-        // A stepper is made for every batch; the adapter choice is said once.
-        let mut notes = Vec::new();
-        let s = make_stepper_on(
-            &backend,
-            prep,
-            &mut |m| notes.push(m.to_string()),
-            gale::gpu::Mapping::Auto,
-        )?;
-        if !announced {
-            for m in &notes {
-                eprintln!("gale: {m}");
-            }
-        }
-        if !announced && !quiet {
-            eprintln!(
-                "gale: `{}` on {} ({}), {} steps of {} s per case",
-                prep.spec.name,
-                s.backend(),
-                s.device(),
-                prep.spec.transient_steps() + prep.spec.analysed_steps(),
-                prep.spec.dt_s
-            );
-        }
-        announced = true;
-        Ok(s)
-    };
-    let mut progress = |p: SweepProgress| {
-        if quiet || last.elapsed().as_secs_f64() < 1.0 {
-            return;
-        }
-        last = Instant::now();
-        eprintln!(
-            "gale: {}/{} cases done, batch at {:.0} %, {:.1} s elapsed, ~{:.0} s left, {:.1} simulated s per wall-clock s",
-            p.cases_done,
-            p.cases_total,
-            100.0 * p.batch_steps.0 as f64 / p.batch_steps.1.max(1) as f64,
-            p.elapsed_s,
-            p.eta_s,
-            p.sim_s_per_wall_s
-        );
-    };
+    let mut make = announcing_stepper(args.backend.clone(), quiet);
+    let mut progress = progress_printer(quiet);
     let mut note = |m: &str| eprintln!("gale: {m}");
     let outcome = run_sweep(
         &spec,

@@ -47,7 +47,7 @@ pub struct BinSummary {
 }
 
 /// Lifetime result of one channel.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct LifetimeChannel {
     /// Channel name.
     pub channel: String,

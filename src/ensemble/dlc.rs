@@ -19,31 +19,12 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::aggregate::YEAR_S;
+use super::aggregate::{LifetimeChannel, YEAR_S};
 use super::spec::{DlcSpec, Spec};
 use super::sweep::{Shard, SweepError, SweepOptions, merge, run_sweep};
 use crate::io::summary::{FailedCase, Summary};
 use crate::io::write_atomic;
 use crate::model::channels::CHANNELS;
-
-/// One channel's lifetime damage over the DLCs.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct DlcLifetime {
-    /// Channel name.
-    pub channel: String,
-    /// Units.
-    pub units: String,
-    /// Wöhler exponent (-).
-    pub wohler_m: f64,
-    /// Equivalent cycles: the lifetime in seconds (-).
-    pub n_eq: f64,
-    /// Lifetime DEL over all DLCs (channel units).
-    pub lifetime_del: f64,
-    /// Σ_d f_d · D_d (channel units to the power m).
-    pub damage_sum: f64,
-    /// Each DLC's share of `damage_sum`, in table order (-).
-    pub shares: Vec<f64>,
-}
 
 /// A DLC's summary line in the table's `summary.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -83,8 +64,8 @@ pub struct DlcSummary {
     pub lifetime_years: f64,
     /// Simulated seconds per wall-clock second over the DLCs run now (-).
     pub sim_s_per_wall_s: f64,
-    /// Lifetime DEL of every channel over the DLCs.
-    pub lifetime: Vec<DlcLifetime>,
+    /// Lifetime DEL of every channel over the DLCs (`shares`: each DLC's, in table order).
+    pub lifetime: Vec<LifetimeChannel>,
     /// Warnings of the DLCs, each prefixed by its id.
     pub warnings: Vec<String>,
 }
@@ -233,7 +214,7 @@ pub fn combine(
     dlc_damage: &[Vec<f64>],
     wohler: &[f64],
     lifetime_years: f64,
-) -> Vec<DlcLifetime> {
+) -> Vec<LifetimeChannel> {
     let life_s = lifetime_years * YEAR_S;
     CHANNELS
         .iter()
@@ -245,7 +226,7 @@ pub fn combine(
                 .map(|(f, d)| f * d[k])
                 .collect();
             let total: f64 = parts.iter().sum();
-            DlcLifetime {
+            LifetimeChannel {
                 channel: info.name.into(),
                 units: info.units.into(),
                 wohler_m: wohler[k],
@@ -337,36 +318,12 @@ fn write_table(
     write_atomic(&p, &bytes).map_err(|e| file_err(&p, e))?;
     // lifetime.csv: the lifetime DEL over all DLCs and each DLC's share.
     let p = out.join("lifetime.csv");
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let err = |e: csv::Error| file_err(&p, e);
-    let mut header: Vec<String> = [
-        "channel",
-        "units",
-        "wohler_m",
-        "n_eq",
-        "lifetime_del",
-        "damage_sum",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    for (d, _) in done {
-        header.push(format!("share_dlc_{}", d.id));
-    }
-    w.write_record(&header).map_err(err)?;
-    for l in &lifetime {
-        let mut row = vec![
-            l.channel.clone(),
-            l.units.clone(),
-            format!("{}", l.wohler_m),
-            format!("{:.9e}", l.n_eq),
-            format!("{:.9e}", l.lifetime_del),
-            format!("{:.9e}", l.damage_sum),
-        ];
-        row.extend(l.shares.iter().map(|s| format!("{s:.9e}")));
-        w.write_record(&row).map_err(err)?;
-    }
-    let bytes = w.into_inner().map_err(|e| file_err(&p, e))?;
+    let names: Vec<String> = done
+        .iter()
+        .map(|(d, _)| format!("share_dlc_{}", d.id))
+        .collect();
+    let bytes =
+        crate::io::results::lifetime_table(&names, &lifetime).map_err(|e| file_err(&p, e))?;
     write_atomic(&p, &bytes).map_err(|e| file_err(&p, e))?;
     let (wall, sim): (f64, f64) = done
         .iter()

@@ -6,7 +6,7 @@
 //! - `lifetime.csv`, one row per channel: `channel,units,wohler_m,n_eq,lifetime_del,damage_sum`
 //!   then `share_<wind speed>` per bin, the bin's share of the lifetime damage.
 
-use crate::ensemble::aggregate::Aggregate;
+use crate::ensemble::aggregate::{Aggregate, LifetimeChannel};
 
 /// `bins.csv` as bytes.
 pub fn bins_csv(a: &Aggregate) -> Result<Vec<u8>, csv::Error> {
@@ -46,6 +46,21 @@ pub fn bins_csv(a: &Aggregate) -> Result<Vec<u8>, csv::Error> {
 
 /// `lifetime.csv` as bytes.
 pub fn lifetime_csv(a: &Aggregate) -> Result<Vec<u8>, csv::Error> {
+    let shares: Vec<String> = a
+        .bins
+        .iter()
+        .map(|b| format!("share_{:05.2}", b.wind_speed))
+        .collect();
+    lifetime_table(&shares, &a.lifetime)
+}
+
+/// A lifetime table as bytes: per channel its units, Wöhler exponent, N_eq, lifetime DEL,
+/// damage sum and shares, under the share columns `share_names` (wind-speed bins of one
+/// sweep, or the DLCs of a table).
+pub fn lifetime_table(
+    share_names: &[String],
+    rows: &[LifetimeChannel],
+) -> Result<Vec<u8>, csv::Error> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header: Vec<String> = [
         "channel",
@@ -58,11 +73,9 @@ pub fn lifetime_csv(a: &Aggregate) -> Result<Vec<u8>, csv::Error> {
     .iter()
     .map(|s| s.to_string())
     .collect();
-    for b in &a.bins {
-        header.push(format!("share_{:05.2}", b.wind_speed));
-    }
+    header.extend(share_names.iter().cloned());
     w.write_record(&header)?;
-    for l in &a.lifetime {
+    for l in rows {
         let mut row = vec![
             l.channel.clone(),
             l.units.clone(),
