@@ -433,6 +433,123 @@ proptest! {
     }
 }
 
+/// Which model folder a found input mutates.
+#[derive(Clone, Copy, Debug)]
+enum DeckKind {
+    /// `ensembles/turbines/nrel5mw` through `Turbine::load`.
+    Turbine,
+    /// `ensembles/turbines/nrel2p8` (ElastoDyn tables) through `Turbine::load`.
+    Nrel2p8,
+    /// The r-test 5-MW deck through the OpenFAST import.
+    OpenFast,
+}
+
+/// Inputs the property tests found with random seeds while issue 25's fixes were made, as
+/// proptest reported them (the file index `k` and the mutations), replayed on every run. Each
+/// once panicked or gave an error that did not name the file to fix.
+fn found_inputs() -> Vec<(DeckKind, usize, Vec<Mutation>)> {
+    use DeckKind::*;
+    use Mutation::*;
+    let n = |which: usize, with: &'static str| Number { which, with };
+    vec![
+        (OpenFast, 101770775465, vec![Random(vec![])]),
+        (Nrel2p8, 17371578322039633416, vec![Truncate(0.0)]),
+        (
+            OpenFast,
+            9347549432203371506,
+            vec![n(3798172874606049558, "-1")],
+        ),
+        (Turbine, 16873090994685200360, vec![Truncate(0.0)]),
+        (
+            Nrel2p8,
+            15495629072151003700,
+            vec![Truncate(0.3299300252484226)],
+        ),
+        (
+            OpenFast,
+            5636533156610460316,
+            vec![n(2608379437798891907, "NaN")],
+        ),
+        (
+            Turbine,
+            13313951164841161700,
+            vec![DuplicateLine(0.5057893391572901)],
+        ),
+        (
+            OpenFast,
+            6081978667956342508,
+            vec![n(5775782452023611400, "1e308")],
+        ),
+        (
+            Nrel2p8,
+            13350751808080919224,
+            vec![DropLine(0.7994350646033203)],
+        ),
+        (
+            OpenFast,
+            14079690411789157408,
+            vec![n(12077174047179438771, "99999999999999999999")],
+        ),
+        (
+            OpenFast,
+            3518953873751988124,
+            vec![DuplicateLine(0.5966903187303092)],
+        ),
+        (
+            OpenFast,
+            16450445199338190205,
+            vec![n(1435285103292661225, "1e308")],
+        ),
+        (
+            OpenFast,
+            17414830983324709405,
+            vec![n(14930976318511441956, "1e308")],
+        ),
+        (
+            OpenFast,
+            4617442677836208521,
+            vec![n(395126839119708307, "1e308")],
+        ),
+        (
+            OpenFast,
+            12846756793806028910,
+            vec![DropLine(0.9121042699418426), n(6373469060164050145, "NaN")],
+        ),
+        (
+            Turbine,
+            3617276327970835451,
+            vec![n(9461174702463121718, "1e308")],
+        ),
+        (
+            OpenFast,
+            3305027471456032157,
+            vec![
+                Truncate(0.9230358620367287),
+                n(7680118718018834945, "99999999999999999999"),
+            ],
+        ),
+    ]
+}
+
+#[test]
+fn found_inputs_are_refused() {
+    let _g = DECK_LOCK.lock().unwrap_or_else(|p| p.into_inner());
+    let mut failures = Vec::new();
+    let found = found_inputs();
+    for (kind, k, ms) in &found {
+        let verdict = match kind {
+            DeckKind::Turbine => turbine_deck().check(*k, ms, load_turbine),
+            DeckKind::Nrel2p8 => nrel2p8_deck().check(*k, ms, load_turbine),
+            DeckKind::OpenFast => openfast_deck().check(*k, ms, import_fst),
+        };
+        if let Err(e) = verdict {
+            failures.push(format!("{kind:?} k = {k}: {e}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    eprintln!("{} found inputs replayed", found.len());
+}
+
 /// The inputs in `tests/corpus/<reader>/`, each found once to break a reader or written to
 /// probe one, must be refused with an error that names the file, without a panic.
 #[test]
