@@ -1,8 +1,8 @@
 //! Controller isolation (`[controller] isolation = "process"`): a controller library that
 //! fails, segfaults, aborts, exits (as a Fortran `STOP` does) or hangs on its third call
 //! fails only the case it serves, with a status that names the cause, and the sweep through
-//! `gale run` completes. The library is `tests/data/controller/misbehave.c`, built here with
-//! the system's C compiler; it misbehaves only in cases whose wind speed is above the
+//! `gale run` completes. The library is `tests/controller-misbehave` (a small Rust cdylib with
+//! the `DISCON` interface), built here; it misbehaves only in cases whose wind speed is above the
 //! threshold in its input file, so the other cases of the sweep are the control group: their
 //! results must be the in-process library's, bit for bit.
 
@@ -11,22 +11,28 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// Builds the test library once per test binary.
+/// Builds the test library (`tests/controller-misbehave`, a Rust cdylib of its own) once
+/// per test binary, into this test's temporary target folder.
 fn library() -> PathBuf {
     static LIB: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
     LIB.get_or_init(|| {
-        let dir = std::env::temp_dir().join(format!("gale-misbehave-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let out = dir.join("libmisbehave.so");
-        let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/controller/misbehave.c");
-        let st = Command::new("cc")
-            .args(["-shared", "-fPIC", "-O1", "-o"])
-            .arg(&out)
-            .arg(&src)
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/controller-misbehave");
+        let target = Path::new(env!("CARGO_TARGET_TMPDIR")).join("controller-misbehave");
+        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+        let st = Command::new(cargo)
+            .args(["build", "--release", "--quiet", "--manifest-path"])
+            .arg(root.join("Cargo.toml"))
+            .arg("--target-dir")
+            .arg(&target)
             .status()
-            .expect("a C compiler (cc) builds the test controller library");
-        assert!(st.success(), "cc failed on {}", src.display());
-        out
+            .expect("cargo builds the test controller library");
+        assert!(st.success(), "cargo build of {} failed", root.display());
+        let name = format!(
+            "{}controller_misbehave{}",
+            std::env::consts::DLL_PREFIX,
+            std::env::consts::DLL_SUFFIX
+        );
+        target.join("release").join(name)
     })
     .clone()
 }

@@ -120,11 +120,7 @@ fn run_dlc_table(args: &Args, spec: &Spec, origin: &str) -> Result<()> {
     for (d, sub) in spec.dlc_sweeps() {
         let cases = preflight::shard_cases(&sub, origin, shard.k, shard.n)
             .map_err(|e| anyhow::anyhow!(e))?;
-        let dir = gale::ensemble::dlc::dlc_dir(&args.out, &d.id).join("cases");
-        let done: Vec<bool> = cases
-            .iter()
-            .map(|c| dir.join(format!("{}.json", c.id)).is_file())
-            .collect();
+        let done = preflight::finished(&gale::ensemble::dlc::dlc_dir(&args.out, &d.id), &cases);
         if args.dry_run {
             for (c, f) in cases.iter().zip(&done) {
                 println!(
@@ -278,23 +274,11 @@ pub fn run(args: &Args) -> Result<()> {
     let shard = args.shard.unwrap_or(Shard::ALL);
     let cases =
         preflight::shard_cases(&spec, &origin, shard.k, shard.n).map_err(|e| anyhow::anyhow!(e))?;
-    let done = cases
-        .iter()
-        .filter(|c| {
-            args.out
-                .join("cases")
-                .join(format!("{}.json", c.id))
-                .is_file()
-        })
-        .count();
+    let finished = preflight::finished(&args.out, &cases);
+    let done = finished.iter().filter(|f| **f).count();
     if args.dry_run {
         println!("case,wind_speed,seed_index,seed,done");
-        for c in &cases {
-            let d = args
-                .out
-                .join("cases")
-                .join(format!("{}.json", c.id))
-                .is_file();
+        for (c, d) in cases.iter().zip(&finished) {
             println!(
                 "{},{},{},{},{}",
                 c.id, c.wind_speed, c.seed_index, c.seed, d

@@ -104,7 +104,7 @@ pub fn run_table(
         note(&format!(
             "DLC {} ({}, {} of the lifetime)",
             d.id,
-            mode_name(&d),
+            d.mode.as_str(),
             d.time_share
         ));
         let outcome = run_sweep(
@@ -198,13 +198,6 @@ fn claim_table(spec: &Spec, out: &Path, shard: Shard) -> Result<(), SweepError> 
     let mut bytes = serde_json::to_vec_pretty(&m).map_err(|e| file_err(&p, e))?;
     bytes.push(b'\n');
     write_atomic(&p, &bytes).map_err(|e| file_err(&p, e))
-}
-
-fn mode_name(d: &DlcSpec) -> String {
-    serde_json::to_value(d.mode)
-        .ok()
-        .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_default()
 }
 
 /// Sums the DLCs' lifetime damage (see the module's rule): per channel, the DEL and each
@@ -302,7 +295,7 @@ fn write_table(
         for (k, l) in lifetime.iter().enumerate() {
             w.write_record([
                 d.id.clone(),
-                mode_name(d),
+                d.mode.as_str().into(),
                 format!("{}", d.time_share),
                 l.channel.clone(),
                 l.units.clone(),
@@ -337,7 +330,7 @@ fn write_table(
             .iter()
             .map(|(d, s)| DlcRun {
                 id: d.id.clone(),
-                mode: mode_name(d),
+                mode: d.mode.as_str().into(),
                 time_share: d.time_share,
                 dir: format!("dlc/{}", d.id),
                 cases: s.cases,

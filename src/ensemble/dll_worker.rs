@@ -44,6 +44,8 @@ pub struct WorkerLink {
     timeout: Duration,
     library: PathBuf,
     dead: bool,
+    /// The request of a call, kept so that a call allocates nothing on gale's side.
+    req: Vec<u8>,
     // The folder of the library's output files, removed when the link drops.
     _dir: tempfile::TempDir,
 }
@@ -167,6 +169,7 @@ impl WorkerLink {
             timeout: Duration::from_secs_f64(spec.timeout_s),
             library: spec.library.clone(),
             dead: false,
+            req: vec![0u8; 1 + EXCHANGE * 4],
             _dir: dir,
         };
         let started = greet_rx.recv_timeout(Duration::from_secs_f64(START_TIMEOUT_S));
@@ -232,13 +235,12 @@ impl WorkerLink {
                 message: "the controller worker has already ended".into(),
             });
         }
-        let mut req = Vec::with_capacity(1 + EXCHANGE * 4);
-        req.push(1u8);
-        for v in &swap[..EXCHANGE] {
-            req.extend_from_slice(&v.to_le_bytes());
+        self.req[0] = 1;
+        for (c, v) in self.req[1..].chunks_exact_mut(4).zip(&swap[..EXCHANGE]) {
+            c.copy_from_slice(&v.to_le_bytes());
         }
         let sent = match self.stdin.as_mut() {
-            Some(w) => w.write_all(&req).and_then(|_| w.flush()),
+            Some(w) => w.write_all(&self.req).and_then(|_| w.flush()),
             None => Err(std::io::ErrorKind::BrokenPipe.into()),
         };
         if sent.is_err() {

@@ -131,6 +131,15 @@ pub fn shard_cases(spec: &Spec, origin: &str, k: u32, n: u32) -> Result<Vec<Case
         .collect())
 }
 
+/// Whether each of `cases` is finished in the sweep directory `dir` (its record
+/// `cases/<id>.json` is there), as a run would resume it.
+pub fn finished(dir: &Path, cases: &[Case]) -> Vec<bool> {
+    cases
+        .iter()
+        .map(|c| dir.join("cases").join(format!("{}.json", c.id)).is_file())
+        .collect()
+}
+
 /// The estimate of running `cases` (of which `cases_done` are finished) of `spec` in batches
 /// of `batch` on `threads` CPU threads.
 pub fn estimate(
@@ -336,21 +345,12 @@ impl Estimate {
 /// Bytes free to an unprivileged user on the file system holding `path`, or its nearest
 /// existing parent (B).
 pub fn free_bytes(path: &Path) -> Option<u64> {
-    let mut p = if path.as_os_str().is_empty() {
-        Path::new(".").to_path_buf()
-    } else {
-        path.to_path_buf()
-    };
-    while !p.exists() {
-        p = match p.parent() {
-            Some(q) if !q.as_os_str().is_empty() => q.to_path_buf(),
-            _ => Path::new(".").to_path_buf(),
-        };
-        if p == Path::new(".") {
-            break;
-        }
-    }
-    statvfs_free(&p)
+    let here = Path::new(".");
+    let existing = path
+        .ancestors()
+        .find(|a| !a.as_os_str().is_empty() && a.exists())
+        .unwrap_or(here);
+    statvfs_free(existing)
 }
 
 #[cfg(unix)]

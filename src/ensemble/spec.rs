@@ -210,6 +210,17 @@ pub enum OperatingMode {
     Parked,
 }
 
+impl OperatingMode {
+    /// The name a spec and the outputs use (`power_production`, `idling`, `parked`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            OperatingMode::PowerProduction => "power_production",
+            OperatingMode::Idling => "idling",
+            OperatingMode::Parked => "parked",
+        }
+    }
+}
+
 fn is_default_mode(m: &OperatingMode) -> bool {
     *m == OperatingMode::PowerProduction
 }
