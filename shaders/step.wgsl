@@ -2,7 +2,7 @@
 // CPU twin: src/kernel/step.rs (same names, same order of operations).
 // Prepended at load time: shared/types.wgsl, shared/mathf.wgsl, shared/bem.wgsl,
 // shared/controller.wgsl, shared/inflow.wgsl, shared/tower.wgsl, shared/unsteady.wgsl,
-// shared/aero.wgsl, shared/dynamics.wgsl.
+// shared/layout.wgsl, shared/aero.wgsl, shared/dynamics.wgsl.
 
 @group(0) @binding(0) var<storage, read> params: Params;
 @group(0) @binding(1) var<storage, read> elements: array<Element>;
@@ -21,48 +21,55 @@ fn is_finite(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
 }
 
-fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 34>, base: u32) {
+// Index of channel `c` of output sample `slot` of instance `inst` (laid out by own_index).
+fn out_index(p: Params, inst: u32, slot: u32, c: u32) -> u32 {
+    return own_index(inst, slot * N_CHANNELS + c, p.chunk_samples * N_CHANNELS);
+}
+
+// Writes every channel of the sample: out[c] is channel c, written at out_index(…, c).
+fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 34>, inst: u32, slot: u32) {
+    var out = array<f32, N_CHANNELS>();
     let rpm = 30.0 / PI;
     let gen_speed = (s.omega - s.torsion_rate) * p.gear_ratio;
     let yaw = yaw_bearing_moments(p, ev);
     let twr = tower_base_moments(p, ev, y);
-    outputs[base] = s.omega * rpm;
-    outputs[base + 1u] = gen_speed * rpm;
-    outputs[base + 2u] = s.gen_tq * gen_speed * p.gen_eff * 0.001;
-    outputs[base + 3u] = s.gen_tq * 0.001;
-    outputs[base + 4u] = s.pitch * (180.0 / PI);
-    outputs[base + 5u] = shaft_thrust(p, ev) * 0.001;
+    out[0] = s.omega * rpm;
+    out[1] = gen_speed * rpm;
+    out[2] = s.gen_tq * gen_speed * p.gen_eff * 0.001;
+    out[3] = s.gen_tq * 0.001;
+    out[4] = s.pitch * (180.0 / PI);
+    out[5] = shaft_thrust(p, ev) * 0.001;
     let flex_torque = dot3(ev.flex_moment, shaft_axis(p));
-    outputs[base + 6u] = (ev.loads.torque + flex_torque - p.inertia_rotor * ev.dy[1]) * 0.001;
+    out[6] = (ev.loads.torque + flex_torque - p.inertia_rotor * ev.dy[1]) * 0.001;
     var root = array<vec2<f32>, 3>();
     for (var b = 0u; b < p.n_blades; b++) {
         root[b] = blade_root_moments(p, ev, y, b);
     }
-    outputs[base + 7u] = root[0].x * 0.001;
-    outputs[base + 8u] = root[0].y * 0.001;
-    outputs[base + 9u] = ev.drag.x * 0.001;
-    outputs[base + 10u] = ev.drag.w * 0.001;
-    outputs[base + 11u] = ev.shaft_torque * 0.001;
-    outputs[base + 12u] = twr.x * 0.001;
-    outputs[base + 13u] = twr.y * 0.001;
-    outputs[base + 14u] = yaw.x * 0.001;
-    outputs[base + 15u] = yaw.y * 0.001;
-    outputs[base + 16u] = ev.top_disp.x;
-    outputs[base + 17u] = ev.top_disp.y;
-    outputs[base + 18u] = root[1].x * 0.001;
-    outputs[base + 19u] = root[2].x * 0.001;
-    outputs[base + 20u] = root[1].y * 0.001;
-    outputs[base + 21u] = root[2].y * 0.001;
+    out[7] = root[0].x * 0.001;
+    out[8] = root[0].y * 0.001;
+    out[9] = ev.drag.x * 0.001;
+    out[10] = ev.drag.w * 0.001;
+    out[11] = ev.shaft_torque * 0.001;
+    out[12] = twr.x * 0.001;
+    out[13] = twr.y * 0.001;
+    out[14] = yaw.x * 0.001;
+    out[15] = yaw.y * 0.001;
+    out[16] = ev.top_disp.x;
+    out[17] = ev.top_disp.y;
+    out[18] = root[1].x * 0.001;
+    out[19] = root[2].x * 0.001;
+    out[20] = root[1].y * 0.001;
+    out[21] = root[2].y * 0.001;
     let cp = cos(s.pitch);
     let sp = sin(s.pitch);
     // ElastoDyn's b frame is the c frame turned by the pitch (see src/kernel/step.rs).
-    outputs[base + 22u] = (root[0].x * cp - root[0].y * sp) * 0.001;
-    outputs[base + 23u] = (root[0].x * sp + root[0].y * cp) * 0.001;
+    out[22] = (root[0].x * cp - root[0].y * sp) * 0.001;
+    out[23] = (root[0].x * sp + root[0].y * cp) * 0.001;
     let tip = tip_deflection(p, ev, y, 0u);
-    outputs[base + 24u] = tip.x;
-    outputs[base + 25u] = tip.y;
-    outputs[base + 26u] = ev.loads.thrust;
-    outputs[base + 27u] = ev.loads.torque;
+    out[24] = tip.x;
+    out[25] = tip.y;
+    out[26] = ev.loads.thrust;
+    out[27] = ev.loads.torque;
     let v = ev.loads.disk_vx / f32(p.n_blades * p.n_elements);
     let rmax = p.r_tip * cos(p.precone);
     let q = 0.5 * p.rho * PI * rmax * rmax * v * v;
@@ -70,13 +77,16 @@ fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 34>, 
     if abs(v) >= ROTOR_V_MIN {
         coeff = vec3<f32>(ev.loads.torque * s.omega / (q * v), ev.loads.thrust / q, s.omega * rmax / v);
     }
-    outputs[base + 28u] = coeff.x;
-    outputs[base + 29u] = coeff.y;
-    outputs[base + 30u] = coeff.z;
-    outputs[base + 31u] = ev.loads.hub_wind_x;
-    outputs[base + 32u] = s.azimuth * (180.0 / PI);
-    outputs[base + 33u] = tip.x;
-    outputs[base + 34u] = tip.y;
+    out[28] = coeff.x;
+    out[29] = coeff.y;
+    out[30] = coeff.z;
+    out[31] = ev.loads.hub_wind_x;
+    out[32] = s.azimuth * (180.0 / PI);
+    out[33] = tip.x;
+    out[34] = tip.y;
+    for (var c = 0u; c < N_CHANNELS; c++) {
+        outputs[out_index(p, inst, slot, c)] = out[c];
+    }
 }
 
 const ROTOR_V_MIN: f32 = 0.04;
@@ -102,8 +112,9 @@ fn field_time(p: Params, d: Dispatch, step: u32, frac: f32) -> f32 {
 }
 
 // One RK4 step of the instance from state s_in at global step gstep (the controller first,
-// where it is due); with record, the sample of the step's start is written at base.
-fn rk4_step(p: Params, d: Dispatch, w: f32, wbase: u32, abase: u32, s_in: InstanceState, gstep: u32, record: bool, base: u32) -> InstanceState {
+// where it is due); with record, the sample of the step's start is written as output sample
+// `slot` of instance `inst`.
+fn rk4_step(p: Params, d: Dispatch, w: f32, wbase: u32, inst: u32, s_in: InstanceState, gstep: u32, record: bool, slot: u32) -> InstanceState {
     var s = s_in;
     let dt = p.dt;
     if p.ctrl_mode == CTRL_BASELINE && gstep % p.ctrl_every == 0u {
@@ -124,9 +135,9 @@ fn rk4_step(p: Params, d: Dispatch, w: f32, wbase: u32, abase: u32, s_in: Instan
         if p.wind_mode == 1u {
             xt = field_time(p, d, gstep, frac);
         }
-        let ev = evaluate(p, w, wbase, abase, ys, s.pitch, s.gen_tq, xt, stage);
+        let ev = evaluate(p, w, wbase, inst, ys, s.pitch, s.gen_tq, xt, stage);
         if stage == 0u && record {
-            write_sample(p, s, ev, y0, base);
+            write_sample(p, s, ev, y0, inst, slot);
         }
         for (var k = 0u; k < N_STATE; k++) {
             if stage == 0u {
@@ -157,22 +168,20 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let p = params;
     let case_in = cases[inst];
     var s = states[inst];
-    let out0 = inst * p.chunk_samples * N_CHANNELS;
     let wbase = inst * p.wind_slices * p.wind_ny * p.wind_nz * 3u;
-    let abase = inst * p.aero_stride;
     for (var i = 0u; i < d.n_steps; i++) {
         let gstep = d.step0 + i;
         let record = d.record != 0u && i % p.decimation == 0u;
-        let base = out0 + (d.slot0 + i / p.decimation) * N_CHANNELS;
+        let slot = d.slot0 + i / p.decimation;
         if s.status != STATUS_OK {
             if record {
                 for (var c = 0u; c < N_CHANNELS; c++) {
-                    outputs[base + c] = bitcast<f32>(0x7fc00000u);
+                    outputs[out_index(p, inst, slot, c)] = bitcast<f32>(0x7fc00000u);
                 }
             }
             continue;
         }
-        s = rk4_step(p, d, case_in.wind_speed, wbase, abase, s, gstep, record, base);
+        s = rk4_step(p, d, case_in.wind_speed, wbase, inst, s, gstep, record, slot);
     }
     states[inst] = s;
 }

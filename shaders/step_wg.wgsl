@@ -16,22 +16,20 @@ fn main_wg(@builtin(workgroup_id) wid: vec3<u32>, @builtin(num_workgroups) nwg: 
     let p = params;
     let case_in = cases[inst];
     var s = states[inst];
-    let out0 = inst * p.chunk_samples * N_CHANNELS;
     let wbase = inst * p.wind_slices * p.wind_ny * p.wind_nz * 3u;
-    let abase = inst * p.aero_stride;
     for (var i = 0u; i < d.n_steps; i++) {
         let gstep = d.step0 + i;
         let record = d.record != 0u && i % p.decimation == 0u;
-        let base = out0 + (d.slot0 + i / p.decimation) * N_CHANNELS;
+        let slot = d.slot0 + i / p.decimation;
         if s.status != STATUS_OK {
             if record && lead {
                 for (var c = 0u; c < N_CHANNELS; c++) {
-                    outputs[base + c] = bitcast<f32>(0x7fc00000u);
+                    outputs[out_index(p, inst, slot, c)] = bitcast<f32>(0x7fc00000u);
                 }
             }
             continue;
         }
-        s = rk4_step(p, d, case_in.wind_speed, wbase, abase, s, gstep, record && lead, base);
+        s = rk4_step(p, d, case_in.wind_speed, wbase, inst, s, gstep, record && lead, slot);
     }
     if lead {
         states[inst] = s;

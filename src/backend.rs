@@ -5,7 +5,7 @@
 
 use crate::ensemble::{CpuStepper, Prepared, RunError, Stepper};
 use crate::gpu::adapter::DevicePick;
-use crate::gpu::{GpuContext, GpuOptions, GpuStepper, Mapping};
+use crate::gpu::{GpuContext, GpuOptions, GpuStepper, Layout, Mapping};
 
 /// Which backend the user asked for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -49,15 +49,23 @@ pub fn make_stepper(
     prep: &Prepared,
     note: &mut dyn FnMut(&str),
 ) -> Result<Box<dyn Stepper>, RunError> {
-    make_stepper_on(&BackendArgs::of(choice), prep, note, Mapping::Auto)
+    make_stepper_on(
+        &BackendArgs::of(choice),
+        prep,
+        note,
+        Mapping::Auto,
+        Layout::default(),
+    )
 }
 
-/// [`make_stepper`] with `--device` and the GPU's instance-to-invocation mapping `mapping`.
+/// [`make_stepper`] with `--device`, the GPU's instance-to-invocation mapping `mapping` and the
+/// layout of its per-instance buffers `layout`.
 pub fn make_stepper_on(
     args: &BackendArgs,
     prep: &Prepared,
     note: &mut dyn FnMut(&str),
     mapping: Mapping,
+    layout: Layout,
 ) -> Result<Box<dyn Stepper>, RunError> {
     let choice = args.backend;
     let cpu =
@@ -110,6 +118,7 @@ pub fn make_stepper_on(
     };
     let opts = GpuOptions {
         mapping,
+        layout,
         ..GpuOptions::default()
     };
     match GpuStepper::for_prepared(ctx, prep, opts) {

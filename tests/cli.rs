@@ -376,3 +376,75 @@ fn simulate_runs_the_fem_tower_and_names_its_step_limit() {
     assert!(err.contains("dt_s") && err.contains("1.046e-4"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `gale bench --suite` measures the GPU adapter (lavapipe in CI) in one process and writes
+/// suite.json and suite.md; its figures hang together: the parity within its bound, every
+/// throughput row's rate equal to its instance-steps over its wall time, and the projections
+/// equal to their cases × steps over the rate they name. Small sizes, one mapping and one
+/// layout keep it to kernels the other tests compile anyway.
+#[test]
+fn bench_suite_measures_the_adapter_and_writes_its_table() {
+    let dir = std::env::temp_dir().join(format!("gale-cli-suite-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = gale(&[
+        "bench",
+        "--suite",
+        "--backend",
+        "gpu",
+        "--sizes",
+        "8",
+        "--mappings",
+        "per-instance",
+        "--layouts",
+        "interleaved",
+        "--run-seconds",
+        "0.1",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    if !out.status.success() && err.contains("GPU adapter") && !gale::gpu::gpu_required() {
+        eprintln!("\n*** SKIPPING GPU TEST: {err} ***\n");
+        return;
+    }
+    assert!(out.status.success(), "{err}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("suite.json")).expect("json"))
+            .expect("JSON");
+    let f = |x: &serde_json::Value| x.as_f64().unwrap_or_else(|| panic!("a number: {x}"));
+    assert_eq!(v["parity"]["ok"], true, "{}", v["parity"]);
+    let worst = f(&v["parity"]["variants"][0]["worst_relative"]);
+    assert!(worst <= f(&v["parity"]["variants"][0]["bound"]));
+    let rows = v["throughput"].as_array().expect("rows");
+    // 8 instances steady, DLC 1.2's 66 cases steady, 8 instances turbulent.
+    assert_eq!(rows.len(), 3, "{rows:?}");
+    assert_eq!(rows[1]["instances"], 66);
+    assert_eq!(rows[2]["turbulent"], true);
+    for r in rows {
+        let rate = f(&r["instances"]) * f(&r["steps"]) / f(&r["wall_s"]);
+        assert!(
+            (f(&r["instance_steps_per_s"]) - rate).abs() <= 1e-9 * rate,
+            "{r}"
+        );
+        assert!(f(&r["wait_s"]) + f(&r["host_s"]) <= f(&r["wall_s"]) * (1.0 + 1e-9));
+    }
+    let dlc = &v["projection"]["dlc12"];
+    let expect = 66.0 * 52_800.0 / f(&dlc["instance_steps_per_s"]);
+    assert_eq!(
+        f(&dlc["steps_per_case"]),
+        52_800.0,
+        "660 s of 0.0125 s steps"
+    );
+    assert!((f(&dlc["seconds"]) - expect).abs() <= 1e-9 * expect);
+    let aim = &v["projection"]["ten_thousand_ten_minute_cases"];
+    let expect = 10_000.0 * 48_000.0 / f(&aim["instance_steps_per_s"]);
+    assert!((f(&aim["seconds"]) - expect).abs() <= 1e-9 * expect);
+    assert!(f(&v["counted"]["flops_per_instance_step"]) > 1e5);
+    let md = std::fs::read_to_string(dir.join("suite.md")).expect("suite.md");
+    assert!(md.contains("| run | mapping | layout |"), "{md}");
+    assert!(md.contains("projected DLC 1.2"), "{md}");
+    let cpu = gale(&["bench", "--suite", "--backend", "cpu"]);
+    assert!(!cpu.status.success());
+    assert!(String::from_utf8_lossy(&cpu.stderr).contains("measures a GPU adapter"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

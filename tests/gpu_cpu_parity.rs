@@ -163,6 +163,30 @@ fn gpu_matches_cpu_in_turbulence() {
     compare(TURBULENT, "turbulent", false);
 }
 
+/// The instance-major layout of the per-instance buffers (`gpu::Layout::InstanceMajor`, the
+/// layout before issue 24; the default is interleaved) computes the same function. Ignored in
+/// CI because it compiles a second step kernel on lavapipe (1.5 to 4 minutes cold); run with
+/// `cargo test --test gpu_cpu_parity -- --ignored instance_major`.
+#[test]
+#[ignore = "compiles a second kernel on lavapipe; run on demand"]
+fn gpu_matches_cpu_in_turbulence_instance_major() {
+    let prep = common::prepared(TURBULENT);
+    let cpu = common::run_cpu(&prep, true);
+    let opts = gale::gpu::GpuOptions {
+        layout: gale::gpu::Layout::InstanceMajor,
+        ..gale::gpu::GpuOptions::default()
+    };
+    let Some(gpu) = common::run_gpu_with(&prep, true, opts) else {
+        return;
+    };
+    let diff = difference(&cpu, &gpu, ("cpu", "gpu instance-major"), usize::MAX);
+    eprintln!(
+        "instance-major: largest GPU-CPU difference {:.3e} of scale at {}",
+        diff.worst, diff.what
+    );
+    assert!(diff.worst <= REL_TOL, "{:.3e} at {}", diff.worst, diff.what);
+}
+
 /// Idling (the kernels' fixed control: 60° pitch, generator off, rotor free) and parked
 /// (the locked generator) cases, paths that power production never takes (issue 22's modes).
 const IDLING: &str = r#"

@@ -147,7 +147,8 @@ fn a_kernel_of_known_work_counts_it() {
 /// entry point is not written as the wrapper expects is refused.
 #[test]
 fn instrumenting_refuses_a_stage_without_the_entry_point() {
-    counted_step_module().expect("the step kernel instruments and validates");
+    counted_step_module(gale::gpu::Layout::default())
+        .expect("the step kernel instruments and validates");
     let e = instrument(&KNOWN.replace(
         "@compute @workgroup_size(64)\n",
         "@compute @workgroup_size(32)\n",
@@ -177,7 +178,7 @@ fn counted(
 ) -> Option<(gale::ensemble::RunOutput, Vec<OpCounts>)> {
     let opts = GpuOptions {
         most_per_chunk: most,
-        counted: Some(counted_step_module().expect("instrumented")),
+        counted: Some(counted_step_module(gale::gpu::Layout::default()).expect("instrumented")),
         ..GpuOptions::default()
     };
     let (out, mut s) = common::run_gpu_stepper(prep, true, opts)?;

@@ -42,7 +42,7 @@ fn every_stage_validates() {
 
 #[test]
 fn shared_structs_match_rust_layout() {
-    let module = validate("step", &shaders::step_source());
+    let module = validate("step", &shaders::step_source(gale::gpu::Layout::default()));
     let pairs = [
         ("Params", std::mem::size_of::<Params>()),
         ("Element", std::mem::size_of::<Element>()),
@@ -67,7 +67,7 @@ fn shared_structs_match_rust_layout() {
 /// breaks the physics.
 #[test]
 fn shared_struct_fields_match_rust_order() {
-    let module = validate("step", &shaders::step_source());
+    let module = validate("step", &shaders::step_source(gale::gpu::Layout::default()));
     let rust_src = include_str!("../src/kernel/types.rs");
     for name in [
         "Params",

@@ -104,21 +104,22 @@ fn blade_axes(fr: BladeFrame, cp: f32, sp: f32) -> array<vec3<f32>, 2> {
     );
 }
 
-fn state_index(p: Params, abase: u32, part: u32, j: u32, k: u32) -> u32 {
+// The fields as kernel::aero::state_index numbers them (keep in sync), laid out by own_index.
+fn state_index(p: Params, inst: u32, part: u32, j: u32, k: u32) -> u32 {
     let n = p.n_blades * p.n_elements;
-    return abase + (part * n + j) * AERO_STATES + k;
+    return own_index(inst, (part * n + j) * AERO_STATES + k, p.aero_stride);
 }
 
-// Keep in sync with kernel::aero::hint_index.
-fn hint_index(p: Params, abase: u32, j: u32) -> u32 {
-    return abase + 3u * p.n_blades * p.n_elements * AERO_STATES + j;
+// The field as kernel::aero::hint_index numbers it (keep in sync), laid out by own_index.
+fn hint_index(p: Params, inst: u32, j: u32) -> u32 {
+    return own_index(inst, 3u * p.n_blades * p.n_elements * AERO_STATES + j, p.aero_stride);
 }
 
-fn stage_update(p: Params, abase: u32, j: u32, stage: u32, dt: f32, k: array<f32, 5>) {
+fn stage_update(p: Params, inst: u32, j: u32, stage: u32, dt: f32, k: array<f32, 5>) {
     for (var i = 0u; i < AERO_STATES; i++) {
-        let y0 = aero[state_index(p, abase, 0u, j, i)];
-        let acc = state_index(p, abase, 2u, j, i);
-        let ys = state_index(p, abase, 1u, j, i);
+        let y0 = aero[state_index(p, inst, 0u, j, i)];
+        let acc = state_index(p, inst, 2u, j, i);
+        let ys = state_index(p, inst, 1u, j, i);
         if stage == 0u {
             aero[acc] = k[i];
             aero[ys] = y0 + 0.5 * dt * k[i];
@@ -130,7 +131,7 @@ fn stage_update(p: Params, abase: u32, j: u32, stage: u32, dt: f32, k: array<f32
             aero[ys] = y0 + dt * k[i];
         } else {
             let y1 = y0 + dt / 6.0 * (aero[acc] + k[i]);
-            aero[state_index(p, abase, 0u, j, i)] = y1;
+            aero[state_index(p, inst, 0u, j, i)] = y1;
             aero[ys] = y1;
         }
     }
@@ -194,7 +195,7 @@ fn blade_frame_of(p: Params, inp: RotorInput, b: u32) -> BladeFrame {
 
 // Element e of blade b in frame fr: its inflow, BEM solve and element-state update (written
 // to the aero buffer), and its share of the loads.
-fn element_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput, su: RotorSetup, fr: BladeFrame, b: u32, e: u32) -> ElementLoads {
+fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSetup, fr: BladeFrame, b: u32, e: u32) -> ElementLoads {
     let half_b = su.half_b;
     let cb = su.cb;
     let ex = su.ex;
@@ -253,7 +254,7 @@ fn element_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput, su: RotorSe
     let j = b * p.n_elements + e;
     var hint = NO_HINT;
     if p.aero_stride > 0u && stage != STAGE_INIT {
-        hint = aero[hint_index(p, abase, j)];
+        hint = aero[hint_index(p, inst, j)];
     }
     let inflow = ElementInflow(vx, vy, theta, hint);
     let sol = solve_element(el, half_b, p.r_tip, p.r_hub, p.rho, inflow);
@@ -266,7 +267,7 @@ fn element_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput, su: RotorSe
     var y = array<f32, 5>(0.0, 0.0, 0.0, 0.0, 0.0);
     if p.aero_stride > 0u {
         for (var k = 0u; k < AERO_STATES; k++) {
-            y[k] = aero[state_index(p, abase, part, j, k)];
+            y[k] = aero[state_index(p, inst, part, j, k)];
         }
     }
     var ind = wqs;
@@ -293,7 +294,7 @@ fn element_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput, su: RotorSe
         cl += stall_lift(row, f);
     }
     if p.aero_stride > 0u && stage != STAGE_READ {
-        aero[hint_index(p, abase, j)] = sol.phi;
+        aero[hint_index(p, inst, j)] = sol.phi;
         var k = array<f32, 5>(0.0, 0.0, 0.0, 0.0, 0.0);
         if dw {
             let tau = wake_time_constants(p, sol.ind.a, rr, inp.wind_speed);
@@ -315,12 +316,12 @@ fn element_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput, su: RotorSe
                 row.f_st,
             );
             for (var kk = 0u; kk < AERO_STATES; kk++) {
-                aero[state_index(p, abase, 0u, j, kk)] = eq[kk];
-                aero[state_index(p, abase, 1u, j, kk)] = eq[kk];
-                aero[state_index(p, abase, 2u, j, kk)] = 0.0;
+                aero[state_index(p, inst, 0u, j, kk)] = eq[kk];
+                aero[state_index(p, inst, 1u, j, kk)] = eq[kk];
+                aero[state_index(p, inst, 2u, j, kk)] = 0.0;
             }
         } else {
-            stage_update(p, abase, j, stage, inp.dt, k);
+            stage_update(p, inst, j, stage, inp.dt, k);
         }
     }
     let sphi = sin(phi);
@@ -371,7 +372,7 @@ fn no_rotor_loads() -> RotorLoads {
     return RotorLoads(0.0, 0.0, array<f32, 3>(), array<f32, 3>(), vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 0.0, 0.0), array<f32, 9>(), 0.0, 0.0);
 }
 
-fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads {
+fn rotor_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput) -> RotorLoads {
     var loads = no_rotor_loads();
     if (p.aero_flags & AERO_NONE) != 0u {
         return loads;
@@ -381,7 +382,7 @@ fn rotor_loads(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads
     for (var b = 0u; b < p.n_blades; b++) {
         let fr = blade_frame_of(p, inp, b);
         for (var e = 0u; e < p.n_elements; e++) {
-            loads = add_element(loads, b, element_loads(p, wbase, abase, inp, su, fr, b, e));
+            loads = add_element(loads, b, element_loads(p, wbase, inst, inp, su, fr, b, e));
         }
     }
     return loads;

@@ -11,7 +11,7 @@ var<workgroup> wg_elements: array<ElementLoads, 192>;
 // This invocation's index in its workgroup, set by the entry point.
 var<private> wg_lane: u32;
 
-fn rotor_loads_wg(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLoads {
+fn rotor_loads_wg(p: Params, wbase: u32, inst: u32, inp: RotorInput) -> RotorLoads {
     var loads = no_rotor_loads();
     let on = (p.aero_flags & AERO_NONE) == 0u;
     let n = p.n_blades * p.n_elements;
@@ -22,7 +22,7 @@ fn rotor_loads_wg(p: Params, wbase: u32, abase: u32, inp: RotorInput) -> RotorLo
             if j < n {
                 let b = j / p.n_elements;
                 let e = j - b * p.n_elements;
-                wg_elements[j] = element_loads(p, wbase, abase, inp, su, blade_frame_of(p, inp, b), b, e);
+                wg_elements[j] = element_loads(p, wbase, inst, inp, su, blade_frame_of(p, inp, b), b, e);
             }
         }
     }

@@ -278,13 +278,13 @@ fn spin_inertia(p: Params, y: array<f32, 34>, pitch: f32) -> vec2<f32> {
     return vec2<f32>(g, gd);
 }
 
-fn evaluate(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 34>, pitch: f32, gen_tq: f32, x_t: f32, stage: u32) -> Evaluation {
-    let fo = forces(p, wind_speed, wbase, abase, y, pitch, gen_tq, x_t, stage);
+fn evaluate(p: Params, wind_speed: f32, wbase: u32, inst: u32, y: array<f32, 34>, pitch: f32, gen_tq: f32, x_t: f32, stage: u32) -> Evaluation {
+    let fo = forces(p, wind_speed, wbase, inst, y, pitch, gen_tq, x_t, stage);
     let sol = solve(p, fo.c, p.n_dof, blade_dof(p), p.n_tower_modes, 2.0 * fo.spin.x, fo.f, fo.fb);
     return finish(p, y, fo, sol, pitch);
 }
 
-fn forces(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 34>, pitch: f32, gen_tq: f32, x_t: f32, stage: u32) -> Forces {
+fn forces(p: Params, wind_speed: f32, wbase: u32, inst: u32, y: array<f32, 34>, pitch: f32, gen_tq: f32, x_t: f32, stage: u32) -> Forces {
     let nt = p.n_tower_modes;
     let nbm = p.n_blade_modes;
     let nbd = blade_dof(p);
@@ -328,7 +328,7 @@ fn forces(p: Params, wind_speed: f32, wbase: u32, abase: u32, y: array<f32, 34>,
         stage,
         p.dt,
     );
-    let loads = rotor_loads(p, wbase, abase, inp);
+    let loads = rotor_loads(p, wbase, inst, inp);
     var td = TowerDrag(vec4<f32>(0.0, 0.0, 0.0, 0.0), array<f32, 6>());
     if (p.aero_flags & AERO_TOWER_DRAG) != 0u {
         td = tower_drag(p, wbase, x_t, wind_speed);

@@ -50,6 +50,33 @@ pub struct Args {
     /// `measure`.
     #[arg(long, value_enum, default_value_t = gale::gpu::Mapping::Auto)]
     pub mapping: gale::gpu::Mapping,
+    /// The layout of the GPU's per-instance buffers: `interleaved` (field × instances +
+    /// instance, the default) or `instance-major`.
+    #[arg(long, value_enum, default_value_t = gale::gpu::Layout::Interleaved)]
+    pub layout: gale::gpu::Layout,
+    /// Measure the GPU adapter with the suite instead (`cli::suite`): parity with the CPU,
+    /// pipeline builds, instance-steps/s at `--sizes` with each of `--mappings` and
+    /// `--layouts`, the kernel's counted work against the device's peak, and projected DLC
+    /// 1.2 and 10,000-case times, written to `--out` as suite.json and suite.md.
+    #[arg(long)]
+    pub suite: bool,
+    /// Directory of the suite's files.
+    #[arg(long, default_value = "gale-bench-suite")]
+    pub out: std::path::PathBuf,
+    /// Instance counts of the suite's throughput runs (-) (default 1000,10000,100000; 64,512
+    /// on a software adapter).
+    #[arg(long, value_delimiter = ',')]
+    pub sizes: Vec<usize>,
+    /// Mappings the suite measures (default per-instance,per-workgroup; per-instance on a
+    /// software adapter).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub mappings: Vec<gale::gpu::Mapping>,
+    /// Layouts the suite measures (default interleaved,instance-major).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub layouts: Vec<gale::gpu::Layout>,
+    /// Wall time each of the suite's throughput runs aims at (s), its steps set from a probe.
+    #[arg(long, default_value_t = 5.0)]
+    pub run_seconds: f64,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
@@ -82,6 +109,9 @@ fn bench_spec(args: &Args, steps: u64, dt: f64) -> Result<Spec> {
 
 /// Runs `gale bench`.
 pub fn run_bench(args: &Args) -> Result<()> {
+    if args.suite {
+        return super::suite::run_suite(args);
+    }
     if args.instances == 0 || args.instances > 1_000_000 || args.steps == 0 {
         bail!("--instances must be 1..=1000000 and --steps at least 1");
     }
@@ -92,7 +122,7 @@ pub fn run_bench(args: &Args) -> Result<()> {
     let spec = bench_spec(args, args.steps, dt)?;
     let prep = prepare(&spec, "<gale bench>")?;
     let mut note = |m: &str| eprintln!("gale: {m}");
-    let mut stepper = make_stepper_on(&args.backend, &prep, &mut note, args.mapping)?;
+    let mut stepper = make_stepper_on(&args.backend, &prep, &mut note, args.mapping, args.layout)?;
     let out = run(&prep, stepper.as_mut(), RunOptions::default(), &mut |_| {})?;
     let instance_steps = out.steps as f64 * prep.cases.len() as f64;
     let p = &prep.model.params;
@@ -131,6 +161,7 @@ pub fn run_bench(args: &Args) -> Result<()> {
         "backend": out.backend,
         "device": out.device,
         "mapping": stepper.mapping(),
+        "layout": (out.backend == "gpu").then(|| args.layout.describe()),
         "instances": prep.cases.len(),
         "steps": out.steps,
         "dt_s": dt,
@@ -177,6 +208,7 @@ pub fn run_bench(args: &Args) -> Result<()> {
             println!("blades             {}", args.blades);
             if let Some(m) = stepper.mapping() {
                 println!("mapping            {m}");
+                println!("layout             {}", args.layout.describe());
             }
             println!(
                 "wall time          {:.3} s ({:.3} s waiting on the stepper, {:.3} s host work)",

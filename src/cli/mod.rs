@@ -8,4 +8,5 @@ pub mod import;
 pub mod modes;
 pub mod run;
 pub mod simulate;
+pub mod suite;
 pub mod wind;

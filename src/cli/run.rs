@@ -68,6 +68,7 @@ fn announcing_stepper(
             prep,
             &mut |m| notes.push(m.to_string()),
             gale::gpu::Mapping::Auto,
+            gale::gpu::Layout::default(),
         )?;
         if !announced {
             for m in &notes {

@@ -94,7 +94,13 @@ fn toml_str(s: &str) -> String {
 fn execute(spec: &Spec, backend: &BackendArgs, capture: bool) -> Result<RunOutput> {
     let prep = prepare(spec, "<command line>")?;
     let mut note = |m: &str| eprintln!("gale: {m}");
-    let mut stepper = make_stepper_on(backend, &prep, &mut note, gale::gpu::Mapping::Auto)?;
+    let mut stepper = make_stepper_on(
+        backend,
+        &prep,
+        &mut note,
+        gale::gpu::Mapping::Auto,
+        gale::gpu::Layout::default(),
+    )?;
     let total = prep.cases.len();
     let mut last = std::time::Instant::now();
     let out = run(

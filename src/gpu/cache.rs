@@ -30,6 +30,7 @@ pub fn dir() -> Option<PathBuf> {
 }
 
 /// A device's pipeline cache and the file it came from and goes back to.
+#[derive(Clone)]
 pub struct DiskCache {
     /// The cache that pipelines are created with.
     pub cache: wgpu::PipelineCache,

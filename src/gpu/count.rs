@@ -110,9 +110,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
 /// Functions of the wrapper, not instrumented.
 const UNCOUNTED: [&str; 2] = ["main", "gale_accumulate"];
 
-/// The step stage, instrumented.
-pub fn counted_step_module() -> Result<Module, GpuError> {
-    instrument(&super::shaders::step_source())
+/// The step stage with the per-instance buffers laid out by `layout`, instrumented.
+pub fn counted_step_module(layout: super::layout::Layout) -> Result<Module, GpuError> {
+    instrument(&super::shaders::step_source(layout))
 }
 
 /// Instruments a stage whose entry point is `main(gid, nwg)` with `@workgroup_size(64)`,
@@ -453,7 +453,7 @@ pub fn measure(
     let gpu = |e: GpuError| RunError::Gpu(e.to_string());
     let device = ctx.device_name();
     let opts = super::GpuOptions {
-        counted: Some(counted_step_module().map_err(gpu)?),
+        counted: Some(counted_step_module(super::layout::Layout::default()).map_err(gpu)?),
         ..super::GpuOptions::default()
     };
     let mut stepper = super::GpuStepper::for_prepared(ctx, prep, opts).map_err(gpu)?;

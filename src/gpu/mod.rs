@@ -4,13 +4,15 @@
 pub mod adapter;
 pub mod cache;
 pub mod count;
+pub mod layout;
 pub mod limits;
 pub mod mapping;
 pub mod shaders;
 pub mod step;
 
+pub use layout::Layout;
 pub use mapping::Mapping;
-pub use step::{GpuOptions, GpuStepper};
+pub use step::{GpuOptions, GpuStepper, Pipelines};
 
 /// Environment variable that makes GPU tests mandatory: where it is set (to anything but
 /// `0`), a missing adapter fails GPU tests instead of skipping them.
@@ -46,7 +48,8 @@ pub enum GpuError {
     Unsupported(String),
 }
 
-/// A device and its queue.
+/// A device and its queue (handles: a clone shares them).
+#[derive(Clone)]
 pub struct GpuContext {
     /// The device.
     pub device: wgpu::Device,

@@ -1,6 +1,8 @@
 //! WGSL sources. WGSL has no imports: each stage is its shared files followed by the stage
 //! file, concatenated in a fixed order.
 
+use super::layout::Layout;
+
 /// `shaders/shared/types.wgsl`: structs mirrored from `kernel::types`.
 pub const TYPES: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -10,6 +12,11 @@ pub const TYPES: &str = include_str!(concat!(
 pub const MATHF: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/shaders/shared/mathf.wgsl"
+));
+/// `shaders/shared/layout.wgsl`: twin of `gpu::layout` (the per-instance buffers' layout).
+pub const LAYOUT: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/shaders/shared/layout.wgsl"
 ));
 /// `shaders/shared/bem.wgsl`: twin of `kernel::bem`.
 pub const BEM: &str = include_str!(concat!(
@@ -57,10 +64,16 @@ pub const STEP_WG: &str =
 /// `shaders/step.wgsl`: twin of `kernel::step`.
 pub const STEP: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/step.wgsl"));
 
-/// The full source of the step stage.
-pub fn step_source() -> String {
+/// `shaders/shared/layout.wgsl` for `layout`.
+fn layout_source(layout: Layout) -> String {
+    LAYOUT.replace(super::layout::SOURCE_LINE, layout.source_line())
+}
+
+/// The full source of the step stage, with the per-instance buffers laid out by `layout`.
+pub fn step_source(layout: Layout) -> String {
+    let lay = layout_source(layout);
     [
-        TYPES, MATHF, BEM, CONTROLLER, INFLOW, TOWER, UNSTEADY, AERO, DYNAMICS, STEP,
+        TYPES, MATHF, &lay, BEM, CONTROLLER, INFLOW, TOWER, UNSTEADY, AERO, DYNAMICS, STEP,
     ]
     .join("\n")
 }
@@ -71,15 +84,16 @@ const ENTRY_END: &str = "// END entry point";
 
 /// The full source of the workgroup-per-instance step stage (entry point `main_wg`): the step
 /// stage without its entry point, with the evaluation's rotor loads taken by
-/// `rotor_loads_wg`, and `shaders/step_wg.wgsl`.
-pub fn step_wg_source() -> String {
-    let call = "rotor_loads(p, wbase, abase, inp)";
+/// `rotor_loads_wg`, and `shaders/step_wg.wgsl`, with the per-instance buffers laid out by
+/// `layout`.
+pub fn step_wg_source(layout: Layout) -> String {
+    let call = "rotor_loads(p, wbase, inst, inp)";
     assert_eq!(
         DYNAMICS.matches(call).count(),
         1,
         "dynamics.wgsl calls rotor_loads once"
     );
-    let dynamics = DYNAMICS.replace(call, "rotor_loads_wg(p, wbase, abase, inp)");
+    let dynamics = DYNAMICS.replace(call, "rotor_loads_wg(p, wbase, inst, inp)");
     let (a, b) = (
         STEP.find(ENTRY_BEGIN)
             .expect("step.wgsl marks its entry point"),
@@ -87,14 +101,23 @@ pub fn step_wg_source() -> String {
             .expect("step.wgsl marks its entry point"),
     );
     let step = format!("{}{}", &STEP[..a], &STEP[b + ENTRY_END.len()..]);
+    let lay = layout_source(layout);
     [
-        TYPES, MATHF, BEM, CONTROLLER, INFLOW, TOWER, UNSTEADY, AERO, AERO_WG, &dynamics, &step,
-        STEP_WG,
+        TYPES, MATHF, &lay, BEM, CONTROLLER, INFLOW, TOWER, UNSTEADY, AERO, AERO_WG, &dynamics,
+        &step, STEP_WG,
     ]
     .join("\n")
 }
 
-/// Every stage as (name, full source), for validation.
+/// Every stage in both layouts as (name, full source), for validation.
 pub fn stages() -> Vec<(&'static str, String)> {
-    vec![("step", step_source()), ("step_wg", step_wg_source())]
+    vec![
+        ("step", step_source(Layout::Interleaved)),
+        ("step_wg", step_wg_source(Layout::Interleaved)),
+        ("step (instance-major)", step_source(Layout::InstanceMajor)),
+        (
+            "step_wg (instance-major)",
+            step_wg_source(Layout::InstanceMajor),
+        ),
+    ]
 }

@@ -15,6 +15,7 @@ use crate::ensemble::runner::{RunError, Stepper};
 use crate::kernel::types::{CaseInput, Dispatch, InstanceState, N_CHANNELS};
 use crate::model::ModelData;
 
+pub use super::layout::Layout;
 pub use super::limits::{
     LAVAPIPE_LOOP_BUDGET, MAX_WORKGROUPS_PER_DIM, WORKGROUP_SIZE, groups_2d, instances_per_chunk,
     max_steps_per_dispatch, structural_loops, workgroups,
@@ -47,6 +48,36 @@ pub struct GpuOptions {
     pub counted: Option<naga::Module>,
     /// The instance-to-invocation mapping ([`Mapping::Auto`] by default).
     pub mapping: Mapping,
+    /// The layout of the per-instance buffers ([`Layout::Interleaved`] by default); an
+    /// instrumented module in `counted` must have been built with the same layout.
+    pub layout: Layout,
+    /// Pipelines of an earlier stepper on the same device ([`GpuStepper::pipelines`]), used
+    /// instead of building new ones where they fit (same layout, not counted, the
+    /// workgroup stage present where the mapping needs it): a driver that compiles at the
+    /// first dispatch (lavapipe) then compiles once for many steppers.
+    pub pipelines: Option<Pipelines>,
+}
+
+/// A stepper's compiled pipelines and their bind group layout, to share with later steppers
+/// on the same device.
+#[derive(Clone, Debug)]
+pub struct Pipelines {
+    layout: Layout,
+    bind_layout: wgpu::BindGroupLayout,
+    per_instance: wgpu::ComputePipeline,
+    per_workgroup: Option<wgpu::ComputePipeline>,
+}
+
+impl Pipelines {
+    /// The layout of the per-instance buffers they were compiled for.
+    pub fn layout(&self) -> Layout {
+        self.layout
+    }
+
+    /// Whether they include the workgroup-per-instance stage.
+    pub fn has_workgroup_stage(&self) -> bool {
+        self.per_workgroup.is_some()
+    }
 }
 
 impl Default for GpuOptions {
@@ -56,6 +87,8 @@ impl Default for GpuOptions {
             ring: RING_DEPTH,
             counted: None,
             mapping: Mapping::Auto,
+            layout: Layout::default(),
+            pipelines: None,
         }
     }
 }
@@ -68,6 +101,8 @@ pub struct GpuStepper {
     per_instance: wgpu::ComputePipeline,
     /// One workgroup per instance, where that mapping may be used.
     per_workgroup: Option<wgpu::ComputePipeline>,
+    /// The bind group layout of both pipelines.
+    bind_layout: wgpu::BindGroupLayout,
     /// The mapping in use; [`Mapping::Measure`] until the first chunk of steps measures it.
     mapping: Mapping,
     /// Wall time per instance-step of the calibration dispatch with one invocation and with
@@ -83,6 +118,8 @@ pub struct GpuStepper {
     per_out: usize,
     /// Wind floats per instance per chunk of steps.
     per_wind: usize,
+    /// The layout of the element states and the outputs.
+    layout: Layout,
     /// Ring slot of the next submitted chunk of steps.
     next_slot: usize,
     ring: usize,
@@ -249,20 +286,36 @@ impl GpuStepper {
         };
         let module = match opts.counted {
             Some(m) => wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(m)),
-            None => wgpu::ShaderSource::Wgsl(super::shaders::step_source().into()),
+            None => wgpu::ShaderSource::Wgsl(super::shaders::step_source(opts.layout).into()),
         };
+        let reuse = opts.pipelines.as_ref().filter(|p| {
+            p.layout == opts.layout
+                && !counted
+                && (mapping == Mapping::PerInstance || p.per_workgroup.is_some())
+        });
         let built = ctx.scoped("pipeline creation", || {
-            let layout = super::mapping::bind_group_layout(&ctx, counted);
-            let per_instance = super::mapping::pipeline(&ctx, &layout, "step", module, "main");
-            // Where the mapping is to be measured, a device that cannot build the workgroup
-            // stage still runs with one invocation per instance.
-            let per_workgroup = (mapping != Mapping::PerInstance).then(|| {
-                ctx.scoped("workgroup-per-instance pipeline", || {
-                    let source = super::shaders::step_wg_source();
-                    let source = wgpu::ShaderSource::Wgsl(source.into());
-                    super::mapping::pipeline(&ctx, &layout, "step_wg", source, "main_wg")
-                })
-            });
+            let (layout, per_instance, per_workgroup) = match reuse {
+                Some(p) => (
+                    p.bind_layout.clone(),
+                    p.per_instance.clone(),
+                    p.per_workgroup.clone().map(Ok),
+                ),
+                None => {
+                    let layout = super::mapping::bind_group_layout(&ctx, counted);
+                    let per_instance =
+                        super::mapping::pipeline(&ctx, &layout, "step", module, "main");
+                    // Where the mapping is to be measured, a device that cannot build the
+                    // workgroup stage still runs with one invocation per instance.
+                    let per_workgroup = (mapping != Mapping::PerInstance).then(|| {
+                        ctx.scoped("workgroup-per-instance pipeline", || {
+                            let source = super::shaders::step_wg_source(opts.layout);
+                            let source = wgpu::ShaderSource::Wgsl(source.into());
+                            super::mapping::pipeline(&ctx, &layout, "step_wg", source, "main_wg")
+                        })
+                    });
+                    (layout, per_instance, per_workgroup)
+                }
+            };
             let copy = wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST;
             let params = storage(&ctx, "params", bytemuck::bytes_of(&model.params), copy);
             let elements = storage(
@@ -300,9 +353,10 @@ impl GpuStepper {
                 let m = per_chunk.min(n - first);
                 let range = first as usize..(first + m) as usize;
                 let chunk_aero = if aero.is_empty() {
-                    &[0.0f32; 4][..]
+                    vec![0.0f32; 4]
                 } else {
-                    &aero[range.start * per_aero..range.end * per_aero]
+                    let own = &aero[range.start * per_aero..range.end * per_aero];
+                    opts.layout.to_device(own, per_aero)
                 };
                 let mut c = Self::chunk(
                     &ctx,
@@ -310,13 +364,13 @@ impl GpuStepper {
                     &shared,
                     ring,
                     first,
-                    (&cases[range.clone()], &states[range.clone()], chunk_aero),
+                    (&cases[range.clone()], &states[range.clone()], &chunk_aero),
                     (per_out, per_wind),
                 );
                 if mapping == Mapping::Measure {
                     c.initial = Some((
                         bytemuck::cast_slice(&states[range.clone()]).to_vec(),
-                        bytemuck::cast_slice(chunk_aero).to_vec(),
+                        bytemuck::cast_slice(&chunk_aero).to_vec(),
                     ));
                 }
                 largest = largest.max(c.states_buf.size());
@@ -335,9 +389,9 @@ impl GpuStepper {
                 largest,
                 wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             );
-            (per_instance, per_workgroup, staging, chunks)
+            (layout, per_instance, per_workgroup, staging, chunks)
         })?;
-        let (per_instance, per_workgroup, staging, chunks) = built;
+        let (bind_layout, per_instance, per_workgroup, staging, chunks) = built;
         let (per_workgroup, mapping) = match per_workgroup {
             Some(Ok(pl)) => (Some(pl), mapping),
             Some(Err(e)) if mapping == Mapping::PerWorkgroup => return Err(e),
@@ -361,6 +415,7 @@ impl GpuStepper {
             ctx,
             per_instance,
             per_workgroup,
+            bind_layout,
             mapping,
             measured: None,
             staging,
@@ -369,6 +424,7 @@ impl GpuStepper {
             decimation: model.params.decimation,
             per_out,
             per_wind,
+            layout: opts.layout,
             next_slot: 0,
             ring,
             in_flight: VecDeque::new(),
@@ -520,6 +576,22 @@ impl GpuStepper {
             words.extend(part);
         }
         Ok(Some(super::count::decode(&words)))
+    }
+
+    /// The layout of the per-instance buffers.
+    pub fn layout(&self) -> Layout {
+        self.layout
+    }
+
+    /// This stepper's pipelines, for [`GpuOptions::pipelines`] of later steppers on the same
+    /// device.
+    pub fn pipelines(&self) -> Pipelines {
+        Pipelines {
+            layout: self.layout,
+            bind_layout: self.bind_layout.clone(),
+            per_instance: self.per_instance.clone(),
+            per_workgroup: self.per_workgroup.clone(),
+        }
     }
 
     /// The mapping in use, and the calibration's wall times per instance-step (s) with one
@@ -763,7 +835,9 @@ impl Stepper for GpuStepper {
                     .map_err(|e| read(e.to_string()))?;
                 let range =
                     c.first as usize * self.per_out..(c.first + c.n) as usize * self.per_out;
-                bytemuck::cast_slice_mut(&mut out[range]).copy_from_slice(&view);
+                let dev: &[f32] = bytemuck::try_cast_slice(&view)
+                    .map_err(|e| read(format!("output staging buffer: {e}")))?;
+                self.layout.to_host(dev, self.per_out, &mut out[range]);
             }
             staging.unmap();
         }

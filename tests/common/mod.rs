@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use gale::ensemble::{CpuStepper, Prepared, RunOptions, RunOutput, Spec, prepare, run};
-use gale::gpu::{GpuContext, GpuOptions, GpuStepper, gpu_required};
+use gale::gpu::{GpuContext, GpuOptions, GpuStepper, Pipelines, gpu_required};
 
 /// Parses an inline spec.
 pub fn spec(text: &str) -> Spec {
@@ -80,16 +80,38 @@ pub fn gpu_context() -> Option<GpuContext> {
     }
 }
 
-/// Runs a prepared ensemble on a GPU stepper laid out by `opts` (one GPU run at a time); the
-/// output and the stepper after the run. `None` as [`run_gpu`].
+/// One device for every GPU run of a test binary, and the pipelines its steppers built (one
+/// per layout, the latest with the workgroup stage where one had it): lavapipe compiles a
+/// pipeline at its first dispatch, seconds from Mesa's disk cache and minutes without, so
+/// the tests of a binary share them.
+static SHARED: std::sync::OnceLock<Option<GpuContext>> = std::sync::OnceLock::new();
+static PIPELINES: std::sync::Mutex<Vec<Pipelines>> = std::sync::Mutex::new(Vec::new());
+
+/// Runs a prepared ensemble on a GPU stepper laid out by `opts` (one GPU run at a time, on the
+/// binary's shared device, with its kept pipelines where `opts` names none); the output and
+/// the stepper after the run. `None` as [`run_gpu`].
 pub fn run_gpu_stepper(
     prep: &Prepared,
     capture: bool,
-    opts: GpuOptions,
+    mut opts: GpuOptions,
 ) -> Option<(RunOutput, GpuStepper)> {
     let _one_at_a_time = GPU_LOCK.lock().unwrap_or_else(|e| e.into_inner());
-    let ctx = gpu_context()?;
+    let ctx = SHARED.get_or_init(gpu_context).clone()?;
+    let counted = opts.counted.is_some();
+    let mut kept = PIPELINES.lock().unwrap_or_else(|e| e.into_inner());
+    if opts.pipelines.is_none() && !counted {
+        opts.pipelines = kept.iter().find(|p| p.layout() == opts.layout).cloned();
+    }
     let mut s = GpuStepper::for_prepared(ctx, prep, opts).expect("GPU set-up");
+    if !counted {
+        let built = s.pipelines();
+        match kept.iter_mut().find(|p| p.layout() == built.layout()) {
+            Some(p) if built.has_workgroup_stage() || !p.has_workgroup_stage() => *p = built,
+            Some(_) => {}
+            None => kept.push(built),
+        }
+    }
+    drop(kept);
     let opts = RunOptions {
         capture,
         ..RunOptions::default()
