@@ -82,18 +82,24 @@ pub struct Args {
     pub format: Format,
 }
 
-/// The spec of the bench ensemble: `instances` wind speeds over 5–24 m/s, `steps` steps.
-fn bench_spec(args: &Args, steps: u64, dt: f64) -> Result<Spec> {
-    let speeds: Vec<String> = (0..args.instances)
+/// `n` hub-height wind speeds (m/s) spread evenly over 5–24 m/s (12 m/s for one), as spec
+/// text.
+pub fn spread_speeds(n: usize) -> Vec<String> {
+    (0..n)
         .map(|i| {
-            let f = if args.instances > 1 {
-                i as f64 / (args.instances - 1) as f64
+            let f = if n > 1 {
+                i as f64 / (n - 1) as f64
             } else {
                 0.5
             };
             format!("{:.6}", 5.0 + 19.0 * f)
         })
-        .collect();
+        .collect()
+}
+
+/// The spec of the bench ensemble: `instances` wind speeds over 5–24 m/s, `steps` steps.
+fn bench_spec(args: &Args, steps: u64, dt: f64) -> Result<Spec> {
+    let speeds = spread_speeds(args.instances);
     let mut text = format!(
         "name = \"bench\"\nturbine = {:?}\nwind_speeds = [{}]\nduration_s = {}\ntransient_s = 0.0\ndt_s = {dt}\ndecimation = 4\n",
         args.turbine,

@@ -39,16 +39,7 @@ const AIM_CASE_S: f64 = 600.0;
 /// The ensemble of a suite run: `n` wind speeds over 5–24 m/s, `steps` steps, steady or in
 /// class-B turbulence (a 9 × 9 grid, as the parity tests).
 fn suite_spec(n: usize, steps: u64, turbulent: bool) -> Result<Spec> {
-    let speeds: Vec<String> = (0..n)
-        .map(|i| {
-            let f = if n > 1 {
-                i as f64 / (n - 1) as f64
-            } else {
-                0.5
-            };
-            format!("{:.6}", 5.0 + 19.0 * f)
-        })
-        .collect();
+    let speeds = super::bench::spread_speeds(n);
     let mut text = format!(
         "name = \"suite\"\nwind_speeds = [{}]\nduration_s = {}\ntransient_s = 0.0\ndt_s = {DT}\ndecimation = 4\n",
         speeds.join(", "),
