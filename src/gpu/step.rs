@@ -63,6 +63,9 @@ pub struct GpuOptions {
 #[derive(Clone, Debug)]
 pub struct Pipelines {
     layout: Layout,
+    /// Whether they are the instrumented module's (their bind group layout has binding 10);
+    /// such pipelines are never reused.
+    counted: bool,
     bind_layout: wgpu::BindGroupLayout,
     per_instance: wgpu::ComputePipeline,
     per_workgroup: Option<wgpu::ComputePipeline>,
@@ -291,6 +294,7 @@ impl GpuStepper {
         let reuse = opts.pipelines.as_ref().filter(|p| {
             p.layout == opts.layout
                 && !counted
+                && !p.counted
                 && (mapping == Mapping::PerInstance || p.per_workgroup.is_some())
         });
         let built = ctx.scoped("pipeline creation", || {
@@ -588,6 +592,7 @@ impl GpuStepper {
     pub fn pipelines(&self) -> Pipelines {
         Pipelines {
             layout: self.layout,
+            counted: self.chunks.iter().any(|c| c.counters.is_some()),
             bind_layout: self.bind_layout.clone(),
             per_instance: self.per_instance.clone(),
             per_workgroup: self.per_workgroup.clone(),
