@@ -14,6 +14,7 @@ pub mod gpu;
 pub mod io;
 pub mod kernel;
 pub mod model;
+pub mod report;
 pub mod structure;
 pub mod turbine;
 pub mod wind;

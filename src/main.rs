@@ -40,6 +40,9 @@ enum Command {
     Steady(cli::simulate::SteadyArgs),
     /// An OpenFAST model (`.fst`) as gale's turbine files (`turbine.toml` and tables).
     Import(cli::import::Args),
+    /// An HTML page of one or more runs' results: DEL against wind speed, damage shares,
+    /// operating curves, time series and spectra (SVG and PNG figures, no network needed).
+    Report(cli::report::Args),
     /// Throughput of the stepper: instance-steps and simulated seconds per wall-clock second.
     Bench(cli::bench::Args),
     /// Internal: runs one controller library for `[controller] isolation = "process"`,
@@ -96,6 +99,7 @@ fn main() -> Result<()> {
         Command::Aeromap(args) => cli::aeromap::run(&args),
         Command::Simulate(args) => cli::simulate::simulate(&args),
         Command::Steady(args) => cli::simulate::steady(&args),
+        Command::Report(args) => cli::report::run(&args),
         Command::Bench(args) => cli::bench::run_bench(&args),
         Command::Import(args) => cli::import::run(&args),
         Command::ControllerWorker {

@@ -6,6 +6,7 @@ pub mod convergence;
 pub mod fatigue;
 pub mod import;
 pub mod modes;
+pub mod report;
 pub mod run;
 pub mod simulate;
 pub mod suite;

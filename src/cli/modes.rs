@@ -100,20 +100,7 @@ pub fn run(args: &Args) -> Result<()> {
 
 /// `gale modes --coupled`: the parked coupled turbine's natural modes.
 fn coupled(turbine: &Turbine, args: &Args) -> Result<()> {
-    use gale::model::{StepSettings, StructureSettings, build, linear};
-    let structure = StructureSettings {
-        gen_locked: true,
-        tower_torsion: !args.no_tower_torsion,
-        ..StructureSettings::default()
-    };
-    let m = build(
-        turbine,
-        &StepSettings {
-            structure,
-            ..StepSettings::default()
-        },
-    )?;
-    let rows: Vec<ModeRow> = linear::natural_modes(&m, 0.0, 0.0, 0.0)
+    let rows: Vec<ModeRow> = gale::model::linear::parked_modes(turbine, !args.no_tower_torsion)?
         .into_iter()
         .enumerate()
         .map(|(i, n)| ModeRow {

@@ -179,6 +179,7 @@ fn run_dlc_table(args: &Args, spec: &Spec, origin: &str) -> Result<()> {
             args.out.display(),
             s.dlcs.len()
         );
+        report_pointer(&args.out);
     }
     let failed: Vec<String> = s
         .dlcs
@@ -329,9 +330,19 @@ pub fn run(args: &Args) -> Result<()> {
             s.wall_s,
             s.sim_s_per_wall_s
         );
+        report_pointer(&args.out);
     }
     final_line(s, &args.out);
     Ok(())
+}
+
+/// The last line on standard error after a run: how to look at it.
+fn report_pointer(out: &std::path::Path) {
+    eprintln!(
+        "gale: plots of these results: gale report {} (writes {})",
+        out.display(),
+        out.join("report.html").display()
+    );
 }
 
 /// Runs `gale merge`.

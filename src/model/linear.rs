@@ -148,3 +148,37 @@ pub fn natural_modes(m: &ModelData, azimuth: f32, pitch: f32, omega: f32) -> Vec
     out.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
     out
 }
+
+/// The parked coupled turbine of `gale modes --coupled`: generator locked, the default modal
+/// tower, drivetrain and blades, with the tower's torsion modes where `tower_torsion` is set.
+pub fn parked_model(
+    turbine: &crate::turbine::Turbine,
+    tower_torsion: bool,
+) -> Result<ModelData, super::ModelError> {
+    use super::{StepSettings, StructureSettings, build};
+    let structure = StructureSettings {
+        gen_locked: true,
+        tower_torsion,
+        ..StructureSettings::default()
+    };
+    build(
+        turbine,
+        &StepSettings {
+            structure,
+            ..StepSettings::default()
+        },
+    )
+}
+
+/// The natural modes of [`parked_model`] at azimuth 0 and pitch 0, at rest.
+pub fn parked_modes(
+    turbine: &crate::turbine::Turbine,
+    tower_torsion: bool,
+) -> Result<Vec<NaturalMode>, super::ModelError> {
+    Ok(natural_modes(
+        &parked_model(turbine, tower_torsion)?,
+        0.0,
+        0.0,
+        0.0,
+    ))
+}
