@@ -158,7 +158,8 @@ fn compare(args: &Args, model: &gale::model::ModelData, path: &std::path::Path) 
     Ok(())
 }
 
-fn range(s: &str, what: &str) -> Result<Vec<f64>> {
+/// `start:stop:step` (stop included) as its values, or an error naming the option `what`.
+pub fn range(s: &str, what: &str) -> Result<Vec<f64>> {
     let parts: Vec<f64> = s
         .split(':')
         .map(|p| p.trim().parse::<f64>())

@@ -2,6 +2,7 @@
 
 pub mod aeromap;
 pub mod bench;
+pub mod campbell;
 pub mod convergence;
 pub mod fatigue;
 pub mod import;

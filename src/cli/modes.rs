@@ -27,9 +27,18 @@ pub struct Args {
     /// Modes per component.
     #[arg(long, default_value_t = 6)]
     pub modes: usize,
-    /// Also list the blade's modes at this rotor speed (rpm), with centrifugal stiffening.
+    /// Also list the blade's modes at this rotor speed (rpm), with centrifugal stiffening;
+    /// with `--campbell`, the rotor speeds as start:stop:step (rpm, default 0:14:0.5).
     #[arg(long)]
-    pub rpm: Option<f64>,
+    pub rpm: Option<String>,
+    /// The Campbell diagram: the coupled turbine's modes against rotor speed, in multi-blade
+    /// coordinates (forward and backward whirl), generator held, no aerodynamics.
+    #[arg(long)]
+    pub campbell: bool,
+    /// With `--campbell`: write `campbell.csv` and the plot `campbell.svg` / `campbell.png`
+    /// (with 1P, 3P and 6P and the operating range) in this directory.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
     /// List the natural modes of the coupled turbine instead (parked: generator locked,
     /// azimuth 0, pitch 0; modal tower, drivetrain and modal blades as the kernels step them).
     #[arg(long)]
@@ -46,7 +55,8 @@ pub struct Args {
     pub write: Option<PathBuf>,
 }
 
-fn csv(rows: &[ModeRow]) -> Result<Vec<u8>> {
+/// The rows as CSV.
+pub fn csv(rows: &[ModeRow]) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows {
         w.serialize(r)?;
@@ -56,18 +66,34 @@ fn csv(rows: &[ModeRow]) -> Result<Vec<u8>> {
 
 /// Runs the command.
 pub fn run(args: &Args) -> Result<()> {
-    if let Some(rpm) = args.rpm {
-        anyhow::ensure!(
-            rpm.is_finite() && rpm >= 0.0,
-            "--rpm: expected a rotor speed >= 0 rpm, found {rpm}"
-        );
-    }
     anyhow::ensure!(args.modes >= 1, "--modes: expected at least 1");
+    if args.campbell {
+        let turbine = Turbine::load(&args.turbine)?;
+        return super::campbell::run(&turbine, args);
+    }
+    anyhow::ensure!(
+        args.out.is_none(),
+        "--out: only with --campbell (use --write for the modal data)"
+    );
+    let rpm = match &args.rpm {
+        Some(s) => {
+            let rpm: f64 = s
+                .trim()
+                .parse()
+                .with_context(|| format!("--rpm: expected a rotor speed in rpm, found `{s}`"))?;
+            anyhow::ensure!(
+                rpm.is_finite() && rpm >= 0.0,
+                "--rpm: expected a rotor speed >= 0 rpm, found {rpm}"
+            );
+            Some(rpm)
+        }
+        None => None,
+    };
     let turbine = Turbine::load(&args.turbine)?;
     if args.coupled {
         return coupled(&turbine, args);
     }
-    let (rows, file) = modes(&turbine, args.modes, args.rpm)?;
+    let (rows, file) = modes(&turbine, args.modes, rpm)?;
     match args.format {
         Format::Csv => {
             use std::io::Write;

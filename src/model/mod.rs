@@ -7,6 +7,7 @@
 //! instance starts from.
 
 pub mod blade;
+pub mod campbell;
 pub mod channels;
 pub mod fem_tower;
 mod initial;

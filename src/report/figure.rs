@@ -20,6 +20,9 @@ pub enum Mark {
     ThinLine,
     /// One dot per point.
     Points,
+    /// A thin grey guide line (1P, 3P …) labelled with its name at its end, not in the
+    /// legend.
+    Guide,
     /// A bar from zero to each point, `width` wide in x units.
     Bars {
         /// Bar width (x units) times 1000, so that the mark stays `Eq`.
@@ -66,6 +69,8 @@ pub struct Figure {
     pub series: Vec<Series>,
     /// Vertical markers.
     pub markers: Vec<Marker>,
+    /// A shaded x interval with its legend text (the operating range of a Campbell diagram).
+    pub band: Option<(f64, f64, String)>,
     /// Names of the x axis's categories (bars): category i sits at x = i. Empty for a
     /// numeric x axis.
     pub categories: Vec<String>,
@@ -74,10 +79,10 @@ pub struct Figure {
 }
 
 /// Width and height of every figure (px).
-pub const SIZE: (u32, u32) = (760, 420);
+pub const SIZE: (u32, u32) = (900, 440);
 
-/// The palette (colour-blind-safe, Okabe and Ito).
-const PALETTE: [RGBColor; 8] = [
+/// The palette: Okabe and Ito's colour-blind-safe eight, then four more.
+const PALETTE: [RGBColor; 12] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
@@ -86,6 +91,10 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(86, 180, 233),
     RGBColor(0, 0, 0),
     RGBColor(240, 228, 66),
+    RGBColor(136, 34, 85),
+    RGBColor(68, 170, 153),
+    RGBColor(153, 153, 51),
+    RGBColor(102, 17, 0),
 ];
 
 /// The palette's colour `i` (wrapping).
@@ -119,6 +128,7 @@ impl Figure {
             log_y: false,
             series: Vec::new(),
             markers: Vec::new(),
+            band: None,
             categories: Vec::new(),
             caption: String::new(),
         }
@@ -145,7 +155,11 @@ impl Figure {
             }
         }
         for m in &self.markers {
-            s.push_str(&format!("{},{:e},\n", csv_field(&format!("marker:{}", m.label)), m.x));
+            s.push_str(&format!(
+                "{},{:e},\n",
+                csv_field(&format!("marker:{}", m.label)),
+                m.x
+            ));
         }
         s
     }
@@ -154,13 +168,21 @@ impl Figure {
         if !self.categories.is_empty() {
             return -0.5..self.categories.len() as f64 - 0.5;
         }
-        let xs = self.points().map(|p| p.0).chain(self.markers.iter().map(|m| m.x));
+        let xs = self
+            .points()
+            .map(|p| p.0)
+            .chain(self.markers.iter().map(|m| m.x));
         padded(xs, false)
     }
 
     fn y_range(&self) -> Range<f64> {
         let mut ys: Vec<f64> = self.points().map(|p| p.1).collect();
-        if !self.log_y && self.series.iter().any(|s| matches!(s.mark, Mark::Bars { .. })) {
+        if !self.log_y
+            && self
+                .series
+                .iter()
+                .any(|s| matches!(s.mark, Mark::Bars { .. }))
+        {
             ys.push(0.0);
         }
         padded(ys.into_iter(), self.log_y)
@@ -210,14 +232,38 @@ impl Figure {
         Ok(svg)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>) -> Result<(), String> {
+    /// The legend's entries: `(name, colour, mark)`, the band's first.
+    fn legend_entries(&self) -> Vec<(String, RGBColor, Option<Mark>)> {
+        let mut out = Vec::new();
+        if let Some((_, _, name)) = &self.band {
+            out.push((name.clone(), BAND, None));
+        }
+        for s in &self.series {
+            if !s.name.is_empty()
+                && s.mark != Mark::Guide
+                && s.points.iter().any(|p| self.drawable(*p))
+            {
+                out.push((s.name.clone(), colour(s.colour), Some(s.mark)));
+            }
+        }
+        out
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<(), String> {
         root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let entries = self.legend_entries();
+        // The legend sits in a panel right of the plot, never over the data.
+        let (plot, panel) = root.split_horizontally(SIZE.0 - LEGEND_W);
+        draw_legend(&panel, &entries).map_err(|e| e.to_string())?;
         let xr = self.x_range();
         let yr = self.y_range();
         if self.log_y {
-            self.chart(root, xr, yr.clone().log_scale(), yr)
+            self.chart(&plot, xr, yr.clone().log_scale(), yr)
         } else {
-            self.chart(root, xr, yr.clone(), yr)
+            self.chart(&plot, xr, yr.clone(), yr)
         }
     }
 
@@ -239,7 +285,7 @@ impl Figure {
             .margin(12)
             .x_label_area_size(42)
             .y_label_area_size(78)
-            .build_cartesian_2d::<Range<f64>, Y>(xr, y_coord)
+            .build_cartesian_2d::<Range<f64>, Y>(xr.clone(), y_coord)
             .map_err(err)?;
         let cats = &self.categories;
         let category = |x: &f64| {
@@ -262,7 +308,15 @@ impl Figure {
             mesh.x_labels(cats.len()).x_label_formatter(&category);
         }
         mesh.draw().map_err(err)?;
-        let mut legend = false;
+        if let Some((x0, x1, _)) = &self.band {
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(*x0, yr.start), (*x1, yr.end)],
+                    BAND.filled(),
+                )))
+                .map_err(err)?;
+        }
+        let grey = RGBColor(110, 110, 110);
         for s in &self.series {
             let c = colour(s.colour);
             let pts: Vec<(f64, f64)> = s
@@ -271,52 +325,50 @@ impl Figure {
                 .copied()
                 .filter(|p| self.drawable(*p))
                 .collect();
-            if pts.is_empty() {
+            let Some(last) = pts.last().copied() else {
                 continue;
-            }
-            let anno = match s.mark {
-                Mark::Line => chart
-                    .draw_series(LineSeries::new(pts, c.stroke_width(2)))
-                    .map_err(err)?,
-                Mark::ThinLine => chart
-                    .draw_series(LineSeries::new(pts, c.mix(0.6).stroke_width(1)))
-                    .map_err(err)?,
-                Mark::Points => chart
-                    .draw_series(
-                        pts.into_iter()
-                            .map(|p| Circle::new(p, 3, c.mix(0.75).filled())),
-                    )
-                    .map_err(err)?,
+            };
+            match s.mark {
+                Mark::Line => {
+                    chart
+                        .draw_series(LineSeries::new(pts, c.stroke_width(2)))
+                        .map_err(err)?;
+                }
+                Mark::ThinLine => {
+                    chart
+                        .draw_series(LineSeries::new(pts, c.mix(0.6).stroke_width(1)))
+                        .map_err(err)?;
+                }
+                Mark::Guide => {
+                    chart
+                        .draw_series(LineSeries::new(pts, grey.stroke_width(1)))
+                        .map_err(err)?;
+                    chart
+                        .draw_series(std::iter::once(Text::new(
+                            s.name.clone(),
+                            last,
+                            ("sans-serif", 12).into_font().color(&grey),
+                        )))
+                        .map_err(err)?;
+                }
+                Mark::Points => {
+                    chart
+                        .draw_series(
+                            pts.into_iter()
+                                .map(|p| Circle::new(p, 3, c.mix(0.8).filled())),
+                        )
+                        .map_err(err)?;
+                }
                 Mark::Bars { width_milli } => {
                     let w = width_milli as f64 / 1000.0;
                     chart
                         .draw_series(pts.into_iter().map(|(x, y)| {
                             Rectangle::new([(x - w / 2.0, 0.0), (x + w / 2.0, y)], c.filled())
                         }))
-                        .map_err(err)?
-                }
-            };
-            if !s.name.is_empty() {
-                legend = true;
-                let anno = anno.label(s.name.as_str());
-                match s.mark {
-                    Mark::Points => {
-                        anno.legend(move |(x, y)| Circle::new((x + 7, y), 3, c.filled()));
-                    }
-                    Mark::Bars { .. } => {
-                        anno.legend(move |(x, y)| {
-                            Rectangle::new([(x, y - 4), (x + 14, y + 4)], c.filled())
-                        });
-                    }
-                    Mark::Line | Mark::ThinLine => {
-                        anno.legend(move |(x, y)| {
-                            PathElement::new([(x, y), (x + 14, y)], c.stroke_width(2))
-                        });
-                    }
+                        .map_err(err)?;
                 }
             }
         }
-        let grey = RGBColor(120, 120, 120);
         let mut markers: Vec<&Marker> = self.markers.iter().collect();
         markers.sort_by(|a, b| a.x.total_cmp(&b.x));
         for (i, m) in markers.into_iter().enumerate() {
@@ -342,18 +394,38 @@ impl Figure {
                 )))
                 .map_err(err)?;
         }
-        if legend {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(200, 200, 200))
-                .label_font(("sans-serif", 12))
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
-                .map_err(err)?;
-        }
         Ok(())
     }
+}
+
+/// Width of the legend panel right of every plot (px).
+pub const LEGEND_W: u32 = 190;
+/// The shade of a band.
+const BAND: RGBColor = RGBColor(222, 230, 240);
+
+/// Draws the legend `entries` down the panel, one row each.
+fn draw_legend<DB: DrawingBackend>(
+    panel: &DrawingArea<DB, plotters::coord::Shift>,
+    entries: &[(String, RGBColor, Option<Mark>)],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let font = ("sans-serif", 12).into_font().color(&BLACK);
+    for (i, (name, c, mark)) in entries.iter().enumerate() {
+        let y = 44 + 18 * i as i32;
+        if y > SIZE.1 as i32 - 12 {
+            break;
+        }
+        match mark {
+            Some(Mark::Points) => panel.draw(&Circle::new((12, y), 4, c.filled()))?,
+            Some(Mark::Line) | Some(Mark::ThinLine) | Some(Mark::Guide) => {
+                panel.draw(&PathElement::new([(4, y), (20, y)], c.stroke_width(2)))?
+            }
+            _ => panel.draw(&Rectangle::new([(4, y - 5), (20, y + 5)], c.filled()))?,
+        }
+        // Long names are cut to the panel's width.
+        let text: String = name.chars().take(26).collect();
+        panel.draw(&Text::new(text, (26, y - 7), font.clone()))?;
+    }
+    Ok(())
 }
 
 /// A padded axis range over `values` (finite ones; positive ones on a log axis).

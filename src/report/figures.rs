@@ -2,7 +2,7 @@
 //! (`cases.csv` and `bins.csv`), damage shares (`lifetime.csv`), operating curves
 //! (`bins.csv`), time series and their spectra (`timeseries/<case>.csv`).
 
-use super::figure::{Figure, Marker, Mark, Series};
+use super::figure::{Figure, Mark, Marker, Series};
 use super::run::{RunData, RunError, Table};
 use super::spectrum::welch;
 
@@ -75,8 +75,7 @@ pub fn bin_column(bins: Option<&Table>, channel: &str, stat: &str) -> Vec<(f64, 
     let Some(t) = bins else {
         return Vec::new();
     };
-    let (Some(ws), Some(ch), Some(v)) = (t.col("wind_speed"), t.col("channel"), t.col(stat))
-    else {
+    let (Some(ws), Some(ch), Some(v)) = (t.col("wind_speed"), t.col("channel"), t.col(stat)) else {
         return Vec::new();
     };
     (0..t.rows.len())
@@ -281,7 +280,12 @@ pub fn time_series(
             name: s.label.to_string(),
             mark: Mark::Line,
             colour: s.colour,
-            points: ts.time.iter().copied().zip(ts.values[k].iter().copied()).collect(),
+            points: ts
+                .time
+                .iter()
+                .copied()
+                .zip(ts.values[k].iter().copied())
+                .collect(),
         });
     }
     f.caption = format!("{channel} of case {case} (timeseries/{case}.csv).");

@@ -149,7 +149,11 @@ pub fn sections(runs: &[RunData], notes: &mut Vec<String>) -> Vec<Section> {
         .as_ref()
         .and_then(|t| {
             let c = t.col("channel")?;
-            Some((0..t.rows.len()).map(|r| t.text(r, c).to_string()).collect())
+            Some(
+                (0..t.rows.len())
+                    .map(|r| t.text(r, c).to_string())
+                    .collect(),
+            )
         })
         .unwrap_or_default();
     for ch in &lifetime_channels {
@@ -180,8 +184,7 @@ pub fn sections(runs: &[RunData], notes: &mut Vec<String>) -> Vec<Section> {
     }
     out.push(Section {
         title: "Where the damage comes from".into(),
-        intro: "Each bar is one bin's (or DLC's) share of the lifetime damage of a channel."
-            .into(),
+        intro: "Each bar is one bin's (or DLC's) share of the lifetime damage of a channel.".into(),
         figures: shares,
     });
     out.push(Section {

@@ -206,15 +206,13 @@ pub fn changes(runs: &[RunData]) -> Vec<(String, String, f64, Vec<f64>)> {
             let ch: Vec<f64> = others
                 .iter()
                 .map(|rows| {
-                    rows.iter()
-                        .find(|r| r.0 == c)
-                        .map_or(f64::NAN, |r| {
-                            if d0 != 0.0 {
-                                100.0 * (r.3 / d0 - 1.0)
-                            } else {
-                                f64::NAN
-                            }
-                        })
+                    rows.iter().find(|r| r.0 == c).map_or(f64::NAN, |r| {
+                        if d0 != 0.0 {
+                            100.0 * (r.3 / d0 - 1.0)
+                        } else {
+                            f64::NAN
+                        }
+                    })
                 })
                 .collect();
             (c, u, d0, ch)
@@ -299,7 +297,11 @@ pub fn html(
         h.push_str(&change_table(runs));
     }
     for (s, list) in sections.iter().zip(svgs) {
-        h.push_str(&format!("<h2>{}</h2><p>{}</p>\n", esc(&s.title), esc(&s.intro)));
+        h.push_str(&format!(
+            "<h2>{}</h2><p>{}</p>\n",
+            esc(&s.title),
+            esc(&s.intro)
+        ));
         if s.figures.is_empty() {
             h.push_str("<p>(nothing to show)</p>");
         }
