@@ -8,7 +8,7 @@ use anyhow::{Context, Result, bail};
 
 use gale::backend::{BackendArgs, make_stepper_on};
 use gale::ensemble::spec::TimeseriesFormat;
-use gale::ensemble::{RunOptions, RunOutput, Spec, prepare, run};
+use gale::ensemble::{RunOptions, RunOutput, Spec, prepare, run_observed};
 use gale::io::write_atomic;
 use gale::model::channels::CHANNELS;
 
@@ -62,6 +62,13 @@ pub struct SimulateArgs {
     /// Run even beyond the pre-flight's sanity bounds or the free disk (docs/run.md).
     #[arg(long)]
     pub force: bool,
+    /// Also write the deflected tower and blades over the written time as VTK PolyData
+    /// (`gale.<n>.vtp`) with a time index `gale.pvd` in this directory, for ParaView.
+    #[arg(long)]
+    pub vtk: Option<PathBuf>,
+    /// Frames per simulated second of `--vtk` (Hz); rounded to whole output samples.
+    #[arg(long, default_value_t = 10.0)]
+    pub vtk_fps: f64,
 }
 
 /// Arguments of `gale steady`.
@@ -91,7 +98,18 @@ fn toml_str(s: &str) -> String {
     format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
 }
 
-fn execute(spec: &Spec, backend: &BackendArgs, capture: bool) -> Result<RunOutput> {
+/// Where and how often `gale simulate --vtk` writes frames.
+struct VtkOptions<'a> {
+    dir: &'a std::path::Path,
+    fps: f64,
+}
+
+fn execute(
+    spec: &Spec,
+    backend: &BackendArgs,
+    capture: bool,
+    vtk: Option<VtkOptions>,
+) -> Result<RunOutput> {
     let prep = prepare(spec, "<command line>")?;
     let mut note = |m: &str| eprintln!("gale: {m}");
     let mut stepper = make_stepper_on(
@@ -103,11 +121,36 @@ fn execute(spec: &Spec, backend: &BackendArgs, capture: bool) -> Result<RunOutpu
     )?;
     let total = prep.cases.len();
     let mut last = std::time::Instant::now();
-    let out = run(
+    let dec = spec.decimation as u64;
+    let every = vtk.as_ref().map_or(0, |v| {
+        let samples = (1.0 / (v.fps * spec.dt_s * dec as f64)).round().max(1.0) as u64;
+        samples * dec
+    });
+    let mut writer = match &vtk {
+        Some(v) => Some(
+            gale::io::vtk::VtkWriter::new(v.dir, "gale")
+                .with_context(|| format!("--vtk {}", v.dir.display()))?,
+        ),
+        None => None,
+    };
+    let mut vtk_error: Option<std::io::Error> = None;
+    let transient = spec.transient_steps();
+    let model = prep.model.clone();
+    let mut observe = |step: u64, states: &[gale::kernel::types::InstanceState]| {
+        if let (Some(w), Some(s)) = (writer.as_mut(), states.first())
+            && step >= transient
+            && vtk_error.is_none()
+            && let Err(e) = w.write(step as f64 * spec.dt_s, &gale::io::vtk::frame(&model, s))
+        {
+            vtk_error = Some(e);
+        }
+    };
+    let out = run_observed(
         &prep,
         stepper.as_mut(),
         RunOptions {
             capture,
+            states_every: every,
             ..RunOptions::default()
         },
         &mut |p| {
@@ -120,7 +163,21 @@ fn execute(spec: &Spec, backend: &BackendArgs, capture: bool) -> Result<RunOutpu
                 );
             }
         },
+        &mut observe,
     )?;
+    if let Some(e) = vtk_error {
+        bail!("--vtk: writing a frame: {e}");
+    }
+    if let (Some(w), Some(v)) = (writer, &vtk) {
+        let (pvd, n) = w
+            .finish()
+            .with_context(|| format!("--vtk {}", v.dir.display()))?;
+        eprintln!(
+            "gale: wrote {n} VTK frames ({:.3} s apart) and their index {} (open it in ParaView)",
+            every as f64 * spec.dt_s,
+            pvd.display()
+        );
+    }
     for r in &out.results {
         if r.status.as_str() != "ok" {
             eprintln!("gale: case {} {}", r.case.id, r.status.as_str());
@@ -184,7 +241,18 @@ pub fn simulate(args: &SimulateArgs) -> Result<()> {
             .unwrap_or(std::path::Path::new("."));
         super::run::check_resources(&written, &cases, 0, 1, dir, args.force, true)?;
     }
-    let out = execute(&spec, &args.backend, true)?;
+    let vtk = args.vtk.as_deref().map(|dir| VtkOptions {
+        dir,
+        fps: args.vtk_fps,
+    });
+    if vtk.is_some() {
+        anyhow::ensure!(
+            args.vtk_fps.is_finite() && args.vtk_fps > 0.0,
+            "--vtk-fps: expected frames per second > 0, found {}",
+            args.vtk_fps
+        );
+    }
+    let out = execute(&spec, &args.backend, true, vtk)?;
     let samples = &out.timeseries.as_ref().context("no time series captured")?[0];
     let n = CHANNELS.len();
     let (time, rows) = gale::ensemble::sweep::sample_table(&spec, samples);
@@ -226,7 +294,7 @@ pub fn steady(args: &SteadyArgs) -> Result<()> {
         args.settle
     );
     let spec = Spec::parse(&text, "<gale steady>")?;
-    let out = execute(&spec, &args.backend, false)?;
+    let out = execute(&spec, &args.backend, false, None)?;
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["wind_speed".to_string()];
     header.extend(CHANNELS.iter().map(|c| c.name.to_string()));

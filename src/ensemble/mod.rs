@@ -19,6 +19,6 @@ pub use cpu::CpuStepper;
 pub use record::{CaseRecord, ChannelRecord};
 pub use runner::{
     CaseResult, CaseStatus, ChannelResult, Prepared, Progress, RunError, RunOptions, RunOutput,
-    Stepper, prepare, run,
+    Stepper, prepare, run, run_observed,
 };
 pub use spec::Spec;

@@ -580,6 +580,10 @@ pub struct RunOptions {
     /// Bytes of spectra the turbulence generator holds at once (`wind::generate_spilled`);
     /// 0 for its default, `wind::field::BLOCK_BYTES`.
     pub field_block_bytes: usize,
+    /// Hand every instance's state to [`run_observed`]'s observer every this many steps
+    /// (a multiple of the decimation), 0 for never. Dispatches then end on these steps and
+    /// none is queued ahead.
+    pub states_every: u64,
 }
 
 struct ChannelAcc {
@@ -595,7 +599,26 @@ pub fn run(
     opts: RunOptions,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<RunOutput, RunError> {
+    run_observed(prep, stepper, opts, progress, &mut |_, _| {})
+}
+
+/// [`run`], handing the instances' states and the steps done to `observe` every
+/// `opts.states_every` steps (and once at step 0), for pictures of the motion.
+pub fn run_observed(
+    prep: &Prepared,
+    stepper: &mut dyn Stepper,
+    opts: RunOptions,
+    progress: &mut dyn FnMut(Progress),
+    observe: &mut dyn FnMut(u64, &[InstanceState]),
+) -> Result<RunOutput, RunError> {
     let p = &prep.model.params;
+    let every = opts.states_every;
+    if every > 0 && every % p.decimation as u64 != 0 {
+        return Err(RunError::Incomplete(format!(
+            "states every {every} steps: not a multiple of the decimation {}",
+            p.decimation
+        )));
+    }
     let n = prep.cases.len();
     let per = p.chunk_samples as usize * N_CHANNELS;
     let chunk_steps = p.chunk_samples as u64 * p.decimation as u64;
@@ -635,7 +658,10 @@ pub fn run(
     let mut wind_buf: Vec<f32> = Vec::new();
     let mut non_finite = vec![false; n];
     let start = Instant::now();
-    let depth = stepper.depth().max(1);
+    let depth = if every > 0 { 1 } else { stepper.depth().max(1) };
+    if every > 0 {
+        observe(0, &stepper.states()?);
+    }
     // Submitted chunks not yet collected, oldest first: (records, steps).
     let mut pending = std::collections::VecDeque::new();
     let mut submitted = 0u64;
@@ -645,7 +671,10 @@ pub fn run(
         while pending.len() < depth && submitted < total {
             let record = submitted >= transient;
             let end = if record { total } else { transient };
-            let steps = (end - submitted).min(chunk_steps);
+            let mut steps = (end - submitted).min(chunk_steps);
+            if every > 0 {
+                steps = steps.min(every - submitted % every);
+            }
             let mut d = Dispatch {
                 step0: submitted as u32,
                 n_steps: steps as u32,
@@ -696,6 +725,9 @@ pub fn run(
             }
         }
         done += steps;
+        if every > 0 && done % every == 0 {
+            observe(done, &stepper.states()?);
+        }
         progress(Progress {
             steps_done: done,
             steps_total: total,

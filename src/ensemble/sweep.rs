@@ -438,7 +438,9 @@ fn turbulence_note(spec: &Spec) -> String {
 }
 
 /// A case's captured samples (`[sample][channel]`, flat) as time stamps (s) and rows of every
-/// channel, the form the time-series writers take.
+/// channel, the form the time-series writers take. Sample k holds the state at the start of
+/// step transient + k · decimation, so it is stamped with that step's time, as OpenFAST
+/// stamps its outputs (the first at the end of the transient).
 pub fn sample_table(spec: &Spec, samples: &[f32]) -> (Vec<f64>, Vec<Vec<f64>>) {
     let dt = spec.dt_s * spec.decimation as f64;
     let t0 = spec.transient_steps() as f64 * spec.dt_s;
@@ -446,7 +448,7 @@ pub fn sample_table(spec: &Spec, samples: &[f32]) -> (Vec<f64>, Vec<Vec<f64>>) {
         .chunks(CHANNELS.len())
         .map(|r| r.iter().map(|v| *v as f64).collect())
         .collect();
-    let time = (0..rows.len()).map(|k| t0 + (k + 1) as f64 * dt).collect();
+    let time = (0..rows.len()).map(|k| t0 + k as f64 * dt).collect();
     (time, rows)
 }
 

@@ -1,5 +1,6 @@
 //! Inputs and outputs: `cases.csv`, `summary.json` (written atomically), time-series
-//! readers for post-processing (CSV, OpenFAST `.out` and `.outb`) and OpenFAST's writers.
+//! readers for post-processing (CSV, OpenFAST `.out` and `.outb`), OpenFAST's writers and
+//! ParaView's VTK files.
 
 pub mod atomic;
 pub mod cases_csv;
@@ -8,5 +9,6 @@ pub mod openfast;
 pub mod results;
 pub mod summary;
 pub mod timeseries;
+pub mod vtk;
 
 pub use atomic::write_atomic;

@@ -31,6 +31,17 @@ pub const KEY: [&str; 6] = [
 ];
 /// The channels whose damage shares are drawn side by side (where the run has them).
 pub const SHARES: [&str; 4] = ["RootMyc1", "RootMxc1", "TwrBsMyt", "LSShftTq"];
+/// The channels whose DEL figures come first, in this order.
+pub const LOADS_FIRST: [&str; 8] = [
+    "RootMyc1",
+    "RootMxc1",
+    "RootMyb1",
+    "TwrBsMyt",
+    "TwrBsMxt",
+    "YawBrMyp",
+    "LSShftTq",
+    "RotThrust",
+];
 /// Channels that get no DEL figure: a DEL of the azimuth's sawtooth means nothing.
 pub const NO_DEL: [&str; 1] = ["Azimuth"];
 

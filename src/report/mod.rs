@@ -156,7 +156,17 @@ pub fn sections(runs: &[RunData], notes: &mut Vec<String>) -> Vec<Section> {
             )
         })
         .unwrap_or_default();
-    for ch in &lifetime_channels {
+    // The structural loads first, in the order load engineers read them, then the rest.
+    let mut ordered: Vec<&String> = figures::LOADS_FIRST
+        .iter()
+        .filter_map(|c| lifetime_channels.iter().find(|x| x == c))
+        .collect();
+    ordered.extend(
+        lifetime_channels
+            .iter()
+            .filter(|c| !figures::LOADS_FIRST.contains(&c.as_str())),
+    );
+    for ch in ordered {
         if figures::NO_DEL.contains(&ch.as_str()) {
             continue;
         }

@@ -41,7 +41,14 @@ pub fn lifetime_rows(run: &RunData) -> Vec<LifetimeRow> {
         .map(|r| {
             let mut s: Vec<(String, f64)> = shares
                 .iter()
-                .map(|(i, n)| (n.clone(), t.num(r, *i)))
+                .map(|(i, n)| {
+                    let name = if n.starts_with("DLC") {
+                        n.clone()
+                    } else {
+                        format!("{n} m/s")
+                    };
+                    (name, t.num(r, *i))
+                })
                 .collect();
             s.sort_by(|a, b| b.1.total_cmp(&a.1));
             (
