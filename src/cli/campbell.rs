@@ -63,11 +63,11 @@ pub fn figure(name: &str, rows: &[CampbellMode], range: (f64, f64)) -> Figure {
         range.1,
         format!("operating {:.1}–{:.1} rpm", range.0, range.1),
     ));
-    f.caption = format!(
+    f.caption = String::from(
         "Natural frequencies of the coupled turbine (generator held, no aerodynamics, pitch 0) \
          against rotor speed, blades in multi-blade coordinates: FW/BW the forward and \
          backward whirl of a cyclic blade mode. Lines: 1P, 3P and 6P; shaded: the controller's \
-         rotor-speed range (cut-in to rated generator speed)."
+         rotor-speed range (cut-in to rated generator speed).",
     );
     f
 }

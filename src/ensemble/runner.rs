@@ -613,7 +613,7 @@ pub fn run_observed(
 ) -> Result<RunOutput, RunError> {
     let p = &prep.model.params;
     let every = opts.states_every;
-    if every > 0 && every % p.decimation as u64 != 0 {
+    if every > 0 && !every.is_multiple_of(p.decimation as u64) {
         return Err(RunError::Incomplete(format!(
             "states every {every} steps: not a multiple of the decimation {}",
             p.decimation
@@ -725,7 +725,7 @@ pub fn run_observed(
             }
         }
         done += steps;
-        if every > 0 && done % every == 0 {
+        if every > 0 && done.is_multiple_of(every) {
             observe(done, &stepper.states()?);
         }
         progress(Progress {

@@ -60,9 +60,12 @@ pub fn slug(s: &str) -> String {
         .collect()
 }
 
+/// Points of a series, `(x, y)`.
+pub type Points = Vec<(f64, f64)>;
+
 /// The ok cases' `(wind speed, <channel>_del)` and the bins' pooled `(wind speed, del)` of
 /// one source.
-pub fn del_points(run: &RunData, channel: &str) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+pub fn del_points(run: &RunData, channel: &str) -> (Points, Points) {
     let mut seeds = Vec::new();
     if let Some(t) = &run.cases
         && let (Some(ws), Some(d), Some(st)) = (

@@ -79,13 +79,16 @@ fn num(v: f64) -> String {
     }
 }
 
+/// A row of the run table: the text of one run.
+type Field = dyn Fn(&RunData) -> String;
+
 fn run_table(runs: &[RunData]) -> String {
     let mut h = String::from("<table><tr><th class=l>field</th>");
     for r in runs {
         h.push_str(&format!("<th class=l>{}</th>", esc(&r.label)));
     }
     h.push_str("</tr>");
-    let rows: [(&str, &dyn Fn(&RunData) -> String); 11] = [
+    let rows: [(&str, &Field); 11] = [
         ("directory", &|r| r.dir.display().to_string()),
         ("gale version", &|r| r.summary_str("gale_version")),
         ("spec", &|r| r.summary_str("spec")),

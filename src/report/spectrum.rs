@@ -53,7 +53,7 @@ pub fn welch(x: &[f64], fs_hz: f64, segment: usize) -> Option<Spectrum> {
         .enumerate()
         .map(|(k, a)| {
             // One-sided: every bin but DC and (for even n) Nyquist holds both signs.
-            let both = k != 0 && !(n % 2 == 0 && k == n / 2);
+            let both = k != 0 && !(n.is_multiple_of(2) && k == n / 2);
             a * scale * if both { 2.0 } else { 1.0 }
         })
         .collect();
