@@ -323,3 +323,85 @@ fn a_directory_without_a_run_is_named() {
         "{err}"
     );
 }
+
+/// A run of a `[[dlc]]` table: each DLC is a series of its own, and the damage shares are
+/// the DLCs' (the top-level lifetime.csv's `share_dlc_*` columns).
+#[test]
+fn a_dlc_table_is_shown_dlc_by_dlc() {
+    let dir = std::env::temp_dir().join(format!("gale-report-dlc-{}", std::process::id()));
+    let spec = dir.with_extension("toml");
+    std::fs::write(
+        &spec,
+        r#"
+name = "report-dlc"
+wind_speeds = "8:12:4"
+seeds = 1
+duration_s = 10.0
+transient_s = 2.0
+dt_s = 0.0125
+decimation = 4
+
+[[dlc]]
+id = "1.2"
+time_share = 0.9
+
+[[dlc]]
+id = "6.4"
+mode = "idling"
+time_share = 0.1
+"#,
+    )
+    .unwrap();
+    let out = gale(
+        &[
+            "run",
+            spec.to_str().unwrap(),
+            "--backend",
+            "cpu",
+            "--quiet",
+            "--out",
+        ]
+        .iter()
+        .copied()
+        .chain([dir.to_str().unwrap()])
+        .collect::<Vec<_>>(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rep = gale(&["report", dir.to_str().unwrap()]);
+    assert!(
+        rep.status.success(),
+        "{}",
+        String::from_utf8_lossy(&rep.stderr)
+    );
+    let f = figure(&dir, "del-RootMyc1");
+    let (h, rows) = read(&dir.join("dlc/1.2/cases.csv"));
+    let d = col(&h, "RootMyc1_del");
+    let ws = col(&h, "wind_speed");
+    let want: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r[ws].parse().unwrap(), r[d].parse().unwrap()))
+        .collect();
+    close(&f["DLC 1.2: seeds"], &want, "DLC 1.2 seeds");
+    assert!(f.contains_key("DLC 6.4: seeds"), "{:?}", f.keys());
+    let shares = figure(&dir, "damage-shares");
+    let (lh, lrows) = read(&dir.join("lifetime.csv"));
+    let row = lrows.iter().find(|r| r[0] == "RootMyc1").unwrap();
+    let want: Vec<f64> = ["share_dlc_1.2", "share_dlc_6.4"]
+        .iter()
+        .map(|c| 100.0 * row[col(&lh, c)].parse::<f64>().unwrap())
+        .collect();
+    let got: Vec<f64> = shares["RootMyc1"].iter().map(|p| p.1).collect();
+    assert_eq!(got.len(), 2);
+    for (g, w) in got.iter().zip(&want) {
+        assert!(
+            (g - w).abs() < 1e-9 * (1.0 + w.abs()),
+            "{got:?} vs {want:?}"
+        );
+    }
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(html.contains("DLC 1.2") && html.contains("by DLC"));
+}

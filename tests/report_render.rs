@@ -77,7 +77,7 @@ fn the_report_renders_its_figures_in_chromium() {
             "--disable-gpu",
             "--hide-scrollbars",
             "--no-first-run",
-            "--window-size=1200,2600",
+            "--window-size=1200,4000",
         ])
         .arg(format!("--user-data-dir={}", profile.display()))
         .arg(format!("--screenshot={}", shot.display()))
@@ -91,7 +91,7 @@ fn the_report_renders_its_figures_in_chromium() {
     );
     let img = image::open(&shot).unwrap().to_rgb8();
     let (w, h) = img.dimensions();
-    assert!(w >= 1000 && h >= 2000, "{w}×{h}");
+    assert!(w >= 1000 && h >= 3000, "{w}×{h}");
     let mut blue = 0usize;
     let mut ink = 0usize;
     for p in img.pixels() {
