@@ -94,28 +94,8 @@ fn run_table(runs: &[RunData]) -> String {
         ("spec", &|r| r.summary_str("spec")),
         ("spec hash", &|r| r.summary_str("spec_hash")),
         ("turbine", &|r| r.turbine().unwrap_or_else(|| "–".into())),
-        ("backend", &|r| {
-            let b = r.summary_str("backend");
-            if b.is_empty() {
-                r.dlcs
-                    .first()
-                    .map(|(_, d)| d.summary_str("backend"))
-                    .unwrap_or_default()
-            } else {
-                b
-            }
-        }),
-        ("device", &|r| {
-            let b = r.summary_str("device");
-            if b.is_empty() {
-                r.dlcs
-                    .first()
-                    .map(|(_, d)| d.summary_str("device"))
-                    .unwrap_or_default()
-            } else {
-                b
-            }
-        }),
+        ("backend", &|r| own_or_first_dlc(r, "backend")),
+        ("device", &|r| own_or_first_dlc(r, "device")),
         ("cases", &|r| {
             let n: u64 = if r.dlcs.is_empty() {
                 r.summary.get("cases").and_then(|v| v.as_u64()).unwrap_or(0)
@@ -143,6 +123,19 @@ fn run_table(runs: &[RunData]) -> String {
     }
     h.push_str("</table>");
     h
+}
+
+/// A text field of `summary.json`, or of the first DLC's for a DLC table's run.
+fn own_or_first_dlc(r: &RunData, key: &str) -> String {
+    let v = r.summary_str(key);
+    if v.is_empty() {
+        r.dlcs
+            .first()
+            .map(|(_, d)| d.summary_str(key))
+            .unwrap_or_default()
+    } else {
+        v
+    }
 }
 
 /// A number of `summary.json`, summed over the DLCs for a DLC table's run.
