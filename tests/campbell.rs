@@ -45,6 +45,11 @@ fn at_rest_it_is_the_parked_eigen_analysis() {
         );
         // Structural damping only: small and positive.
         assert!(a.damping_ratio > 0.0 && a.damping_ratio < 0.05, "{a:?}");
+        // The tower, drivetrain and collective-edge modes carry the parked analysis's names
+        // (its blade modes carry no collective/whirl split).
+        if !b.label.starts_with("flap") && !b.label.starts_with("edge") {
+            assert_eq!(a.kind, b.label, "at {} Hz", b.frequency_hz);
+        }
     }
 }
 

@@ -37,7 +37,8 @@ pub struct CampbellMode {
     pub frequency_hz: f64,
     /// Damping ratio −Re λ/|λ| (structural damping only: no aerodynamics).
     pub damping_ratio: f64,
-    /// What it mostly is: a tower mode's label, `drivetrain`, or a blade mode's label with
+    /// What it mostly is: a tower mode's label, `drivetrain`, `collective edge` (the blades'
+    /// edge against the rotor on the shaft spring), or a blade mode's label with
     /// `collective`, `FW` (forward whirl) or `BW` (backward whirl).
     pub kind: String,
 }
@@ -208,16 +209,21 @@ fn eigenvector(a: &DMatrix<f64>, lambda: Complex<f64>) -> DVector<Complex<f64>> 
     v
 }
 
-/// What the mode of eigenvector `v` (fixed-frame states) mostly is.
-fn label(m: &ModelData, map: &StateMap, v: &DVector<Complex<f64>>) -> String {
+/// What the mode of eigenvector `v` (fixed-frame states) at `freq_hz` mostly is, named as
+/// `linear::natural_modes` names the parked modes: where a fifth of its kinetic-energy
+/// measure is the rotor's torsion, `drivetrain` below 1 Hz and `collective edge` above;
+/// otherwise the tower mode or the blade mode (collective, FW or BW) that holds most of it.
+fn label(m: &ModelData, map: &StateMap, v: &DVector<Complex<f64>>, freq_hz: f64) -> String {
     let p = &m.params;
     let b0 = map.blade0();
-    let mut best = (
-        p.inertia_rotor as f64 * v[0].norm_sqr(),
-        "drivetrain".to_string(),
-    );
+    // Kinetic-energy measures: the rotor's inertia times its angle², each mass-normalised
+    // modal coordinate², a collective coordinate over every blade, a cyclic pair over half.
+    let rotor = p.inertia_rotor as f64 * v[0].norm_sqr();
+    let mut total = rotor;
+    let mut best = (f64::NEG_INFINITY, String::new());
     for i in 0..map.nt {
         let e = v[2 + i].norm_sqr();
+        total += e;
         if e > best.0 {
             best = (e, m.tower_labels.get(i).cloned().unwrap_or_default());
         }
@@ -228,6 +234,7 @@ fn label(m: &ModelData, map: &StateMap, v: &DVector<Complex<f64>>) -> String {
         let (q0, qc, qs) = (v[b0 + 3 * j], v[b0 + 3 * j + 1], v[b0 + 3 * j + 2]);
         let coll = nb * q0.norm_sqr();
         let cyc = nb / 2.0 * (qc.norm_sqr() + qs.norm_sqr());
+        total += coll + cyc;
         if coll > best.0 {
             best = (coll, format!("{name} collective"));
         }
@@ -242,6 +249,13 @@ fn label(m: &ModelData, map: &StateMap, v: &DVector<Complex<f64>>) -> String {
             let dir = if r.im < 0.0 { "FW" } else { "BW" };
             best = (cyc, format!("{name} {dir}"));
         }
+    }
+    if rotor > 0.2 * total {
+        return if freq_hz < 1.0 {
+            "drivetrain".into()
+        } else {
+            "collective edge".into()
+        };
     }
     best.1
 }
@@ -277,11 +291,8 @@ pub fn campbell(m: &ModelData, rpm: f64) -> Result<Vec<CampbellMode>, String> {
         .map(|l| {
             let wn = l.norm();
             let v = eigenvector(&a, *l);
-            (
-                wn / (2.0 * std::f64::consts::PI),
-                -l.re / wn,
-                label(m, &map, &v),
-            )
+            let f = wn / (2.0 * std::f64::consts::PI);
+            (f, -l.re / wn, label(m, &map, &v, f))
         })
         .collect();
     out.sort_by(|x, y| x.0.total_cmp(&y.0));

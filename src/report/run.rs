@@ -253,8 +253,8 @@ impl RunData {
         self.channels.iter().find(|c| c.name == name)
     }
 
-    /// The turbine the spec names (`nrel5mw` where the spec does not say), resolved against
-    /// the directory of the spec as `run.json` recorded it where the path is relative.
+    /// The turbine the spec names, as `run.json` recorded it (a built-in name or a path; a
+    /// relative path is taken from the directory `gale report` runs in).
     pub fn turbine(&self) -> Option<String> {
         let spec = self.spec.as_ref()?;
         let t = spec.get("turbine")?.as_str()?;
