@@ -405,3 +405,57 @@ time_share = 0.1
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     assert!(html.contains("DLC 1.2") && html.contains("by DLC"));
 }
+
+/// A run that writes its time series only as OpenFAST text output still gets its time-series
+/// figures: the report reads `timeseries/<case>.out` with gale's own reader.
+#[test]
+fn time_series_written_as_out_only_are_shown() {
+    let dir = std::env::temp_dir().join(format!("gale-report-out-{}", std::process::id()));
+    let spec = dir.with_extension("toml");
+    std::fs::write(
+        &spec,
+        r#"
+name = "report-out"
+wind_speeds = [10.0]
+seeds = 1
+duration_s = 10.0
+transient_s = 2.0
+dt_s = 0.0125
+decimation = 4
+timeseries = ["ws10.00_s0"]
+timeseries_format = ["out"]
+"#,
+    )
+    .unwrap();
+    let out = gale(&[
+        "run",
+        spec.to_str().unwrap(),
+        "--backend",
+        "cpu",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!dir.join("timeseries/ws10.00_s0.csv").exists());
+    let rep = gale(&["report", dir.to_str().unwrap()]);
+    assert!(
+        rep.status.success(),
+        "{}",
+        String::from_utf8_lossy(&rep.stderr)
+    );
+    let ts =
+        gale::io::timeseries::TimeSeries::read(&dir.join("timeseries/ws10.00_s0.out")).unwrap();
+    let (t, p) = (ts.time().unwrap(), &ts.columns[ts.index("GenPwr").unwrap()]);
+    let want: Vec<(f64, f64)> = t.iter().copied().zip(p.iter().copied()).collect();
+    assert_eq!(want.len(), 200);
+    close(
+        &figure(&dir, "ts-ws10-00-s0-GenPwr")[""],
+        &want,
+        "GenPwr from the .out",
+    );
+}

@@ -135,12 +135,12 @@ fn execute(
     };
     let mut vtk_error: Option<std::io::Error> = None;
     let transient = spec.transient_steps();
-    let model = prep.model.clone();
+    let model = &prep.model;
     let mut observe = |step: u64, states: &[gale::kernel::types::InstanceState]| {
         if let (Some(w), Some(s)) = (writer.as_mut(), states.first())
             && step >= transient
             && vtk_error.is_none()
-            && let Err(e) = w.write(step as f64 * spec.dt_s, &gale::io::vtk::frame(&model, s))
+            && let Err(e) = w.write(step as f64 * spec.dt_s, &gale::io::vtk::frame(model, s))
         {
             vtk_error = Some(e);
         }

@@ -13,7 +13,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::kernel::aero::{blade_axes, blade_frame, cross};
+use crate::kernel::aero::{blade_axes, blade_frame};
+use crate::kernel::dynamics::hub_shape;
 use crate::kernel::types::{InstanceState, MAX_BLADE_MODES, MAX_TOWER_MODES};
 use crate::model::ModelData;
 
@@ -61,12 +62,13 @@ pub fn frame(m: &ModelData, s: &InstanceState) -> Frame {
         lines: Vec::new(),
     };
     // Tower: nodes (base to top) with the modes' displacements there.
+    // Tower-top and rotor-centre translations, as the kernels carry them.
     let mut u = [0.0f32; 3];
-    let mut th = [0.0f32; 3];
+    let mut hub_d = [0.0f32; 3];
     for i in 0..nt.min(MAX_TOWER_MODES) {
         let md = p.tower_modes[i];
         u = add(u, scale([md.ux, md.uy, md.uz], s.q[i]));
-        th = add(th, scale([md.rx, md.ry, md.rz], s.q[i]));
+        hub_d = add(hub_d, scale(hub_shape(p, i), s.q[i]));
     }
     let top = [0.0, 0.0, p.top_height];
     let mut tower: Vec<([f32; 3], [f32; 3])> = Vec::new();
@@ -86,9 +88,7 @@ pub fn frame(m: &ModelData, s: &InstanceState) -> Frame {
     tower.push((top, u));
     f.push_line(&tower);
     // Shaft: tower top to the rotor centre, carried by the top's translation and rotation.
-    let rh = [p.hub_dx, 0.0, p.hub_dz];
-    let hub_d = add(u, cross(th, rh));
-    let hub = add(top, rh);
+    let hub = add(top, [p.hub_dx, 0.0, p.hub_dz]);
     f.push_line(&[(top, u), (hub, hub_d)]);
     // Blades: hub radius, then every element, along the coned blade, deflected by the modes.
     let (cp, sp) = (s.pitch.cos(), s.pitch.sin());

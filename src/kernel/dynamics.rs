@@ -189,7 +189,7 @@ pub fn blade_dof(p: &Params) -> usize {
 }
 
 /// Translation of the rotor centre per unit coordinate of tower mode `i` (m per modal unit).
-fn hub_shape(p: &Params, i: usize) -> [f32; 3] {
+pub fn hub_shape(p: &Params, i: usize) -> [f32; 3] {
     let rh = [p.hub_dx, 0.0, p.hub_dz];
     let g = cross(rot(p, i), rh);
     let a = trans(p, i);

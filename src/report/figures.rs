@@ -1,10 +1,12 @@
 //! The report's figures, each built from the run files it plots: DEL against wind speed
 //! (`cases.csv` and `bins.csv`), damage shares (`lifetime.csv`), operating curves
-//! (`bins.csv`), time series and their spectra (`timeseries/<case>.csv`).
+//! (`bins.csv`), time series and their spectra (`timeseries/<case>.csv`, `.out` or `.outb`,
+//! read by `io::timeseries`).
 
 use super::figure::{Figure, Mark, Marker, Series};
-use super::run::{RunData, RunError, Table};
+use super::run::{RunData, Table};
 use super::spectrum::welch;
+use crate::io::timeseries::TimeSeries;
 
 /// A set of cases plotted as one colour: one run, one DLC of a run, or one of several runs
 /// compared.
@@ -243,39 +245,16 @@ pub fn operating_curve(sources: &[Source], channel: &str) -> Option<Figure> {
     f.has_data().then_some(f)
 }
 
-/// A written time series: `Time` and the named channels.
-#[derive(Debug, Clone)]
-pub struct Series1 {
-    /// Time (s).
-    pub time: Vec<f64>,
-    /// Values, per channel of `names`.
-    pub values: Vec<Vec<f64>>,
-    /// Channel names.
-    pub names: Vec<String>,
-}
-
-/// Reads the columns `names` (those present) of a time-series CSV.
-pub fn read_series(path: &std::path::Path, names: &[&str]) -> Result<Series1, RunError> {
-    let t = Table::read(path)?;
-    let time = t.column("Time")?;
-    let mut values = Vec::new();
-    let mut found = Vec::new();
-    for n in names {
-        if t.col(n).is_some() {
-            values.push(t.column(n)?);
-            found.push(n.to_string());
-        }
-    }
-    Ok(Series1 {
-        time,
-        values,
-        names: found,
-    })
+/// Time (s) and the values of `channel` in a written time series, where it has both.
+fn time_and<'a>(ts: &'a TimeSeries, channel: &str) -> Option<(&'a [f64], &'a [f64])> {
+    let t = ts.time()?;
+    let k = ts.index(channel)?;
+    Some((t, &ts.columns[k]))
 }
 
 /// The time series of `channel` in case `case` of each source that wrote it.
 pub fn time_series(
-    sources: &[(Source, &Series1)],
+    sources: &[(Source, &TimeSeries)],
     case: &str,
     channel: &str,
     units: &str,
@@ -287,22 +266,17 @@ pub fn time_series(
         &format!("{channel} ({units})"),
     );
     for (s, ts) in sources {
-        let Some(k) = ts.names.iter().position(|n| n == channel) else {
+        let Some((time, values)) = time_and(ts, channel) else {
             continue;
         };
         f.series.push(Series {
             name: s.label.to_string(),
             mark: Mark::Line,
             colour: s.colour,
-            points: ts
-                .time
-                .iter()
-                .copied()
-                .zip(ts.values[k].iter().copied())
-                .collect(),
+            points: time.iter().copied().zip(values.iter().copied()).collect(),
         });
     }
-    f.caption = format!("{channel} of case {case} (timeseries/{case}.csv).");
+    f.caption = format!("{channel} of case {case} (timeseries/{case}.*).");
     f.has_data().then_some(f)
 }
 
@@ -314,7 +288,7 @@ pub const SPECTRUM_MAX_HZ: f64 = 4.0;
 /// The PSD of `channel` in case `case` of each source, with the 1P and 3P of the first
 /// source's mean rotor speed and the natural frequencies `modes` (label, Hz) marked.
 pub fn spectrum(
-    sources: &[(Source, &Series1)],
+    sources: &[(Source, &TimeSeries)],
     case: &str,
     channel: &str,
     units: &str,
@@ -330,21 +304,20 @@ pub fn spectrum(
     let mut top = 0.0f64;
     let mut rpm = None;
     for (s, ts) in sources {
-        let Some(k) = ts.names.iter().position(|n| n == channel) else {
+        let Some((time, values)) = time_and(ts, channel) else {
             continue;
         };
-        if ts.time.len() < 16 {
+        if time.len() < 16 {
             continue;
         }
-        let dt = (ts.time[ts.time.len() - 1] - ts.time[0]) / (ts.time.len() - 1) as f64;
-        let Some(sp) = welch(&ts.values[k], 1.0 / dt, SEGMENT) else {
+        let dt = (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64;
+        let Some(sp) = welch(values, 1.0 / dt, SEGMENT) else {
             continue;
         };
         top = top.max(*sp.frequency_hz.last().unwrap_or(&0.0));
         if rpm.is_none()
-            && let Some(r) = ts.names.iter().position(|n| n == "RotSpeed")
+            && let Some((_, v)) = time_and(ts, "RotSpeed")
         {
-            let v = &ts.values[r];
             rpm = Some(v.iter().sum::<f64>() / v.len() as f64);
         }
         f.series.push(Series {
@@ -383,7 +356,7 @@ pub fn spectrum(
     }
     f.caption = format!(
         "Welch PSD of {channel} (Hann segments of {SEGMENT} samples, half overlapping, mean \
-         removed; timeseries/{case}.csv). Marked: 1P, 3P and 6P of the case's mean rotor \
+         removed; timeseries/{case}.*). Marked: 1P, 3P and 6P of the case's mean rotor \
          speed, and the parked turbine's natural frequencies (gale modes --coupled)."
     );
     f.has_data().then_some(f)

@@ -229,15 +229,13 @@ pub fn sections(runs: &[RunData], notes: &mut Vec<String>) -> Vec<Section> {
         let mut loaded = Vec::new();
         for s in &srcs {
             if let Some(ts) = s.run.timeseries.iter().find(|t| &t.case == case) {
-                let mut names: Vec<&str> = figures::KEY.to_vec();
-                names.push("RotSpeed");
-                match figures::read_series(&ts.path, &names) {
+                match crate::io::timeseries::TimeSeries::read(&ts.path) {
                     Ok(data) => loaded.push((s.clone(), data)),
                     Err(e) => notes.push(format!("time series not shown: {e}")),
                 }
             }
         }
-        let pairs: Vec<(Source, &figures::Series1)> =
+        let pairs: Vec<(Source, &crate::io::timeseries::TimeSeries)> =
             loaded.iter().map(|(s, d)| (s.clone(), d)).collect();
         for ch in figures::KEY {
             let units = srcs

@@ -1,5 +1,5 @@
 //! A run's output directory as the report reads it: `summary.json`, `run.json`, `cases.csv`,
-//! `bins.csv`, `lifetime.csv`, `dlc_damage.csv`, `timeseries/*.csv` and, for a run of a DLC
+//! `bins.csv`, `lifetime.csv`, `dlc_damage.csv`, `timeseries/*` and, for a run of a DLC
 //! table, each DLC's own directory under `dlc/`.
 
 use std::path::{Path, PathBuf};
@@ -86,15 +86,6 @@ impl Table {
     pub fn text(&self, row: usize, c: usize) -> &str {
         &self.rows[row][c]
     }
-
-    /// Column `name` as numbers, or an error naming the file and the column.
-    pub fn column(&self, name: &str) -> Result<Vec<f64>, RunError> {
-        let c = self.col(name).ok_or_else(|| RunError::Parse {
-            path: self.path.clone(),
-            message: format!("no column `{name}`"),
-        })?;
-        Ok((0..self.rows.len()).map(|r| self.num(r, c)).collect())
-    }
 }
 
 fn parse(path: &Path, e: impl std::fmt::Display) -> RunError {
@@ -117,10 +108,10 @@ pub struct Channel {
 
 /// One written time series.
 #[derive(Debug, Clone)]
-pub struct TimeSeries {
+pub struct WrittenSeries {
     /// The case id.
     pub case: String,
-    /// Its CSV (`Time` first, then the channels).
+    /// Its file: the CSV where written, else the `.out`, else the `.outb`.
     pub path: PathBuf,
 }
 
@@ -148,7 +139,7 @@ pub struct RunData {
     /// The DLCs' own directories (a DLC table's run), in `summary.json`'s order.
     pub dlcs: Vec<(String, RunData)>,
     /// The time series written.
-    pub timeseries: Vec<TimeSeries>,
+    pub timeseries: Vec<WrittenSeries>,
 }
 
 fn read_json(path: &Path) -> Result<serde_json::Value, RunError> {
@@ -206,17 +197,24 @@ impl RunData {
         {
             channels = first.channels.clone();
         }
-        let mut timeseries = Vec::new();
+        // Each case once, in the first of the formats gale writes that is there.
+        let mut timeseries: Vec<WrittenSeries> = Vec::new();
         if let Ok(rd) = std::fs::read_dir(dir.join("timeseries")) {
-            for e in rd.flatten() {
-                let p = e.path();
-                if p.extension().is_some_and(|x| x == "csv")
-                    && let Some(stem) = p.file_stem().and_then(|s| s.to_str())
+            let mut files: Vec<PathBuf> = rd.flatten().map(|e| e.path()).collect();
+            files.sort();
+            for ext in ["csv", "out", "outb"] {
+                for p in files
+                    .iter()
+                    .filter(|p| p.extension().is_some_and(|x| x == ext))
                 {
-                    timeseries.push(TimeSeries {
-                        case: stem.to_string(),
-                        path: p.clone(),
-                    });
+                    if let Some(stem) = p.file_stem().and_then(|s| s.to_str())
+                        && !timeseries.iter().any(|t| t.case == stem)
+                    {
+                        timeseries.push(WrittenSeries {
+                            case: stem.to_string(),
+                            path: p.clone(),
+                        });
+                    }
                 }
             }
         }
