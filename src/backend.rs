@@ -78,15 +78,17 @@ pub fn make_stepper_on(
         }
         return cpu();
     }
-    if prep.controller_dll.is_some() {
+    if let Some(h) = &prep.host_controller {
         if choice == BackendChoice::Gpu {
-            return Err(RunError::Gpu(
-                "a controller library ([controller] kind = \"dll\") runs on the CPU backend only; use --backend cpu or auto".into(),
-            ));
+            return Err(RunError::Gpu(format!(
+                "{} runs on the CPU backend only; use --backend cpu or auto",
+                h.describe()
+            )));
         }
-        note(
-            "a controller library ([controller] kind = \"dll\") runs on the CPU only; running on the CPU",
-        );
+        note(&format!(
+            "{} runs on the CPU only; running on the CPU",
+            h.describe()
+        ));
         return cpu();
     }
     if prep.model.fem_tower.is_some() {

@@ -25,8 +25,58 @@ pub struct CpuStepper {
     out: Vec<f32>,
     /// Whether a submitted chunk awaits collection, and whether it recorded.
     pending: Option<bool>,
-    /// One controller library per instance (`[controller] kind = "dll"`), else empty.
-    controllers: Vec<super::dll::DllController>,
+    /// One host controller per instance (`[controller] kind = "dll"` or `"rosco"`), else
+    /// empty.
+    controllers: Vec<HostController>,
+}
+
+/// A controller stepped on the host at every controller step: a library's private copy, or
+/// the built-in ROSCO.
+pub enum HostController {
+    /// A Bladed-style library.
+    Library(super::dll::DllController),
+    /// gale's built-in ROSCO.
+    Rosco(super::rosco::RoscoController),
+}
+
+impl HostController {
+    /// The controller of instance `instance` for `spec`.
+    pub fn load(
+        spec: &crate::turbine::HostControllerSpec,
+        instance: usize,
+    ) -> Result<HostController, String> {
+        Ok(match spec {
+            crate::turbine::HostControllerSpec::Library(l) => {
+                HostController::Library(super::dll::DllController::load(l, instance)?)
+            }
+            crate::turbine::HostControllerSpec::Rosco(r) => {
+                HostController::Rosco(super::rosco::RoscoController::new(r.params.clone()))
+            }
+        })
+    }
+
+    /// One controller step at `time` (s) with hub-height wind `wind` (m/s): the demands into
+    /// `s`, or the reason the case stops.
+    pub fn step(
+        &mut self,
+        p: &crate::kernel::types::Params,
+        s: &mut InstanceState,
+        time: f64,
+        wind: f32,
+    ) -> Result<(), String> {
+        match self {
+            HostController::Library(c) => c.step(p, s, time, wind),
+            HostController::Rosco(c) => c.step(p, s, wind),
+        }
+    }
+
+    /// How it failed the case, if it did: a library's status and message.
+    fn failure(&self) -> Option<(super::CaseStatus, String)> {
+        match self {
+            HostController::Library(c) => c.failure.as_ref().map(|f| (f.status, f.message.clone())),
+            HostController::Rosco(_) => None,
+        }
+    }
 }
 
 impl CpuStepper {
@@ -64,34 +114,36 @@ impl CpuStepper {
             prep.initial.clone(),
             prep.initial_aero.clone(),
         );
-        match &prep.controller_dll {
-            Some(spec) => s.with_controller_library(spec),
+        match &prep.host_controller {
+            Some(spec) => s.with_host_controller(spec),
             None => Ok(s),
         }
     }
 
-    /// Each instance with its own copy of the controller library `spec`, called at every
-    /// controller step instead of the kernel's controller.
-    pub fn with_controller_library(
+    /// Each instance with its own host controller `spec` (a private copy of a library, or
+    /// the built-in ROSCO), called at every controller step instead of the kernel's
+    /// controller.
+    pub fn with_host_controller(
         mut self,
-        spec: &crate::turbine::DllSpec,
+        spec: &crate::turbine::HostControllerSpec,
     ) -> Result<CpuStepper, RunError> {
         if self.model.fem_tower.is_some() {
-            return Err(RunError::Incomplete(
-                "a controller library with the FEM tower is not supported".into(),
-            ));
+            return Err(RunError::Incomplete(format!(
+                "{} with the FEM tower is not supported",
+                spec.describe()
+            )));
         }
         self.controllers = (0..self.states.len())
-            .map(|i| super::dll::DllController::load(spec, i))
+            .map(|i| HostController::load(spec, i))
             .collect::<Result<_, _>>()
             .map_err(RunError::Controller)?;
         Ok(self)
     }
 }
 
-/// `step_instance` with a controller library: the library is called at every controller step
-/// (the kernel's own controller is off, `CTRL_FIXED`, and holds the demands between calls).
-/// A failed call stops the instance with `STATUS_CONTROLLER`; the library's message is printed.
+/// `step_instance` with a host controller: it is called at every controller step (the
+/// kernel's own controller is off, `CTRL_FIXED`, and holds the demands between calls). A
+/// failed call stops the instance with `STATUS_CONTROLLER`; the message is printed.
 #[allow(clippy::too_many_arguments)]
 fn step_with_library(
     m: &Buffers,
@@ -101,7 +153,7 @@ fn step_with_library(
     s: &mut InstanceState,
     d: &Dispatch,
     out: &mut [f32],
-    ctl: &mut super::dll::DllController,
+    ctl: &mut HostController,
 ) {
     let p = m.p;
     let mut call = |step: u32, s: &mut InstanceState| {
@@ -216,7 +268,7 @@ impl Stepper for CpuStepper {
     fn failures(&mut self) -> Vec<Option<(super::CaseStatus, String)>> {
         self.controllers
             .iter()
-            .map(|c| c.failure.as_ref().map(|f| (f.status, f.message.clone())))
+            .map(HostController::failure)
             .collect()
     }
 }

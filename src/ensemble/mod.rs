@@ -10,6 +10,7 @@ pub mod dll_worker;
 pub mod inflow;
 pub mod preflight;
 pub mod record;
+pub mod rosco;
 pub mod runner;
 pub mod spec;
 pub mod sweep;

@@ -138,7 +138,7 @@ pub struct Prepared {
     /// Turbulent inflow, if any.
     pub wind: Option<super::inflow::WindPlan>,
     /// The turbine's controller library, if it has one (CPU backend only).
-    pub controller_dll: Option<crate::turbine::DllSpec>,
+    pub host_controller: Option<crate::turbine::HostControllerSpec>,
 }
 
 impl Prepared {
@@ -160,7 +160,7 @@ impl Prepared {
                 .collect(),
             wohler: self.wohler.clone(),
             wind: self.wind.clone(),
-            controller_dll: self.controller_dll.clone(),
+            host_controller: self.host_controller.clone(),
         }
     }
 }
@@ -201,9 +201,9 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
     }
     if !operating {
         // Idling and parked: the controller is off; no library is called.
-        turbine.controller_dll = None;
+        turbine.host_controller = None;
     }
-    if operating && turbine.controller.is_none() && turbine.controller_dll.is_none() {
+    if operating && turbine.controller.is_none() && turbine.host_controller.is_none() {
         return Err(RunError::Model {
             origin: origin.to_string(),
             source: ModelError::Setting {
@@ -263,7 +263,7 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
     // A library controller gives gale no torque law to find the steady state with: start at
     // zero pitch and the rotor's best tip-speed ratio (capped as below), unless the spec
     // says otherwise; the library takes over from its first call.
-    let dll_start = turbine.controller_dll.is_some();
+    let dll_start = turbine.host_controller.is_some();
     if dll_start {
         over.pitch = over.pitch.or(Some(0.0));
     }
@@ -309,7 +309,7 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
         initial_aero,
         wohler: spec.wohler_exponents(),
         wind,
-        controller_dll: turbine.controller_dll.clone(),
+        host_controller: turbine.host_controller.clone(),
     })
 }
 
@@ -330,9 +330,10 @@ fn check_event_turbine(
         },
     };
     let mode = spec.mode.as_str();
-    if turbine.controller_dll.is_some() {
+    if let Some(h) = &turbine.host_controller {
         return Err(refuse(format!(
-            "mode `{mode}` needs the built-in baseline controller; `{turbine_ref}` calls a controller library, whose own start-up and shutdown logic gale does not drive yet"
+            "mode `{mode}` needs the built-in baseline controller; `{turbine_ref}` runs {}, whose own start-up and shutdown logic gale does not drive yet",
+            h.describe()
         )));
     }
     if turbine.supervisory.is_none() {

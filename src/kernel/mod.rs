@@ -17,6 +17,7 @@ pub mod inflow;
 pub mod lanes;
 pub mod mathf;
 pub mod polar_index;
+pub mod rosco;
 pub mod step;
 pub mod tower;
 pub mod types;

@@ -6,6 +6,7 @@
 //! ([`Turbine::nrel5mw`]); its files live in `ensembles/turbines/nrel5mw/` and are embedded
 //! in the binary so that `gale` runs without any data directory.
 
+pub mod discon;
 mod elastodyn;
 mod nrel2p8;
 mod nrel5mw;
@@ -231,9 +232,10 @@ pub struct Turbine {
     pub drivetrain: DrivetrainSpec,
     /// Air properties.
     pub environment: EnvironmentSpec,
-    /// A Bladed-style controller library (`[controller] kind = "dll"`), called on the CPU
-    /// backend instead of the baseline controller.
-    pub controller_dll: Option<DllSpec>,
+    /// A controller run on the host at every controller step instead of the kernels'
+    /// baseline controller: a Bladed-style library (`[controller] kind = "dll"`) or gale's
+    /// built-in ROSCO (`kind = "rosco"`). CPU backend only.
+    pub host_controller: Option<HostControllerSpec>,
     /// Baseline controller parameters; `None` for a turbine without a `[controller]` section
     /// (an OpenFAST import whose controller is a library), which `gale modes` and `gale
     /// aeromap` take but a time-domain run refuses.
@@ -255,6 +257,35 @@ pub struct Turbine {
     pub blade_structure: Option<BeamProperties>,
     /// Tower aerodynamics (section `[tower_aero]`), if given.
     pub tower_aero: Option<TowerAeroSpec>,
+}
+
+/// A controller stepped on the host (`[controller] kind = "dll"` or `"rosco"`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum HostControllerSpec {
+    /// A Bladed-style library and its input file.
+    Library(DllSpec),
+    /// gale's built-in ROSCO with the parameters of a DISCON.IN.
+    Rosco(RoscoSpec),
+}
+
+impl HostControllerSpec {
+    /// What it is, for messages: `a controller library` or `the built-in ROSCO`.
+    pub fn describe(&self) -> &'static str {
+        match self {
+            HostControllerSpec::Library(_) => "a controller library ([controller] kind = \"dll\")",
+            HostControllerSpec::Rosco(_) => "the built-in ROSCO ([controller] kind = \"rosco\")",
+        }
+    }
+}
+
+/// gale's built-in ROSCO: `[controller] kind = "rosco"` with `input = "DISCON.IN"` (relative
+/// to `turbine.toml`), read when the turbine is loaded.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RoscoSpec {
+    /// The DISCON.IN read.
+    pub input: std::path::PathBuf,
+    /// Its parameters, with the performance table.
+    pub params: std::sync::Arc<crate::kernel::rosco::RoscoParams>,
 }
 
 /// A Bladed-style controller library and its input file: `[controller] kind = "dll"`,

@@ -517,14 +517,14 @@ pub(super) fn assemble(
             });
         }
     }
-    let (controller, controller_dll) = controller(turbine, raw.controller)?;
+    let (controller, host_controller) = controller(turbine, raw.controller)?;
     if let Some(sv) = &raw.supervisory {
         check_supervisory(turbine, sv)?;
     }
     Ok(Turbine {
         supervisory: raw.supervisory,
         name: raw.name,
-        controller_dll,
+        host_controller,
         tower,
         tower_damping_basis,
         tower_top: raw.tower_top,
@@ -582,7 +582,7 @@ fn check_supervisory(turbine: &Source, sv: &super::SupervisorySpec) -> Result<()
 fn controller(
     turbine: &Source,
     raw: Option<toml::Value>,
-) -> Result<(Option<ControllerSpec>, Option<super::DllSpec>), TurbineError> {
+) -> Result<(Option<ControllerSpec>, Option<super::HostControllerSpec>), TurbineError> {
     let Some(mut v) = raw else {
         return Ok((None, None));
     };
@@ -664,13 +664,56 @@ fn controller(
                     "unknown key for kind = \"dll\" (library, input, isolation, timeout_s)".into(),
                 ));
             }
-            Ok((None, Some(spec)))
+            Ok((None, Some(super::HostControllerSpec::Library(spec))))
+        }
+        "rosco" => {
+            let dir = Path::new(&turbine.origin)
+                .parent()
+                .map(Path::to_path_buf)
+                .unwrap_or_default();
+            let input = match table.remove("input") {
+                Some(toml::Value::String(p)) => dir.join(p),
+                Some(other) => {
+                    return Err(err(
+                        "controller.input",
+                        format!("expected a path, found {other}"),
+                    ));
+                }
+                None => {
+                    return Err(err(
+                        "controller.input",
+                        "missing: kind = \"rosco\" needs input, ROSCO's DISCON.IN".into(),
+                    ));
+                }
+            };
+            let ignore_ipc = match table.remove("ignore_ipc") {
+                None => false,
+                Some(toml::Value::Boolean(b)) => b,
+                Some(other) => {
+                    return Err(err(
+                        "controller.ignore_ipc",
+                        format!("expected true or false, found {other}"),
+                    ));
+                }
+            };
+            if let Some(k) = table.keys().next() {
+                return Err(err(
+                    &format!("controller.{k}"),
+                    "unknown key for kind = \"rosco\" (input, ignore_ipc)".into(),
+                ));
+            }
+            let params = super::discon::read_discon(&input, ignore_ipc)?;
+            Ok((
+                None,
+                Some(super::HostControllerSpec::Rosco(super::RoscoSpec {
+                    input,
+                    params: std::sync::Arc::new(params),
+                })),
+            ))
         }
         other => Err(err(
             "controller.kind",
-            format!(
-                "`{other}`: expected \"baseline\" or \"dll\" (ROSCO in gale's kernels is not built yet)"
-            ),
+            format!("`{other}`: expected \"baseline\", \"dll\" or \"rosco\""),
         )),
     }
 }

@@ -258,3 +258,35 @@ pub fn copy_dir(from: &std::path::Path, to: &std::path::Path) {
         }
     }
 }
+
+/// `libdiscon.so` of the `rosco` wheel: `GALE_ROSCO_LIB`, or where Python finds the package.
+/// `None` (the test is skipped, loudly) unless `GALE_REQUIRE_TOOLS=1`, which makes a missing
+/// library a failure, as in CI.
+pub fn rosco_lib() -> Option<std::path::PathBuf> {
+    let found = std::env::var_os("GALE_ROSCO_LIB").map(std::path::PathBuf::from).or_else(|| {
+        let o = std::process::Command::new("python3")
+            .args([
+                "-c",
+                "import importlib.util, os; print(os.path.dirname(importlib.util.find_spec('rosco').origin))",
+            ])
+            .output()
+            .ok()?;
+        o.status.success().then(|| {
+            std::path::PathBuf::from(String::from_utf8_lossy(&o.stdout).trim()).join("lib/libdiscon.so")
+        })
+    });
+    match found.filter(|p| p.is_file()) {
+        Some(p) => Some(p),
+        None if std::env::var("GALE_REQUIRE_TOOLS").as_deref() == Ok("1") => {
+            panic!(
+                "ROSCO's libdiscon.so not found (pip install --no-deps rosco==2.10.6, or set GALE_ROSCO_LIB)"
+            )
+        }
+        None => {
+            eprintln!(
+                "SKIPPED: ROSCO's libdiscon.so not found (pip install --no-deps rosco==2.10.6)"
+            );
+            None
+        }
+    }
+}

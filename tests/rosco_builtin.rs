@@ -1,0 +1,306 @@
+//! gale's built-in ROSCO (`[controller] kind = "rosco"`) against ROSCO itself: the `rosco`
+//! 2.10.6 wheel's `libdiscon.so` with the same DISCON.IN (`tests/data/rosco/`).
+//!
+//! - Open loop: the measurements of a 600 s turbulent run (gale with the library in the loop)
+//!   go into a fresh copy of the library and into the built-in controller, call by call; the
+//!   demands must agree.
+//! - Closed loop: the same turbulent case flown by the library and by the built-in controller
+//!   gives the same DELs.
+//! - The steady operating points hold DISCON.IN's targets, as the library's do
+//!   (`tests/controller_library.rs`).
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use gale::ensemble::rosco::RoscoController;
+use gale::ensemble::{CpuStepper, RunOptions, prepare, run_observed};
+use gale::kernel::types::InstanceState;
+
+fn data(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+/// The built-in NREL 5-MW in a temporary folder with `[controller]` replaced by `controller`.
+fn nrel5mw_with(controller: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    common::copy_dir(&data("ensembles/turbines/nrel5mw"), dir.path());
+    let toml = dir.path().join("turbine.toml");
+    let text = std::fs::read_to_string(&toml).unwrap();
+    let (i, j) = (
+        text.find("[controller]").unwrap(),
+        text.find("\n[tower]").unwrap(),
+    );
+    let text = format!("{}[controller]\n{controller}\n{}", &text[..i], &text[j..]);
+    std::fs::write(&toml, text).unwrap();
+    (dir, toml)
+}
+
+fn discon_5mw() -> PathBuf {
+    data("tests/data/rosco/nrel5mw/DISCON.IN")
+}
+
+fn library_controller(lib: &Path) -> String {
+    format!(
+        "kind = \"dll\"\nlibrary = {:?}\ninput = {:?}",
+        lib.display().to_string(),
+        discon_5mw().display().to_string()
+    )
+}
+
+fn builtin_controller() -> String {
+    format!(
+        "kind = \"rosco\"\ninput = {:?}",
+        discon_5mw().display().to_string()
+    )
+}
+
+/// A turbulent case (class B, 9 × 9 grid) at `wind` m/s on `toml`, `duration` s analysed.
+fn turbulent_spec(toml: &Path, wind: f64, duration: f64, decimation: u32) -> gale::ensemble::Spec {
+    common::spec(&format!(
+        "name = \"rosco\"\nturbine = {:?}\nwind_speeds = [{wind:.1}]\nseeds = 1\nsweep_seed = 7\nduration_s = {duration}\ntransient_s = 30.0\ndt_s = 0.0125\ncontroller_dt_s = 0.0125\ndecimation = {decimation}\nwind_class = \"I\"\nturbulence_class = \"B\"\n[turbulence]\ngrid = 9\nsize_m = 145.0\ndt_s = 0.1\n",
+        toml.display().to_string()
+    ))
+}
+
+/// The instance's state at every controller step of a 600 s turbulent run at 13 m/s with
+/// ROSCO's library in the loop (the measurements both controllers are fed).
+fn library_histories(lib: &Path) -> (gale::ensemble::Prepared, Vec<InstanceState>) {
+    let (_dir, toml) = nrel5mw_with(&library_controller(lib));
+    let prep = prepare(&turbulent_spec(&toml, 13.0, 600.0, 1), "<test>").unwrap();
+    let mut stepper = CpuStepper::for_prepared(&prep).unwrap();
+    let mut hist = Vec::new();
+    run_observed(
+        &prep,
+        &mut stepper,
+        RunOptions {
+            states_every: 1,
+            ..RunOptions::default()
+        },
+        &mut |_| {},
+        &mut |_, s| hist.push(s[0]),
+    )
+    .unwrap();
+    (prep, hist)
+}
+
+/// Open loop, NREL 5-MW, ROSCO's own DISCON.IN (VS_ControlMode 2 with the extended Kalman
+/// estimator, setpoint smoothing, peak shaving): the same 50,400 measurements into the
+/// library and into the built-in controller. Their torque and pitch demands agree call by
+/// call: torque within 0.5 % of VS_RtTq, pitch within 0.05°, and the means within 0.05 %.
+/// The library computes in f64 (its `avrSWAP` is f32), the built-in controller in f32.
+#[test]
+fn open_loop_demands_match_the_library() {
+    let Some(lib) = common::rosco_lib() else {
+        return;
+    };
+    let (prep, hist) = library_histories(&lib);
+    let p = &prep.model.params;
+    let wind = prep.inputs[0].wind_speed;
+    let spec = gale::turbine::DllSpec {
+        library: lib.clone(),
+        input: discon_5mw(),
+        isolation: gale::turbine::Isolation::InProcess,
+        timeout_s: 10.0,
+    };
+    let mut library = gale::ensemble::dll::DllController::load(&spec, 0).unwrap();
+    let params = gale::turbine::discon::read_discon(&discon_5mw(), false).unwrap();
+    let rt_tq = params.vs_rt_tq as f64;
+    let mut builtin = RoscoController::new(std::sync::Arc::new(params));
+    let (mut worst_tq, mut worst_pitch) = (0.0f64, 0.0f64);
+    let (mut sum_lib, mut sum_gale) = ([0.0f64; 2], [0.0f64; 2]);
+    let mut at = (0usize, 0usize);
+    for (k, s) in hist.iter().enumerate() {
+        let (mut a, mut b) = (*s, *s);
+        library
+            .step(p, &mut a, k as f64 * p.ctrl_dt as f64, wind)
+            .unwrap();
+        builtin.step(p, &mut b, wind).unwrap();
+        let dt = (a.gen_tq as f64 - b.gen_tq as f64).abs() / rt_tq;
+        let dp = (a.pitch as f64 - b.pitch as f64).abs().to_degrees();
+        if dt > worst_tq {
+            worst_tq = dt;
+            at.0 = k;
+        }
+        if dp > worst_pitch {
+            worst_pitch = dp;
+            at.1 = k;
+        }
+        sum_lib[0] += a.gen_tq as f64;
+        sum_lib[1] += a.pitch as f64;
+        sum_gale[0] += b.gen_tq as f64;
+        sum_gale[1] += b.pitch as f64;
+    }
+    let n = hist.len() as f64;
+    let mean_dq = (sum_gale[0] / sum_lib[0] - 1.0).abs();
+    let mean_dp = (sum_gale[1] - sum_lib[1]).abs().to_degrees() / n;
+    eprintln!(
+        "{} calls: worst torque {:.4} % of VS_RtTq (call {}), worst pitch {:.4} deg (call {}); mean torque {:.5} %, mean pitch {:.5} deg (library {:.3} deg)",
+        hist.len(),
+        worst_tq * 100.0,
+        at.0,
+        worst_pitch,
+        at.1,
+        mean_dq * 100.0,
+        mean_dp,
+        (sum_lib[1] / n).to_degrees()
+    );
+    assert!(hist.len() >= 50_000);
+    assert!(worst_tq < 2e-3, "torque {worst_tq}");
+    assert!(worst_pitch < 0.05, "pitch {worst_pitch}");
+    assert!(mean_dq < 2e-4, "mean torque {mean_dq}");
+    assert!(mean_dp < 0.01, "mean pitch {mean_dp}");
+}
+
+/// Closed loop, the same turbulent case (13 m/s, class B, 600 s) flown by the library and by
+/// the built-in controller: every channel's DEL within 1 % (the DELs of the load channels,
+/// which the issue asks for), and the means of rotor speed, power and pitch within 0.2 %
+/// or 0.05°. The azimuth channel, whose "DEL" counts revolutions, is left out.
+#[test]
+fn closed_loop_dels_match_the_library() {
+    let Some(lib) = common::rosco_lib() else {
+        return;
+    };
+    let run = |controller: String| {
+        let (_dir, toml) = nrel5mw_with(&controller);
+        let prep = prepare(&turbulent_spec(&toml, 13.0, 600.0, 4), "<test>").unwrap();
+        common::run_cpu(&prep, false).results.remove(0)
+    };
+    let a = run(library_controller(&lib));
+    let b = run(builtin_controller());
+    assert_eq!(a.status.as_str(), "ok");
+    assert_eq!(b.status.as_str(), "ok");
+    let mut worst = (0.0f64, "");
+    for (k, ch) in gale::model::channels::CHANNELS.iter().enumerate() {
+        let (da, db) = (a.channels[k].del, b.channels[k].del);
+        if ch.name == "Azimuth" || da == 0.0 {
+            continue;
+        }
+        let rel = (db / da - 1.0).abs();
+        eprintln!(
+            "{:>10}: DEL library {da:.5e}, built-in {db:.5e} ({:+.3} %)",
+            ch.name,
+            (db / da - 1.0) * 100.0
+        );
+        if rel > worst.0 {
+            worst = (rel, ch.name);
+        }
+    }
+    eprintln!(
+        "worst DEL difference {:.3} % ({})",
+        worst.0 * 100.0,
+        worst.1
+    );
+    assert!(
+        worst.0 < 0.01,
+        "{} DEL differs by {:.3} %",
+        worst.1,
+        worst.0 * 100.0
+    );
+    let mean = |r: &gale::ensemble::CaseResult, name: &str| {
+        r.channels[gale::model::channels::index_of(name).unwrap()]
+            .stats
+            .mean()
+    };
+    for name in ["RotSpeed", "GenPwr"] {
+        let (ma, mb) = (mean(&a, name), mean(&b, name));
+        assert!((mb / ma - 1.0).abs() < 2e-3, "{name}: {ma} vs {mb}");
+    }
+    let (pa, pb) = (mean(&a, "BldPitch1"), mean(&b, "BldPitch1"));
+    assert!((pa - pb).abs() < 0.05, "pitch {pa} vs {pb} deg");
+}
+
+/// Steady wind (no shear, no turbulence), the built-in controller holds the targets the
+/// DISCON.IN was tuned to, as the library does (`tests/controller_library.rs`): at 7 m/s the
+/// tip-speed ratio within 2 % of VS_TSRopt = 7.5, at 16 m/s the rotor speed within 0.1 % of
+/// PC_RefSpd / 97 and the generator torque within 0.5 % of VS_RtTq = 43,093.5 N·m.
+#[test]
+fn builtin_holds_its_targets() {
+    let (_dir, toml) = nrel5mw_with(&builtin_controller());
+    let spec = common::spec(&format!(
+        "name = \"rosco\"\nturbine = {:?}\nwind_speeds = [7.0, 16.0]\nduration_s = 20.0\ntransient_s = 90.0\ndt_s = 0.0125\ndecimation = 4\n[aero]\nshear = \"none\"\n",
+        toml.display().to_string()
+    ));
+    let prep = prepare(&spec, "<test>").unwrap();
+    let out = common::run_cpu(&prep, false);
+    let mean = |r: &gale::ensemble::CaseResult, name: &str| {
+        r.channels[gale::model::channels::index_of(name).unwrap()]
+            .stats
+            .mean()
+    };
+    let (low, high) = (&out.results[0], &out.results[1]);
+    let tsr = mean(low, "RotSpeed") * std::f64::consts::PI / 30.0 * 63.0 / 7.0;
+    eprintln!(
+        "7 m/s: TSR {tsr:.4}; 16 m/s: {:.4} rpm, {:.3} kN·m",
+        mean(high, "RotSpeed"),
+        mean(high, "GenTq")
+    );
+    assert!((tsr / 7.5 - 1.0).abs() < 0.02, "TSR {tsr}");
+    let rated_rpm = 122.90967 / 97.0 * 30.0 / std::f64::consts::PI;
+    assert!((mean(high, "RotSpeed") / rated_rpm - 1.0).abs() < 1e-3);
+    assert!((mean(high, "GenTq") / 43.0935 - 1.0).abs() < 5e-3);
+}
+
+/// A DISCON.IN with `key` set to `value` (the rest of ROSCO's 5-MW file), in a folder with
+/// its performance file.
+fn edited_discon(key: &str, value: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    for f in ["DISCON.IN", "Cp_Ct_Cq.NREL5MW.txt"] {
+        std::fs::copy(data("tests/data/rosco/nrel5mw").join(f), dir.path().join(f)).unwrap();
+    }
+    let path = dir.path().join("DISCON.IN");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let text: String = text
+        .lines()
+        .map(|l| match l.split_once('!') {
+            Some((_, c)) if c.split_whitespace().next() == Some(key) => format!("{value} !{c}\n"),
+            _ => format!("{l}\n"),
+        })
+        .collect();
+    std::fs::write(&path, text).unwrap();
+    (dir, path)
+}
+
+/// Bad input names the file and the key: an unimplemented mode (WE_Mode 1, the
+/// immersion-and-invariance estimator; IPC without `ignore_ipc`), a value that is not a
+/// number, a missing key, a missing performance file; a missing DISCON.IN named in the
+/// turbine's error. The GPU backend refuses the built-in ROSCO.
+#[test]
+fn bad_input_names_the_file_and_key() {
+    let read = |key: &str, value: &str| {
+        let (_d, path) = edited_discon(key, value);
+        gale::turbine::discon::read_discon(&path, false)
+            .unwrap_err()
+            .to_string()
+    };
+    let e = read("WE_Mode", "1");
+    assert!(e.contains("DISCON.IN") && e.contains("WE_Mode = 1"), "{e}");
+    let e = read("IPC_ControlMode", "1");
+    assert!(
+        e.contains("IPC_ControlMode = 1") && e.contains("ignore_ipc"),
+        "{e}"
+    );
+    let e = read("PC_RefSpd", "fast");
+    assert!(e.contains("PC_RefSpd") && e.contains("`fast`"), "{e}");
+    let e = read("VS_TSRopt", "");
+    assert!(e.contains("VS_TSRopt"), "{e}");
+    let e = read("PerfFileName", "\"nowhere.txt\"");
+    assert!(e.contains("nowhere.txt"), "{e}");
+    let e = read("PC_GS_angles", &"0.1 ".repeat(30));
+    assert!(e.contains("PC_GS_angles") && e.contains("increase"), "{e}");
+
+    let (_dir, toml) = nrel5mw_with("kind = \"rosco\"\ninput = \"missing/DISCON.IN\"");
+    let e = gale::turbine::Turbine::load(&toml.display().to_string())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("missing/DISCON.IN"), "{e}");
+
+    let (_dir, toml) = nrel5mw_with(&builtin_controller());
+    let spec = turbulent_spec(&toml, 13.0, 10.0, 4);
+    let prep = prepare(&spec, "<test>").unwrap();
+    let e = gale::backend::make_stepper(gale::backend::BackendChoice::Gpu, &prep, &mut |_| {})
+        .err()
+        .expect("the GPU backend refuses")
+        .to_string();
+    assert!(e.contains("built-in ROSCO") && e.contains("CPU"), "{e}");
+}
