@@ -152,6 +152,8 @@ fn nrel2p8_with_its_rosco_follows_its_schedule() {
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/rosco/nrel2p8");
     let toml = dir.path().join("turbine.toml");
     let mut text = std::fs::read_to_string(&toml).unwrap();
+    // Its own [controller] (the built-in ROSCO) is the last section: replaced.
+    text.truncate(text.find("\n[controller]").unwrap());
     text.push_str(&format!(
         "\n[controller]\nkind = \"dll\"\nlibrary = {:?}\ninput = {:?}\n",
         lib.display().to_string(),

@@ -137,17 +137,25 @@ fn tower_modes_match_pybmodes_with_its_top_body() {
     }
 }
 
-/// The built-in has no `[controller]` (its ROSCO is a library the user names): a run says so.
+/// The built-in flies its own controller: ROSCO with the deck's DISCON.IN, in gale's built-in
+/// ROSCO (`[controller] kind = "rosco"`, its DISCON.IN and Cp table embedded), so a run is
+/// prepared with nothing else named.
 #[test]
-fn a_run_of_the_builtin_is_refused_with_the_reason() {
+fn the_builtin_runs_with_its_own_rosco() {
     let spec = gale::ensemble::Spec::parse(
         "name = \"x\"\nturbine = \"nrel2p8\"\nwind_speeds = [8.0]\nduration_s = 1.0\ntransient_s = 0.0\ndt_s = 0.0125\n",
         "<test>",
     )
     .unwrap();
-    let e = match gale::ensemble::prepare(&spec, "<test>") {
-        Ok(_) => panic!("a run of the built-in NREL 2.8-127 was prepared"),
-        Err(e) => e.to_string(),
-    };
-    assert!(e.contains("[controller]"), "{e}");
+    let prep = gale::ensemble::prepare(&spec, "<test>").unwrap();
+    match &prep.host_controller {
+        Some(gale::turbine::HostControllerSpec::Rosco(r)) => {
+            // NREL-2p8-127_DISCON.IN: VS_ControlMode 3, PC_RefSpd 122.90967 rad/s, a 30 × 30
+            // Cp table.
+            assert_eq!(r.params.vs_control_mode, 3);
+            assert!((r.params.pc_ref_spd - 122.909_67).abs() < 1e-3);
+            assert_eq!(r.params.cp.len(), 30 * 30);
+        }
+        other => panic!("expected the built-in ROSCO, found {other:?}"),
+    }
 }

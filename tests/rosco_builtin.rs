@@ -186,6 +186,8 @@ fn nrel2p8_with(controller: &str) -> (tempfile::TempDir, PathBuf) {
     common::copy_dir(&data("ensembles/turbines/nrel2p8"), dir.path());
     let toml = dir.path().join("turbine.toml");
     let mut text = std::fs::read_to_string(&toml).unwrap();
+    // Its own [controller] (the built-in ROSCO) is the last section: replaced.
+    text.truncate(text.find("\n[controller]").unwrap());
     text.push_str(&format!("\n[controller]\n{controller}\n"));
     std::fs::write(&toml, text).unwrap();
     (dir, toml)
@@ -454,5 +456,37 @@ fn nrel2p8_steady_matches_the_library_and_its_schedule() {
             assert!((pitch - at(w, 1)).abs() < 0.3, "{w} m/s: pitch {pitch}");
             assert!((rpm / at(w, 2) - 1.0).abs() < 0.01, "{w} m/s: {rpm} rpm");
         }
+    }
+}
+
+/// `gale import --rosco --controller-input DISCON.IN` writes `[controller] kind = "rosco"`:
+/// the r-test 5-MW deck with ROSCO's DISCON.IN imports into a turbine that flies the built-in
+/// ROSCO with that file's parameters (VS_ControlMode 2, VS_TSRopt 7.5, the 36 × 26 Cp table).
+#[test]
+fn an_import_can_fly_the_builtin_rosco() {
+    let fst = data("tests/data/openfast/r-test-5mw/5MW_Land_DLL_WTurb/5MW_Land_DLL_WTurb.fst");
+    let opts = gale::turbine::openfast::ImportOptions {
+        ignore_prebend: true,
+        controller_input: Some(discon_5mw()),
+        builtin_rosco: true,
+        ..Default::default()
+    };
+    let imp = gale::turbine::openfast::import(&fst, &opts).unwrap();
+    let toml = &imp
+        .files
+        .iter()
+        .find(|(n, _)| n == "turbine.toml")
+        .unwrap()
+        .1;
+    assert!(toml.contains("kind = \"rosco\""), "{toml}");
+    assert!(!toml.contains("ignore_ipc"), "{toml}");
+    let t = imp.turbine(&fst).unwrap();
+    match &t.host_controller {
+        Some(gale::turbine::HostControllerSpec::Rosco(r)) => {
+            assert_eq!(r.params.vs_control_mode, 2);
+            assert!((r.params.vs_tsr_opt - 7.5).abs() < 1e-6);
+            assert_eq!(r.params.cp.len(), 36 * 26);
+        }
+        other => panic!("expected the built-in ROSCO, found {other:?}"),
     }
 }

@@ -29,16 +29,26 @@ pub struct Args {
     #[arg(long)]
     pub controller_library: Option<PathBuf>,
     /// The controller's input file (ROSCO's DISCON.IN) instead of ServoDyn's `DLL_InFile`.
-    #[arg(long, requires = "controller_library")]
+    #[arg(long)]
     pub controller_input: Option<PathBuf>,
+    /// Fly the controller's DISCON.IN with gale's built-in ROSCO: `[controller] kind =
+    /// "rosco"` in turbine.toml (no library needed).
+    #[arg(long, conflicts_with = "controller_library")]
+    pub rosco: bool,
 }
 
 /// Runs `gale import`.
 pub fn run(args: &Args) -> Result<()> {
+    if args.controller_input.is_some() && args.controller_library.is_none() && !args.rosco {
+        bail!(
+            "--controller-input names the input of a controller: give --controller-library or --rosco with it"
+        );
+    }
     let opts = ImportOptions {
         ignore_prebend: args.ignore_prebend,
         controller_library: args.controller_library.clone(),
         controller_input: args.controller_input.clone(),
+        builtin_rosco: args.rosco,
     };
     let imported = import(&args.fst, &opts)?;
     // The files must assemble into a turbine before anything is written.

@@ -28,6 +28,8 @@ pub struct CpuStepper {
     /// One host controller per instance (`[controller] kind = "dll"` or `"rosco"`), else
     /// empty.
     controllers: Vec<HostController>,
+    /// Which host controller, for the device line (empty without one).
+    controller_note: String,
 }
 
 /// A controller stepped on the host at every controller step: a library's private copy, or
@@ -102,6 +104,7 @@ impl CpuStepper {
             out: Vec::new(),
             pending: None,
             controllers: Vec::new(),
+            controller_note: String::new(),
         }
     }
 
@@ -137,6 +140,7 @@ impl CpuStepper {
             .map(|i| HostController::load(spec, i))
             .collect::<Result<_, _>>()
             .map_err(RunError::Controller)?;
+        self.controller_note = format!(", {}", spec.provenance());
         Ok(self)
     }
 }
@@ -183,7 +187,11 @@ impl Stepper for CpuStepper {
         } else {
             ""
         };
-        format!("CPU, {} rayon threads{fem}", rayon::current_num_threads())
+        format!(
+            "CPU, {} rayon threads{fem}{}",
+            rayon::current_num_threads(),
+            self.controller_note
+        )
     }
 
     /// Steps the chunk at once (the CPU has nothing to overlap it with: the rainflow

@@ -142,11 +142,25 @@ fn increasing(e: &Entries, key: &str, xs: &[f32]) -> Result<(), TurbineError> {
 /// `ignore_ipc`, an individual-pitch controller (IPC_ControlMode ≠ 0) is left out instead of
 /// refused: gale pitches the blades together, as it averages a library's three demands.
 pub fn read_discon(path: &Path, ignore_ipc: bool) -> Result<RoscoParams, TurbineError> {
-    let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| TurbineError::Io {
-        path: origin.clone(),
+    read_discon_with(path, ignore_ipc, &read_file)
+}
+
+/// A file's text, or an error naming it.
+fn read_file(path: &Path) -> Result<String, TurbineError> {
+    std::fs::read_to_string(path).map_err(|source| TurbineError::Io {
+        path: path.display().to_string(),
         source,
-    })?;
+    })
+}
+
+/// [`read_discon`] with the files' texts from `read` (a built-in turbine's are embedded).
+pub fn read_discon_with(
+    path: &Path,
+    ignore_ipc: bool,
+    read: &dyn Fn(&Path) -> Result<String, TurbineError>,
+) -> Result<RoscoParams, TurbineError> {
+    let origin = path.display().to_string();
+    let text = read(path)?;
     let e = Entries::parse(&origin, &text);
     // Modes that must be off: gale has no yaw, flap, cable or structural control, pitches the
     // blades together, and runs no open-loop or external inputs.
@@ -323,9 +337,21 @@ pub fn read_discon(path: &Path, ignore_ipc: bool) -> Result<RoscoParams, Turbine
         increasing(&e, "WE_FOPoles_v", &r.we_fo_poles_v)?;
         r.we_fo_poles = e.floats("WE_FOPoles", r.we_fo_poles_v.len())?;
         let size = e.floats("PerfTableSize", 2)?;
+        if size
+            .iter()
+            .any(|&n| n.fract() != 0.0 || !(2.0..=1000.0).contains(&n))
+        {
+            return Err(e.err(
+                "PerfTableSize",
+                format!(
+                    "expected two counts from 2 to 1000, found {} {}",
+                    size[0], size[1]
+                ),
+            ));
+        }
         let file = e.string("PerfFileName")?;
         let perf = resolve(path, &file);
-        let t = read_cp_table(&perf, size[0] as usize, size[1] as usize)?;
+        let t = cp_table(&perf, &read(&perf)?, size[0] as usize, size[1] as usize)?;
         r.perf_pitch_deg = t.pitch_deg;
         r.perf_tsr = t.tsr;
         r.cp = t.cp;
@@ -357,11 +383,17 @@ pub struct CpTable {
 /// The performance file's pitch angles, tip-speed ratios and Cp table, with `n_pitch` and
 /// `n_tsr` entries as DISCON.IN's PerfTableSize says.
 pub fn read_cp_table(path: &Path, n_pitch: usize, n_tsr: usize) -> Result<CpTable, TurbineError> {
+    cp_table(path, &read_file(path)?, n_pitch, n_tsr)
+}
+
+/// The Cp table of a performance file's `text`, read from `path`.
+fn cp_table(
+    path: &Path,
+    text: &str,
+    n_pitch: usize,
+    n_tsr: usize,
+) -> Result<CpTable, TurbineError> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| TurbineError::Io {
-        path: origin.clone(),
-        source,
-    })?;
     let bad = |line: usize, message: String| TurbineError::Table {
         path: origin.clone(),
         line,

@@ -276,6 +276,19 @@ impl HostControllerSpec {
             HostControllerSpec::Rosco(_) => "the built-in ROSCO ([controller] kind = \"rosco\")",
         }
     }
+
+    /// Which controller with which input, for provenance: `built-in ROSCO, DISCON.IN` or
+    /// `controller library LIB, input DISCON.IN`.
+    pub fn provenance(&self) -> String {
+        match self {
+            HostControllerSpec::Library(l) => format!(
+                "controller library {}, input {}",
+                l.library.display(),
+                l.input.display()
+            ),
+            HostControllerSpec::Rosco(r) => format!("built-in ROSCO, {}", r.input.display()),
+        }
+    }
 }
 
 /// gale's built-in ROSCO: `[controller] kind = "rosco"` with `input = "DISCON.IN"` (relative

@@ -16,7 +16,7 @@ macro_rules! turbine_file {
 
 const TURBINE: &str = turbine_file!("turbine.toml");
 const BLADE: &str = turbine_file!("blade.csv");
-const STRUCTURE: [(&str, &str); 2] = [
+const STRUCTURE: [(&str, &str); 4] = [
     (
         "NREL-2p8-127_ElastoDyn_tower.dat",
         turbine_file!("NREL-2p8-127_ElastoDyn_tower.dat"),
@@ -24,6 +24,15 @@ const STRUCTURE: [(&str, &str); 2] = [
     (
         "NREL-2p8-127_ElastoDyn_blade.dat",
         turbine_file!("NREL-2p8-127_ElastoDyn_blade.dat"),
+    ),
+    // The controller's input and its rotor-performance table ([controller] kind = "rosco").
+    (
+        "NREL-2p8-127_DISCON.IN",
+        turbine_file!("NREL-2p8-127_DISCON.IN"),
+    ),
+    (
+        "NREL-2p8-127_Cp_Ct_Cq.txt",
+        turbine_file!("NREL-2p8-127_Cp_Ct_Cq.txt"),
     ),
 ];
 const AIRFOILS: [(&str, &str); 30] = [

@@ -517,7 +517,7 @@ pub(super) fn assemble(
             });
         }
     }
-    let (controller, host_controller) = controller(turbine, raw.controller)?;
+    let (controller, host_controller) = controller(turbine, raw.controller, structure_files)?;
     if let Some(sv) = &raw.supervisory {
         check_supervisory(turbine, sv)?;
     }
@@ -582,6 +582,7 @@ fn check_supervisory(turbine: &Source, sv: &super::SupervisorySpec) -> Result<()
 fn controller(
     turbine: &Source,
     raw: Option<toml::Value>,
+    embedded: &[Source],
 ) -> Result<(Option<ControllerSpec>, Option<super::HostControllerSpec>), TurbineError> {
     let Some(mut v) = raw else {
         return Ok((None, None));
@@ -702,7 +703,18 @@ fn controller(
                     "unknown key for kind = \"rosco\" (input, ignore_ipc)".into(),
                 ));
             }
-            let params = super::discon::read_discon(&input, ignore_ipc)?;
+            // A built-in turbine's DISCON.IN and performance file are embedded beside it.
+            let read = |p: &Path| -> Result<String, TurbineError> {
+                let origin = p.display().to_string();
+                match embedded.iter().find(|s| s.origin == origin) {
+                    Some(s) => Ok(s.text.clone()),
+                    None => std::fs::read_to_string(p).map_err(|source| TurbineError::Io {
+                        path: origin,
+                        source,
+                    }),
+                }
+            };
+            let params = super::discon::read_discon_with(&input, ignore_ipc, &read)?;
             Ok((
                 None,
                 Some(super::HostControllerSpec::Rosco(super::RoscoSpec {

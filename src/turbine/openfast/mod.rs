@@ -33,6 +33,9 @@ pub struct ImportOptions {
     pub controller_library: Option<PathBuf>,
     /// The controller's input file, in place of ServoDyn's `DLL_InFile`.
     pub controller_input: Option<PathBuf>,
+    /// Fly ServoDyn's DISCON.IN (or `controller_input`) with gale's built-in ROSCO
+    /// (`[controller] kind = "rosco"`) instead of a library.
+    pub builtin_rosco: bool,
 }
 
 /// gale's turbine files made from an OpenFAST model.
@@ -201,24 +204,25 @@ pub fn import(fst: &Path, opts: &ImportOptions) -> Result<Import, TurbineError> 
         Some(s) => s.number("GenEff")? / 100.0,
         None => 1.0,
     };
+    let controller_input = || -> Result<PathBuf, TurbineError> {
+        match (&opts.controller_input, &srvd) {
+            (Some(i), _) => Ok(i.clone()),
+            (None, Some(s)) => s.path("DLL_InFile")?.ok_or_else(|| {
+                s.err(
+                    "DLL_InFile",
+                    "names no input file; give --controller-input".into(),
+                )
+            }),
+            (None, None) => Err(fst.err(
+                "CompServo",
+                "no ServoDyn, so no DLL_InFile: give the controller's input file".into(),
+            )),
+        }
+    };
+    let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
     let controller = match (&srvd, &opts.controller_library) {
         (_, Some(lib)) => {
-            let input = match (&opts.controller_input, &srvd) {
-                (Some(i), _) => i.clone(),
-                (None, Some(s)) => s.path("DLL_InFile")?.ok_or_else(|| {
-                    s.err(
-                        "DLL_InFile",
-                        "names no input file; give --controller-input".into(),
-                    )
-                })?,
-                (None, None) => {
-                    return Err(fst.err(
-                        "CompServo",
-                        "no ServoDyn, so no DLL_InFile: give the controller's input file".into(),
-                    ));
-                }
-            };
-            let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+            let input = controller_input()?;
             notes.push(format!(
                 "the controller is the library {} with input {} ([controller] kind = \"dll\", absolute paths)",
                 abs(lib).display(),
@@ -228,6 +232,32 @@ pub fn import(fst: &Path, opts: &ImportOptions) -> Result<Import, TurbineError> 
                 "\n[controller]   # a Bladed-style library, called on the CPU backend\nkind = \"dll\"\nlibrary = {}\ninput = {}\n",
                 quoted(&abs(lib).display().to_string()),
                 quoted(&abs(&input).display().to_string())
+            )
+        }
+        (_, None) if opts.builtin_rosco => {
+            let input = controller_input()?;
+            // Read now, so that a mode gale does not implement is named at import.
+            let ipc = match crate::turbine::discon::read_discon(&input, false) {
+                Ok(_) => false,
+                Err(e) if e.to_string().contains("IPC_ControlMode") => {
+                    crate::turbine::discon::read_discon(&input, true)?;
+                    true
+                }
+                Err(e) => return Err(e),
+            };
+            notes.push(format!(
+                "the controller is gale's built-in ROSCO with input {} ([controller] kind = \"rosco\", absolute path){}",
+                abs(&input).display(),
+                if ipc {
+                    "; its individual pitch control (IPC_ControlMode) is left out, ignore_ipc = true: gale pitches the blades together"
+                } else {
+                    ""
+                }
+            ));
+            format!(
+                "\n[controller]   # ROSCO's algorithms in gale, CPU backend\nkind = \"rosco\"\ninput = {}\n{}",
+                quoted(&abs(&input).display().to_string()),
+                if ipc { "ignore_ipc = true\n" } else { "" }
             )
         }
         (Some(s), None) => {
