@@ -466,3 +466,80 @@ fn gpu_suite_script_parses_and_runs_the_suite() {
     let text = std::fs::read_to_string(script).expect("script");
     assert!(text.contains("bench --suite --backend gpu --out"));
 }
+
+/// The built-in NREL 2.8-127 flies its own ROSCO (`[controller] kind = "rosco"`) through
+/// `gale simulate` and `gale steady` with no controller named; `--backend gpu` is refused with
+/// the reason, as the built-in ROSCO has no WGSL twin yet.
+#[test]
+fn simulate_and_steady_fly_the_builtin_rosco() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("sim.csv");
+    let out = gale(&[
+        "simulate",
+        "--turbine",
+        "nrel2p8",
+        "--wind",
+        "8",
+        "--time",
+        "3",
+        "--backend",
+        "cpu",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 1 + 60);
+    let out = gale(&[
+        "steady",
+        "--turbine",
+        "nrel2p8",
+        "--wind",
+        "8",
+        "--settle",
+        "20",
+        "--average",
+        "2",
+        "--backend",
+        "cpu",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let row: Vec<f64> = stdout
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    // RotSpeed (rpm) in the second column: near the schedule's 9.63 rpm at 8 m/s
+    // (NREL-2.8-127_pitch-speed.csv), after a short settling.
+    assert!(row[0] == 8.0 && row[1] > 8.5 && row[1] < 11.0, "{stdout}");
+    let out = gale(&[
+        "simulate",
+        "--turbine",
+        "nrel2p8",
+        "--wind",
+        "8",
+        "--time",
+        "1",
+        "--backend",
+        "gpu",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("built-in ROSCO") && err.contains("CPU"),
+        "{err}"
+    );
+}
