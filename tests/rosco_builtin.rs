@@ -130,7 +130,9 @@ fn open_loop(
         library
             .step(p, &mut a, k as f64 * p.ctrl_dt as f64, wind)
             .unwrap();
-        builtin.step(p, &mut b, wind).unwrap();
+        builtin
+            .step(p, &mut b, k as f64 * p.ctrl_dt as f64, wind)
+            .unwrap();
         worst_tq = worst_tq.max((a.gen_tq as f64 - b.gen_tq as f64).abs() / rt_tq);
         worst_pitch = worst_pitch.max((a.pitch as f64 - b.pitch as f64).abs().to_degrees());
         sum_lib[0] += a.gen_tq as f64;
@@ -312,6 +314,11 @@ fn builtin_holds_its_targets() {
 /// A DISCON.IN with `key` set to `value` (the rest of ROSCO's 5-MW file), in a folder with
 /// its performance file.
 fn edited_discon(key: &str, value: &str) -> (tempfile::TempDir, PathBuf) {
+    edited_discon_keys(&[(key, value)])
+}
+
+/// ROSCO's 5-MW DISCON.IN with each `(key, value)` set, in a folder with its performance file.
+fn edited_discon_keys(edits: &[(&str, &str)]) -> (tempfile::TempDir, PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     for f in ["DISCON.IN", "Cp_Ct_Cq.NREL5MW.txt"] {
         std::fs::copy(data("tests/data/rosco/nrel5mw").join(f), dir.path().join(f)).unwrap();
@@ -320,9 +327,17 @@ fn edited_discon(key: &str, value: &str) -> (tempfile::TempDir, PathBuf) {
     let text = std::fs::read_to_string(&path).unwrap();
     let text: String = text
         .lines()
-        .map(|l| match l.split_once('!') {
-            Some((_, c)) if c.split_whitespace().next() == Some(key) => format!("{value} !{c}\n"),
-            _ => format!("{l}\n"),
+        .map(|l| {
+            let key = l
+                .split_once('!')
+                .and_then(|(_, c)| c.split_whitespace().next());
+            match (
+                l.split_once('!'),
+                edits.iter().find(|(k, _)| Some(*k) == key),
+            ) {
+                (Some((_, c)), Some((_, value))) => format!("{value} !{c}\n"),
+                _ => format!("{l}\n"),
+            }
         })
         .collect();
     std::fs::write(&path, text).unwrap();
@@ -489,4 +504,49 @@ fn an_import_can_fly_the_builtin_rosco() {
         }
         other => panic!("expected the built-in ROSCO, found {other:?}"),
     }
+}
+
+/// Open loop with ROSCO's shutdown (SD_Mode 1), the 5-MW DISCON.IN edited to shut down by time
+/// at 100 s in two stages (SD_Method 1: 20 s at 0.01 rad/s and 2,000 N·m/s, then 0.05 rad/s
+/// and 8,000 N·m/s): 160 s at 13 m/s with the library in the loop, the rotor slowing and
+/// the estimator leaving its table on the way. The built-in's demands follow the library's
+/// call by call within the bounds of the production case.
+#[test]
+fn open_loop_shutdown_matches_the_library() {
+    let Some(lib) = common::rosco_lib() else {
+        return;
+    };
+    let (_d, discon) = edited_discon_keys(&[
+        ("SD_Mode", "1"),
+        ("SD_EnableTime", "1"),
+        ("SD_Time", "100.0"),
+        ("SD_Stage_N", "2"),
+        ("SD_StageTime", "20.0 1000.0"),
+        ("SD_MaxTorqueRate", "2000.0 8000.0"),
+        ("SD_MaxPitchRate", "0.01 0.05"),
+    ]);
+    let params = gale::turbine::discon::read_discon(&discon, false).unwrap();
+    assert!(params.sd.is_some());
+    let (_dir, toml) = nrel5mw_with(&format!(
+        "kind = \"dll\"\nlibrary = {:?}\ninput = {:?}",
+        lib.display().to_string(),
+        discon.display().to_string()
+    ));
+    let (prep, hist) = library_histories(&toml, 13.0, 130.0);
+    let last = hist.last().unwrap();
+    eprintln!(
+        "after the shutdown: rotor speed {:.3} rad/s, pitch {:.2} deg, torque {:.0} N·m",
+        last.omega,
+        last.pitch.to_degrees(),
+        last.gen_tq
+    );
+    // The shutdown happened: the pitch went well up (0.2 s at 0.01 rad/s, then 0.05 rad/s).
+    assert!(
+        last.pitch.to_degrees() > 40.0,
+        "{}",
+        last.pitch.to_degrees()
+    );
+    let r = open_loop(&prep, &hist, &lib, &discon);
+    assert!(r.worst_tq < 2e-3, "{r:?}");
+    assert!(r.worst_pitch < 0.05, "{r:?}");
 }

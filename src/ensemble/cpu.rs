@@ -68,7 +68,7 @@ impl HostController {
     ) -> Result<(), String> {
         match self {
             HostController::Library(c) => c.step(p, s, time, wind),
-            HostController::Rosco(c) => c.step(p, s, wind),
+            HostController::Rosco(c) => c.step(p, s, time, wind),
         }
     }
 

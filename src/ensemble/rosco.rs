@@ -26,9 +26,9 @@ impl RoscoController {
         }
     }
 
-    /// The measurements of instance state `s` (what ROSCO reads from `avrSWAP`); `wind` is
-    /// the hub-height wind speed handed over (m/s).
-    pub fn measured(p: &Params, s: &InstanceState, wind: f32) -> Measured {
+    /// The measurements of instance state `s` at `time` (s) (what ROSCO reads from
+    /// `avrSWAP`); `wind` is the hub-height wind speed handed over (m/s).
+    pub fn measured(p: &Params, s: &InstanceState, time: f64, wind: f32) -> Measured {
         let gen_speed = (s.omega - s.torsion_rate) * p.gear_ratio;
         Measured {
             gen_speed,
@@ -36,13 +36,20 @@ impl RoscoController {
             gen_power: s.gen_tq * gen_speed * p.gen_eff,
             hub_wind: wind,
             pitch: s.pitch,
+            time: time as f32,
         }
     }
 
-    /// One controller step: the demands into `s` (generator torque in N·m, collective pitch
-    /// in rad). A demand that is not finite fails the case with a message.
-    pub fn step(&mut self, p: &Params, s: &mut InstanceState, wind: f32) -> Result<(), String> {
-        let m = RoscoController::measured(p, s, wind);
+    /// One controller step at `time` (s): the demands into `s` (generator torque in N·m,
+    /// collective pitch in rad). A demand that is not finite fails the case with a message.
+    pub fn step(
+        &mut self,
+        p: &Params,
+        s: &mut InstanceState,
+        time: f64,
+        wind: f32,
+    ) -> Result<(), String> {
+        let m = RoscoController::measured(p, s, time, wind);
         let d = rosco_update(&self.params, &mut self.state, &m, p.ctrl_dt);
         if !(d.gen_torque.is_finite() && d.pitch.is_finite()) {
             return Err(format!(

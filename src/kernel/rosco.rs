@@ -14,7 +14,8 @@
 //! controller (PC_ControlMode 1); setpoint smoothing (SS_Mode 1); peak shaving (PS_Mode 1,
 //! the minimum-pitch table); the wind-speed estimator (WE_Mode 0, the filtered hub-height
 //! wind, and 2, the extended Kalman filter on the Cp table); rate and saturation limits; the
-//! pitch actuator (PA_Mode 1, 2). Every other mode is refused when DISCON.IN is read
+//! pitch actuator (PA_Mode 1, 2); ROSCO's shutdown (SD_Mode 1: triggers on pitch, yaw error,
+//! generator speed or time; stages by time or by pitch). Every other mode is refused when DISCON.IN is read
 //! ([`crate::turbine::discon`]).
 //!
 //! The state lives in [`RoscoState`], the parameters in [`RoscoParams`]; this is the CPU
@@ -197,12 +198,52 @@ pub struct RoscoParams {
     pub pa_corner: f32,
     /// PA_Damping (-).
     pub pa_damping: f32,
+    /// SD_Mode 1: ROSCO's shutdown, with its triggers and stages.
+    pub sd: Option<Shutdown>,
     /// Performance table pitch angles (deg), the columns of `cp`.
     pub perf_pitch_deg: Vec<f32>,
     /// Performance table tip-speed ratios (-), the rows of `cp`.
     pub perf_tsr: Vec<f32>,
     /// Power coefficient, row-major `[tsr][pitch]` (-).
     pub cp: Vec<f32>,
+}
+
+/// ROSCO's shutdown (SD_Mode 1): what triggers it and how fast pitch and torque then move.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Shutdown {
+    /// SD_TimeActivate: no trigger before this time (s).
+    pub time_activate: f32,
+    /// SD_EnablePitch, with SD_MaxPit (rad) on the pitch filtered at SD_PitchCornerFreq.
+    pub on_pitch: bool,
+    /// SD_MaxPit (rad).
+    pub max_pit: f32,
+    /// SD_PitchCornerFreq (rad/s).
+    pub pitch_corner: f32,
+    /// SD_EnableYawError, with SD_MaxYawError (deg); gale's yaw error is 0.
+    pub on_yaw_error: bool,
+    /// SD_MaxYawError (deg).
+    pub max_yaw_error_deg: f32,
+    /// SD_EnableGenSpeed, with SD_MaxGenSpd (rad/s) on the generator speed filtered at
+    /// SD_GenSpdCornerFreq.
+    pub on_gen_speed: bool,
+    /// SD_MaxGenSpd (rad/s).
+    pub max_gen_spd: f32,
+    /// SD_GenSpdCornerFreq (rad/s).
+    pub gen_spd_corner: f32,
+    /// SD_EnableTime, at SD_Time (s).
+    pub on_time: bool,
+    /// SD_Time (s).
+    pub time: f32,
+    /// SD_Method: 1 stages by time (SD_StageTime), 2 by pitch (SD_StagePitch).
+    pub method: u32,
+    /// SD_StageTime (s), method 1.
+    pub stage_time: Vec<f32>,
+    /// SD_StagePitch (rad), method 2.
+    pub stage_pitch: Vec<f32>,
+    /// SD_MaxTorqueRate per stage (N·m/s).
+    pub max_torque_rate: Vec<f32>,
+    /// SD_MaxPitchRate per stage (rad/s).
+    pub max_pitch_rate: Vec<f32>,
 }
 
 impl RoscoParams {
@@ -290,6 +331,8 @@ pub struct Measured {
     /// Collective blade pitch (rad), `avrSWAP(4)`: read on the first call only (afterwards the
     /// controller takes its own last command as the pitch, as ROSCO does).
     pub pitch: f32,
+    /// Simulation time (s), `avrSWAP(2)`.
+    pub time: f32,
 }
 
 /// ROSCO's memory between calls for one turbine.
@@ -359,6 +402,19 @@ pub struct RoscoState {
     pub pc_on: bool,
     /// Last wind-speed estimate, filtered (m/s).
     pub we_vw_f: f32,
+    /// Shutdown: what triggered it (ROSCO's SD_Trigger: 0 none, 1 pitch, 2 yaw error, 3
+    /// generator speed, 4 time).
+    pub sd_trigger: u32,
+    /// Shutdown stage (0 before it starts).
+    pub sd_stage: u32,
+    /// When the stage began (s).
+    pub sd_stage_start: f32,
+    /// The stage's pitch rate (rad/s) and torque rate (N·m/s).
+    pub sd_rates: [f32; 2],
+    /// Shutdown's pitch and torque commands (rad, N·m).
+    pub sd_com: [f32; 2],
+    /// Shutdown's filters of the pitch and the generator speed.
+    pub f_sd: [Lpf1; 2],
 }
 
 /// The demands of one call.
@@ -541,6 +597,66 @@ fn wind_estimate(
     }
 }
 
+/// ROSCO's shutdown block: the triggers, then the stage and its rates.
+#[allow(clippy::too_many_arguments)]
+fn shutdown(
+    sd: &Shutdown,
+    r: &RoscoParams,
+    st: &mut RoscoState,
+    m: &Measured,
+    pitch: f32,
+    dt: f32,
+    first: bool,
+) {
+    if first {
+        st.sd_trigger = 0;
+    }
+    let pitch_f = st.f_sd[0].step(pitch, dt, sd.pitch_corner, first, pitch);
+    let gen_f = st.f_sd[1].step(m.gen_speed, dt, sd.gen_spd_corner, first, m.gen_speed);
+    // The nacelle vane (yaw error) is 0 in gale, and so is its filtered value.
+    let yaw_error_deg = 0.0f32;
+    if st.sd_trigger == 0 && m.time >= sd.time_activate {
+        if sd.on_pitch && pitch_f > sd.max_pit {
+            st.sd_trigger = 1;
+        }
+        if sd.on_yaw_error && yaw_error_deg.abs() > sd.max_yaw_error_deg {
+            st.sd_trigger = 2;
+        }
+        if sd.on_gen_speed && gen_f > sd.max_gen_spd {
+            st.sd_trigger = 3;
+        }
+        if sd.on_time && m.time > sd.time {
+            st.sd_trigger = 4;
+        }
+    }
+    let n = sd.max_pitch_rate.len() as u32;
+    if st.sd_stage == 0 {
+        if st.sd_trigger > 0 {
+            st.sd_stage = 1;
+            st.sd_stage_start = m.time;
+        }
+        st.sd_rates = [0.0, 0.0];
+        return;
+    }
+    if sd.method == 2 {
+        for (i, &p) in sd.stage_pitch.iter().enumerate() {
+            if pitch >= p {
+                st.sd_stage = i as u32 + 2;
+            }
+        }
+    }
+    if st.sd_stage > n {
+        st.sd_rates = [r.pc_max_rat, r.vs_max_rat];
+    } else {
+        let k = (st.sd_stage - 1) as usize;
+        st.sd_rates = [sd.max_pitch_rate[k], sd.max_torque_rate[k]];
+        if sd.method == 1 && m.time >= st.sd_stage_start + sd.stage_time[k] {
+            st.sd_stage += 1;
+            st.sd_stage_start = m.time;
+        }
+    }
+}
+
 /// One call of the controller at step `dt` (s) with measurements `m`: updates `st` and gives
 /// the demands. The first call (`st.started` false) initialises every filter and integrator
 /// from the measurements, as ROSCO's first call does.
@@ -590,6 +706,9 @@ pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32)
         .f_pitch
         .low_pass(pitch, dt, r.f_lpf_corner * 0.25, 0.7, first);
 
+    if let Some(sd) = &r.sd {
+        shutdown(sd, r, st, m, pitch, dt, first);
+    }
     wind_estimate(r, st, rot_f, trq_f, pitch, m.hub_wind, dt, first);
 
     // Set points.
@@ -707,6 +826,12 @@ pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32)
         }
         _ => 0.0,
     };
+    if st.sd_trigger == 0 {
+        st.sd_com[1] = tq;
+    } else {
+        st.sd_com[1] = sat(st.sd_com[1] - st.sd_rates[1] * dt, r.vs_min_tq, r.vs_max_tq);
+        tq = st.sd_com[1];
+    }
     tq = sat(tq, r.vs_min_tq, r.vs_max_tq.min(max_tq));
     tq = rate_limit(
         &mut st.rl[0],
@@ -764,6 +889,12 @@ pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32)
         first,
         pitch,
     );
+    if st.sd_trigger == 0 {
+        st.sd_com[0] = blade;
+    } else {
+        st.sd_com[0] += st.sd_rates[0] * dt;
+        blade = st.sd_com[0];
+    }
     let mut act = match r.pa_mode {
         1 => st.f_pa1.step(blade, dt, r.pa_corner, first, blade),
         2 => st

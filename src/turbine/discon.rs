@@ -11,7 +11,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use super::TurbineError;
-use crate::kernel::rosco::RoscoParams;
+use crate::kernel::rosco::{RoscoParams, Shutdown};
 
 /// DISCON.IN's entries: key → (1-based line, value tokens).
 struct Entries {
@@ -168,7 +168,6 @@ pub fn read_discon_with(
         ("Y_ControlMode", "yaw control"),
         ("PRC_Mode", "power reference control"),
         ("SU_Mode", "ROSCO's start-up"),
-        ("SD_Mode", "ROSCO's shutdown"),
         ("Fl_Mode", "floating feedback"),
         ("TD_Mode", "tower damper"),
         ("TRA_Mode", "tower resonance avoidance"),
@@ -202,6 +201,11 @@ pub fn read_discon_with(
     let ss_on = e.mode("SS_Mode", &[0, 1], "setpoint smoothing")? == 1;
     let we_mode = e.mode("WE_Mode", &[0, 2], "wind-speed estimator")? as u32;
     let ps_on = e.mode("PS_Mode", &[0, 1], "peak shaving")? == 1;
+    let sd = if e.mode("SD_Mode", &[0, 1], "shutdown")? == 1 {
+        Some(shutdown(&e)?)
+    } else {
+        None
+    };
     let pa_mode = if e.map.contains_key("PA_Mode") {
         e.mode("PA_Mode", &[0, 1, 2], "pitch actuator")? as u32
     } else {
@@ -295,6 +299,7 @@ pub fn read_discon_with(
         we_jtot: e.float("WE_Jtot")?,
         we_rho_air: e.float("WE_RhoAir")?,
         ps_on,
+        sd,
         ps_wind_speeds: ps.0,
         ps_bld_pitch_min: ps.1,
         pa_mode,
@@ -357,6 +362,45 @@ pub fn read_discon_with(
         r.cp = t.cp;
     }
     Ok(r)
+}
+
+/// ROSCO's shutdown keys (SD_Mode 1).
+fn shutdown(e: &Entries) -> Result<Shutdown, TurbineError> {
+    let flag = |key: &str| -> Result<bool, TurbineError> {
+        Ok(e.mode(key, &[0, 1], "a shutdown trigger")? == 1)
+    };
+    let method = e.mode("SD_Method", &[1, 2], "shutdown stages")? as u32;
+    let n = e.int("SD_Stage_N")?;
+    if !(1..=100).contains(&n) {
+        return Err(e.err("SD_Stage_N", format!("expected 1 to 100 stages, found {n}")));
+    }
+    let n = n as usize;
+    Ok(Shutdown {
+        time_activate: e.float("SD_TimeActivate")?,
+        on_pitch: flag("SD_EnablePitch")?,
+        max_pit: e.float("SD_MaxPit")?,
+        pitch_corner: e.float("SD_PitchCornerFreq")?,
+        on_yaw_error: flag("SD_EnableYawError")?,
+        max_yaw_error_deg: e.float("SD_MaxYawError")?,
+        on_gen_speed: flag("SD_EnableGenSpeed")?,
+        max_gen_spd: e.float("SD_MaxGenSpd")?,
+        gen_spd_corner: e.float("SD_GenSpdCornerFreq")?,
+        on_time: flag("SD_EnableTime")?,
+        time: e.float("SD_Time")?,
+        method,
+        stage_time: if method == 1 {
+            e.floats("SD_StageTime", n)?
+        } else {
+            Vec::new()
+        },
+        stage_pitch: if method == 2 {
+            e.floats("SD_StagePitch", n)?
+        } else {
+            Vec::new()
+        },
+        max_torque_rate: e.floats("SD_MaxTorqueRate", n)?,
+        max_pitch_rate: e.floats("SD_MaxPitchRate", n)?,
+    })
 }
 
 /// `file` relative to DISCON.IN's folder unless absolute (as ROSCO takes it).
