@@ -160,20 +160,7 @@ fn nrel2p8_with_its_rosco_follows_its_schedule() {
         data.join("NREL-2p8-127_DISCON.IN").display().to_string()
     ));
     std::fs::write(&toml, text).unwrap();
-    let schedule = std::fs::read_to_string(data.join("NREL-2.8-127_pitch-speed.csv")).unwrap();
-    let rows: Vec<[f64; 3]> = schedule
-        .lines()
-        .skip(1)
-        .map(|l| {
-            let v: Vec<f64> = l.split(',').map(|x| x.trim().parse().unwrap()).collect();
-            [v[0], v[1], v[2]]
-        })
-        .collect();
-    let at = |w: f64, k: usize| {
-        let i = rows.partition_point(|r| r[0] <= w).clamp(1, rows.len() - 1);
-        let (a, b) = (rows[i - 1], rows[i]);
-        a[k] + (w - a[0]) / (b[0] - a[0]) * (b[k] - a[k])
-    };
+    let at = common::nrel2p8_schedule();
     let out = steady(&toml, "[6.0, 12.0, 16.0, 20.0]");
     for r in &out.results {
         let w = r.case.wind_speed;

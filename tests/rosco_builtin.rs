@@ -369,6 +369,19 @@ fn bad_input_names_the_file_and_key() {
     assert!(e.contains("VS_TSRopt"), "{e}");
     let e = read("PerfFileName", "\"nowhere.txt\"");
     assert!(e.contains("nowhere.txt"), "{e}");
+    // A performance file cut short names itself, the line and the row it lacks.
+    let (_d, path) = edited_discon("WE_Mode", "2");
+    let cp = path.with_file_name("Cp_Ct_Cq.NREL5MW.txt");
+    let text = std::fs::read_to_string(&cp).unwrap();
+    let cut: Vec<&str> = text.lines().take(20).collect();
+    std::fs::write(&cp, cut.join("\n")).unwrap();
+    let e = gale::turbine::discon::read_discon(&path, false)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("Cp_Ct_Cq.NREL5MW.txt") && e.contains("ends before row 9 of the Cp table"),
+        "{e}"
+    );
     let e = read("PC_GS_angles", &"0.1 ".repeat(30));
     assert!(e.contains("PC_GS_angles") && e.contains("increase"), "{e}");
 
@@ -415,23 +428,7 @@ fn nrel2p8_steady_matches_the_library_and_its_schedule() {
     let b = steady(format!(
         "kind = \"rosco\"\ninput = {input:?}\nignore_ipc = true"
     ));
-    let schedule = std::fs::read_to_string(data(
-        "tests/data/rosco/nrel2p8/NREL-2.8-127_pitch-speed.csv",
-    ))
-    .unwrap();
-    let rows: Vec<[f64; 3]> = schedule
-        .lines()
-        .skip(1)
-        .map(|l| {
-            let v: Vec<f64> = l.split(',').map(|x| x.trim().parse().unwrap()).collect();
-            [v[0], v[1], v[2]]
-        })
-        .collect();
-    let at = |w: f64, k: usize| {
-        let i = rows.partition_point(|r| r[0] <= w).clamp(1, rows.len() - 1);
-        let (lo, hi) = (rows[i - 1], rows[i]);
-        lo[k] + (w - lo[0]) / (hi[0] - lo[0]) * (hi[k] - lo[k])
-    };
+    let at = common::nrel2p8_schedule();
     let mean = |r: &gale::ensemble::CaseResult, name: &str| {
         r.channels[gale::model::channels::index_of(name).unwrap()]
             .stats

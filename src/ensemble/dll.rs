@@ -219,22 +219,22 @@ impl DllController {
         time: f64,
         wind: f32,
     ) -> Result<(), String> {
-        let n = p.gear_ratio;
-        let gen_speed = (s.omega - s.torsion_rate) * n;
+        // The same measurements the built-in ROSCO gets.
+        let m = super::rosco::RoscoController::measured(p, s, time, wind);
         let w = &mut self.swap;
         let set = |w: &mut Vec<f32>, record: usize, v: f32| w[record - 1] = v;
         set(w, 1, if self.called { 1.0 } else { 0.0 });
-        set(w, 2, time as f32);
+        set(w, 2, m.time);
         set(w, 3, p.ctrl_dt);
-        set(w, 4, s.pitch);
+        set(w, 4, m.pitch);
         set(w, 10, 0.0); // pitch actuator: position
-        set(w, 14, s.gen_tq * gen_speed); // measured shaft power (W)
-        set(w, 15, s.gen_tq * gen_speed * p.gen_eff); // measured electrical power (W)
-        set(w, 20, gen_speed);
-        set(w, 21, s.omega);
+        set(w, 14, s.gen_tq * m.gen_speed); // measured shaft power (W)
+        set(w, 15, m.gen_power); // measured electrical power (W)
+        set(w, 20, m.gen_speed);
+        set(w, 21, m.rot_speed);
         set(w, 23, s.gen_tq);
         set(w, 24, 0.0); // yaw error
-        set(w, 27, wind);
+        set(w, 27, m.hub_wind);
         // Individual pitch announced (ROSCO refuses an IPC-enabled DISCON.IN otherwise); gale
         // pitches the blades together, to the mean of the three demands.
         set(w, 28, 1.0);

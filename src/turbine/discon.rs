@@ -443,6 +443,7 @@ fn cp_table(
         line,
         message,
     };
+    let lines = text.lines().count();
     let mut rows = text
         .lines()
         .enumerate()
@@ -460,48 +461,35 @@ fn cp_table(
                 .collect();
             v.map(|v| (n + 1, v))
         });
-    let mut next = |what: &str, len: usize| -> Result<Vec<f32>, TurbineError> {
+    // The next row, `what`, with `len` values (any number where `len` is None).
+    let mut next = |what: &str, len: Option<usize>| -> Result<(usize, Vec<f32>), TurbineError> {
         let (line, v) = rows
             .next()
-            .ok_or_else(|| bad(0, format!("ends before the {what}")))??;
-        if v.len() != len {
-            return Err(bad(
+            .ok_or_else(|| bad(lines, format!("the file ends before {what}")))??;
+        match len {
+            Some(n) if v.len() != n => Err(bad(
                 line,
                 format!(
-                    "the {what}: expected {len} values (PerfTableSize), found {}",
+                    "{what}: expected {n} values (PerfTableSize), found {}",
                     v.len()
                 ),
-            ));
+            )),
+            _ => Ok((line, v)),
         }
-        Ok(v)
     };
-    let pitch = next("pitch angles", n_pitch)?;
-    let tsr = next("tip-speed ratios", n_tsr)?;
-    let (_, _winds) = rows
-        .next()
-        .ok_or_else(|| bad(0, "ends before the wind speeds".into()))??;
-    let mut next = |what: &str, len: usize| -> Result<Vec<f32>, TurbineError> {
-        let (line, v) = rows
-            .next()
-            .ok_or_else(|| bad(0, format!("ends in the {what}")))??;
-        if v.len() != len {
-            return Err(bad(
-                line,
-                format!(
-                    "a row of the {what}: expected {len} values, found {}",
-                    v.len()
-                ),
-            ));
-        }
-        Ok(v)
-    };
+    let (pitch_line, pitch) = next("the pitch angles", Some(n_pitch))?;
+    let (tsr_line, tsr) = next("the tip-speed ratios", Some(n_tsr))?;
+    next("the wind speeds", None)?;
     let mut cp = Vec::with_capacity(n_pitch * n_tsr);
-    for _ in 0..n_tsr {
-        cp.extend(next("Cp table", n_pitch)?);
+    for k in 0..n_tsr {
+        cp.extend(next(&format!("row {} of the Cp table", k + 1), Some(n_pitch))?.1);
     }
-    for (what, xs) in [("pitch angles", &pitch), ("tip-speed ratios", &tsr)] {
+    for (what, xs, line) in [
+        ("pitch angles", &pitch, pitch_line),
+        ("tip-speed ratios", &tsr, tsr_line),
+    ] {
         if xs.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(bad(0, format!("the {what} must increase strictly")));
+            return Err(bad(line, format!("the {what} must increase strictly")));
         }
     }
     Ok(CpTable {

@@ -290,3 +290,25 @@ pub fn rosco_lib() -> Option<std::path::PathBuf> {
         }
     }
 }
+
+/// The NREL 2.8-127's steady schedule (`tests/data/rosco/nrel2p8/NREL-2.8-127_pitch-speed.csv`,
+/// ROSCO toolbox): at wind speed `w` (m/s), column `k` (1 pitch in deg, 2 rotor speed in rpm),
+/// linear between its rows.
+pub fn nrel2p8_schedule() -> impl Fn(f64, usize) -> f64 {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/rosco/nrel2p8/NREL-2.8-127_pitch-speed.csv");
+    let text = std::fs::read_to_string(path).unwrap();
+    let rows: Vec<[f64; 3]> = text
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.trim().parse().unwrap()).collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect();
+    move |w: f64, k: usize| {
+        let i = rows.partition_point(|r| r[0] <= w).clamp(1, rows.len() - 1);
+        let (lo, hi) = (rows[i - 1], rows[i]);
+        lo[k] + (w - lo[0]) / (hi[0] - lo[0]) * (hi[k] - lo[k])
+    }
+}
