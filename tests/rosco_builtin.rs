@@ -164,9 +164,11 @@ fn open_loop(
 /// Open loop, NREL 5-MW, ROSCO's own DISCON.IN (VS_ControlMode 2 with the extended Kalman
 /// estimator, setpoint smoothing, peak shaving), 630 s turbulent at 13 m/s: the same 50,401
 /// measurements into the library and into the built-in controller. Their demands agree
-/// call by call: torque within 0.2 % of VS_RtTq, pitch within 0.05°; the means within
-/// 0.02 % and 0.01°. The library computes in f64 (its `avrSWAP` is f32), the built-in
-/// controller in f32. Measured when written: 0.044 %, 0.024°, 0.003 %, 0.004°.
+/// call by call: torque within 0.02 % of VS_RtTq, pitch within 0.005°; the means within
+/// 0.002 % and 0.001°. The library computes in f64 (its `avrSWAP` is f32), the built-in
+/// controller in f32, its filters written as increments (see `kernel::rosco::Biquad`).
+/// Measured when written: 0.0047 %, 0.0009°, 0.00003 %, 0.00007°; with the filters in
+/// ROSCO's own form, in f32, it was 0.044 % and 0.024°.
 #[test]
 fn open_loop_demands_match_the_library() {
     let Some(lib) = common::rosco_lib() else {
@@ -176,10 +178,10 @@ fn open_loop_demands_match_the_library() {
     let (prep, hist) = library_histories(&toml, 13.0, 600.0);
     let r = open_loop(&prep, &hist, &lib, &discon_5mw());
     assert!(r.calls >= 50_000);
-    assert!(r.worst_tq < 2e-3, "{r:?}");
-    assert!(r.worst_pitch < 0.05, "{r:?}");
-    assert!(r.mean_tq < 2e-4, "{r:?}");
-    assert!(r.mean_pitch < 0.01, "{r:?}");
+    assert!(r.worst_tq < 2e-4, "{r:?}");
+    assert!(r.worst_pitch < 0.005, "{r:?}");
+    assert!(r.mean_tq < 2e-5, "{r:?}");
+    assert!(r.mean_pitch < 0.001, "{r:?}");
 }
 
 /// The built-in NREL 2.8-127 (`ensembles/turbines/nrel2p8`) with `controller` appended.
@@ -216,16 +218,16 @@ fn open_loop_nrel2p8_matches_the_library() {
     let (prep, hist) = library_histories(&toml, 9.0, 300.0);
     let r = open_loop(&prep, &hist, &lib, &discon_2p8());
     assert!(r.calls >= 26_000);
-    assert!(r.worst_tq < 2e-3, "{r:?}");
-    assert!(r.worst_pitch < 0.05, "{r:?}");
-    assert!(r.mean_tq < 2e-4, "{r:?}");
-    assert!(r.mean_pitch < 0.01, "{r:?}");
+    assert!(r.worst_tq < 2e-4, "{r:?}");
+    assert!(r.worst_pitch < 0.005, "{r:?}");
+    assert!(r.mean_tq < 2e-5, "{r:?}");
+    assert!(r.mean_pitch < 0.001, "{r:?}");
 }
 
 /// Closed loop, the same turbulent case (13 m/s, class B, 600 s) flown by the library and by
-/// the built-in controller: every channel's DEL within 1 % (the DELs of the load channels,
-/// which the issue asks for), and the means of rotor speed, power and pitch within 0.2 %
-/// or 0.05°. The azimuth channel, whose "DEL" counts revolutions, is left out.
+/// the built-in controller: every channel's DEL within 0.1 % (the issue asks for 1 %; 0.003 %
+/// when written, TTDspSS the largest), and the means of rotor speed and power within 0.02 %,
+/// of pitch within 0.005°. The azimuth channel, whose "DEL" counts revolutions, is left out.
 #[test]
 fn closed_loop_dels_match_the_library() {
     let Some(lib) = common::rosco_lib() else {
@@ -262,7 +264,7 @@ fn closed_loop_dels_match_the_library() {
         worst.1
     );
     assert!(
-        worst.0 < 0.01,
+        worst.0 < 1e-3,
         "{} DEL differs by {:.3} %",
         worst.1,
         worst.0 * 100.0
@@ -274,10 +276,10 @@ fn closed_loop_dels_match_the_library() {
     };
     for name in ["RotSpeed", "GenPwr"] {
         let (ma, mb) = (mean(&a, name), mean(&b, name));
-        assert!((mb / ma - 1.0).abs() < 2e-3, "{name}: {ma} vs {mb}");
+        assert!((mb / ma - 1.0).abs() < 2e-4, "{name}: {ma} vs {mb}");
     }
     let (pa, pb) = (mean(&a, "BldPitch1"), mean(&b, "BldPitch1"));
-    assert!((pa - pb).abs() < 0.05, "pitch {pa} vs {pb} deg");
+    assert!((pa - pb).abs() < 0.005, "pitch {pa} vs {pb} deg");
 }
 
 /// Steady wind (no shear, no turbulence), the built-in controller holds the targets the
@@ -544,6 +546,6 @@ fn open_loop_shutdown_matches_the_library() {
         last.pitch.to_degrees()
     );
     let r = open_loop(&prep, &hist, &lib, &discon);
-    assert!(r.worst_tq < 2e-3, "{r:?}");
-    assert!(r.worst_pitch < 0.05, "{r:?}");
+    assert!(r.worst_tq < 2e-4, "{r:?}");
+    assert!(r.worst_pitch < 0.005, "{r:?}");
 }

@@ -38,10 +38,10 @@ impl Lpf1 {
             self.x = init;
             self.y = init;
         }
-        let a1 = 2.0 + w * dt;
-        let a0 = w * dt - 2.0;
-        let b = w * dt;
-        let y = (-a0 * self.y + b * u + b * self.x) / a1;
+        // ROSCO's y = ((2 − ωΔt) y₋₁ + ωΔt (u + u₋₁)) / (2 + ωΔt), written as an increment
+        // on y₋₁: the same in exact arithmetic, and exactly unit gain at DC in f32.
+        let g = w * dt / (2.0 + w * dt);
+        let y = self.y + g * (u + self.x - 2.0 * self.y);
         self.x = u;
         self.y = y;
         y
@@ -63,8 +63,13 @@ impl Biquad {
             self.x = [u; 2];
             self.y = [u; 2];
         }
-        let y =
-            b[0] * u + b[1] * self.x[0] + b[2] * self.x[1] - a[0] * self.y[0] - a[1] * self.y[1];
+        // y = Σ bᵢ xᵢ − a₀ y₋₁ − a₁ y₋₂ with Σ bᵢ = 1 + a₀ + a₁ (unit gain at DC, true of the
+        // low-pass and the notch), written as an increment on y₋₁: the same in exact
+        // arithmetic, but without the cancellation that leaves f32 a DC error of order
+        // ε / (ωΔt)² (0.05 % at ωΔt = 0.015) when the poles sit near z = 1.
+        let y0 = self.y[0];
+        let y = y0 + b[0] * (u - y0) + b[1] * (self.x[0] - y0) + b[2] * (self.x[1] - y0)
+            - a[1] * (self.y[1] - y0);
         self.x = [u, self.x[0]];
         self.y = [y, self.y[0]];
         y
