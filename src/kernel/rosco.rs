@@ -66,7 +66,8 @@ impl Biquad {
         // y = Σ bᵢ xᵢ − a₀ y₋₁ − a₁ y₋₂ with Σ bᵢ = 1 + a₀ + a₁ (unit gain at DC, true of the
         // low-pass and the notch), written as an increment on y₋₁: the same in exact
         // arithmetic, but without the cancellation that leaves f32 a DC error of order
-        // ε / (ωΔt)² (0.05 % at ωΔt = 0.015) when the poles sit near z = 1.
+        // ε / (ωΔt)² when the poles sit near z = 1 (0.61 % for ROSCO's pitch filter at
+        // 0.39 rad/s and Δt = 0.0125 s, 0.03 % at ωΔt = 0.015).
         let y0 = self.y[0];
         let y = y0 + b[0] * (u - y0) + b[1] * (self.x[0] - y0) + b[2] * (self.x[1] - y0)
             - a[1] * (self.y[1] - y0);
