@@ -74,24 +74,7 @@ fn rosco_library_holds_its_targets() {
     let (_dir, toml) = turbine_with(&lib, &discon_in());
     let before = library_copies();
     let out = steady(&toml, "[7.0, 16.0]");
-    let mean = |r: &gale::ensemble::CaseResult, name: &str| {
-        r.channels[gale::model::channels::index_of(name).unwrap()]
-            .stats
-            .mean()
-    };
-    let (low, high) = (&out.results[0], &out.results[1]);
-    assert_eq!(low.status.as_str(), "ok");
-    assert_eq!(high.status.as_str(), "ok");
-    let tsr = mean(low, "RotSpeed") * std::f64::consts::PI / 30.0 * 63.0 / 7.0;
-    eprintln!(
-        "7 m/s: TSR {tsr:.4}; 16 m/s: {:.4} rpm, {:.2} kN·m",
-        mean(high, "RotSpeed"),
-        mean(high, "GenTq")
-    );
-    assert!((tsr / 7.5 - 1.0).abs() < 0.02, "TSR {tsr}");
-    let rated_rpm = 122.90967 / 97.0 * 30.0 / std::f64::consts::PI;
-    assert!((mean(high, "RotSpeed") / rated_rpm - 1.0).abs() < 1e-3);
-    assert!((mean(high, "GenTq") / 43.0935 - 1.0).abs() < 5e-3);
+    common::assert_rosco_targets(&out);
     let after = library_copies();
     assert!(
         after <= before,

@@ -294,23 +294,7 @@ fn builtin_holds_its_targets() {
         toml.display().to_string()
     ));
     let prep = prepare(&spec, "<test>").unwrap();
-    let out = common::run_cpu(&prep, false);
-    let mean = |r: &gale::ensemble::CaseResult, name: &str| {
-        r.channels[gale::model::channels::index_of(name).unwrap()]
-            .stats
-            .mean()
-    };
-    let (low, high) = (&out.results[0], &out.results[1]);
-    let tsr = mean(low, "RotSpeed") * std::f64::consts::PI / 30.0 * 63.0 / 7.0;
-    eprintln!(
-        "7 m/s: TSR {tsr:.4}; 16 m/s: {:.4} rpm, {:.3} kN·m",
-        mean(high, "RotSpeed"),
-        mean(high, "GenTq")
-    );
-    assert!((tsr / 7.5 - 1.0).abs() < 0.02, "TSR {tsr}");
-    let rated_rpm = 122.90967 / 97.0 * 30.0 / std::f64::consts::PI;
-    assert!((mean(high, "RotSpeed") / rated_rpm - 1.0).abs() < 1e-3);
-    assert!((mean(high, "GenTq") / 43.0935 - 1.0).abs() < 5e-3);
+    common::assert_rosco_targets(&common::run_cpu(&prep, false));
 }
 
 /// A DISCON.IN with `key` set to `value` (the rest of ROSCO's 5-MW file), in a folder with

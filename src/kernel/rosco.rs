@@ -206,6 +206,9 @@ pub struct RoscoParams {
     pub pa_damping: f32,
     /// SD_Mode 1: ROSCO's shutdown, with its triggers and stages.
     pub sd: Option<Shutdown>,
+    /// Whether DISCON.IN asked for individual pitch (IPC_ControlMode ≠ 0) and it was left out
+    /// (`ignore_ipc`).
+    pub ipc_ignored: bool,
     /// Performance table pitch angles (deg), the columns of `cp`.
     pub perf_pitch_deg: Vec<f32>,
     /// Performance table tip-speed ratios (-), the rows of `cp`.
@@ -315,12 +318,17 @@ pub struct Ekf {
     pub v_t: f32,
     /// Mean wind component (m/s).
     pub v_m: f32,
-    /// Their sum, the hub wind the filter sees (m/s).
-    pub v_h: f32,
     /// Covariance, row-major.
     pub p: [f32; 9],
     /// Kalman gain.
     pub k: [f32; 3],
+}
+
+impl Ekf {
+    /// The hub wind the filter sees, turbulent plus mean (m/s).
+    pub fn v_h(&self) -> f32 {
+        self.v_t + self.v_m
+    }
 }
 
 /// What ROSCO measures at one call (SI units).
@@ -401,13 +409,6 @@ pub struct RoscoState {
     pub gen_ar_tq: f32,
     /// Below-rated torque PI output (N·m).
     pub gen_br_tq: f32,
-    /// The torque controller's region (ROSCO's VS_State: 1 = 1½, 2, 3 = 2½, 4 constant
-    /// torque, 5 constant power, 0 undefined).
-    pub vs_state: u32,
-    /// Whether the pitch controller is on.
-    pub pc_on: bool,
-    /// Last wind-speed estimate, filtered (m/s).
-    pub we_vw_f: f32,
     /// Shutdown: what triggered it (ROSCO's SD_Trigger: 0 none, 1 pitch, 2 yaw error, 3
     /// generator speed, 4 time).
     pub sd_trigger: u32,
@@ -517,20 +518,20 @@ fn wind_estimate(
         e.om_r = speed;
         e.v_t = 0.0;
         e.v_m = hub_f.max(3.0);
-        e.v_h = e.v_m;
         e.p = [0.01, 0.0, 0.0, 0.0, 0.01, 0.0, 0.0, 0.0, 1.0];
         e.k = [0.0; 3];
-        st.we_vw = e.v_m + e.v_t;
+        st.we_vw = e.v_h();
         return;
     }
+    let v_h = e.v_h();
     let l = 6.0 * r.we_blade_radius;
     let ti = 0.18f32;
     let r_m = 0.02f32;
-    let a_op = interp1(&r.we_fo_poles_v, &r.we_fo_poles, e.v_h);
-    let tsr = speed.max(f32::EPSILON) * r.we_blade_radius / e.v_h;
+    let a_op = interp1(&r.we_fo_poles_v, &r.we_fo_poles, v_h);
+    let tsr = speed.max(f32::EPSILON) * r.we_blade_radius / v_h;
     let cp_op = r.cp_at(pitch_in.to_degrees(), tsr).max(0.0);
     let area = std::f32::consts::PI * r.we_blade_radius * r.we_blade_radius;
-    let f12 = 1.0 / (2.0 * r.we_jtot) * r.we_rho_air * area / e.om_r * 3.0 * cp_op * e.v_h * e.v_h;
+    let f12 = 1.0 / (2.0 * r.we_jtot) * r.we_rho_air * area / e.om_r * 3.0 * cp_op * v_h * v_h;
     let pi_l = std::f32::consts::PI / (2.0 * l);
     // F (row-major): [a_op, f12, f12; 0, -π v_m / 2L, -π v_t / 2L; 0, 0, 0].
     let f = [
@@ -592,15 +593,12 @@ fn wind_estimate(
     e.om_r = xh[0].max(f32::EPSILON);
     e.v_t = xh[1];
     e.v_m = xh[2];
-    e.v_h = e.v_t + e.v_m;
-    st.we_vw = e.v_m + e.v_t;
-    if e.v_h.is_nan() {
+    if e.v_h().is_nan() {
         e.om_r = speed;
         e.v_t = 0.0;
         e.v_m = hub;
-        e.v_h = hub;
-        st.we_vw = hub;
     }
+    st.we_vw = e.v_h();
 }
 
 /// ROSCO's shutdown block: the triggers, then the stage and its rates.
@@ -704,7 +702,7 @@ pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32)
     for (f, &(w, bn, bd)) in st.f_notch.iter_mut().zip(&r.gen_speed_notches) {
         gen_f = f.notch(gen_f, dt, w, bn, bd, first);
     }
-    st.we_vw_f = st
+    let we_vw_f = st
         .f_we_vw
         .step(st.we_vw, dt, r.f_we_corner, first, st.we_vw);
     let trq_f = st.f_trq.low_pass(st.gen_tq, dt, r.f_lpf_corner, 0.7, first);
@@ -742,19 +740,18 @@ pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32)
     let vs_err_br = r.vs_min_om_spd - gen_f;
     let rgn3_pitch = st.pc_min_pit + r.pc_switch;
 
-    // State machine.
+    // State machine: whether the pitch controller is on, and the torque controller's region
+    // (ROSCO's VS_State: 1 = 1½, 2, 3 = 2½, 4 constant torque, 5 constant power, 0
+    // undefined), both found anew at every call.
     let (ctq, cpw) = (4, 5);
-    if first {
+    let (pc_on, vs_state) = if first {
         if pitch >= rgn3_pitch {
-            st.pc_on = true;
-            st.vs_state = if r.vs_const_power { cpw } else { ctq };
+            (true, if r.vs_const_power { cpw } else { ctq })
         } else {
-            st.pc_on = false;
-            st.vs_state = 2;
+            (false, 2)
         }
     } else {
-        st.pc_on = true;
-        st.vs_state = if pitch >= rgn3_pitch {
+        let region = if pitch >= rgn3_pitch {
             if r.vs_const_power { cpw } else { ctq }
         } else if st.gen_ar_tq >= r.vs_max_om_tq() * 1.01 {
             3
@@ -765,7 +762,8 @@ pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32)
         } else {
             0
         };
-    }
+        (true, region)
+    };
 
     // Setpoint smoothing.
     st.ss_del_omega = if r.ss_on {
@@ -821,7 +819,7 @@ pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32)
                 lo,
                 first,
             );
-            match st.vs_state {
+            match vs_state {
                 1 => st.gen_br_tq,
                 2 => komega2,
                 3 => st.gen_ar_tq,
@@ -852,11 +850,7 @@ pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32)
     st.last_gen_pwr = gen_power;
 
     // Pitch.
-    let max_pit = if st.pc_on {
-        r.pc_max_pit
-    } else {
-        r.pc_fine_pit
-    };
+    let max_pit = if pc_on { r.pc_max_pit } else { r.pc_fine_pit };
     let kp = interp1(&r.pc_gs_angles, &r.pc_gs_kp, pitch_f);
     let ki = interp1(&r.pc_gs_angles, &r.pc_gs_ki, pitch_f);
     let mut com = pi(
@@ -871,7 +865,7 @@ pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32)
         first,
     );
     st.pc_min_pit = if r.ps_on {
-        interp1(&r.ps_wind_speeds, &r.ps_bld_pitch_min, st.we_vw_f).max(r.pc_fine_pit)
+        interp1(&r.ps_wind_speeds, &r.ps_bld_pitch_min, we_vw_f).max(r.pc_fine_pit)
     } else {
         r.pc_fine_pit
     };

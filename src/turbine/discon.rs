@@ -185,14 +185,16 @@ pub fn read_discon_with(
             e.mode(key, &[0], what)?;
         }
     }
-    if !ignore_ipc && e.map.contains_key("IPC_ControlMode") {
-        let v = e.int("IPC_ControlMode")?;
-        if v != 0 {
-            return Err(e.err(
-                "IPC_ControlMode",
-                format!("IPC_ControlMode = {v}: individual pitch is not implemented (gale pitches the blades together); set ignore_ipc = true in [controller] to run without it"),
-            ));
-        }
+    let ipc = if e.map.contains_key("IPC_ControlMode") {
+        e.int("IPC_ControlMode")?
+    } else {
+        0
+    };
+    if ipc != 0 && !ignore_ipc {
+        return Err(e.err(
+            "IPC_ControlMode",
+            format!("IPC_ControlMode = {ipc}: individual pitch is not implemented (gale pitches the blades together); set ignore_ipc = true in [controller] to run without it"),
+        ));
     }
     let f_lpf_type = e.mode("F_LPFType", &[1, 2], "generator-speed filter")? as u32;
     let vs_control_mode = e.mode("VS_ControlMode", &[0, 1, 2, 3, 4], "torque control")? as u32;
@@ -300,6 +302,7 @@ pub fn read_discon_with(
         we_rho_air: e.float("WE_RhoAir")?,
         ps_on,
         sd,
+        ipc_ignored: ipc != 0,
         ps_wind_speeds: ps.0,
         ps_bld_pitch_min: ps.1,
         pa_mode,

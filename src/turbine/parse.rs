@@ -605,16 +605,17 @@ fn controller(
             ));
         }
     };
+    // Paths in [controller] are relative to the turbine file's folder.
+    let dir = Path::new(&turbine.origin)
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default();
     match kind.as_str() {
         "baseline" => v
             .try_into::<ControllerSpec>()
             .map(|c| (Some(c), None))
             .map_err(|e| err("controller", e.to_string())),
         "dll" => {
-            let dir = Path::new(&turbine.origin)
-                .parent()
-                .map(Path::to_path_buf)
-                .unwrap_or_default();
             let mut path = |key: &str| -> Result<PathBuf, TurbineError> {
                 match table.remove(key) {
                     Some(toml::Value::String(p)) => Ok(dir.join(p)),
@@ -668,10 +669,6 @@ fn controller(
             Ok((None, Some(super::HostControllerSpec::Library(spec))))
         }
         "rosco" => {
-            let dir = Path::new(&turbine.origin)
-                .parent()
-                .map(Path::to_path_buf)
-                .unwrap_or_default();
             let input = match table.remove("input") {
                 Some(toml::Value::String(p)) => dir.join(p),
                 Some(other) => {

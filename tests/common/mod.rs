@@ -312,3 +312,29 @@ pub fn nrel2p8_schedule() -> impl Fn(f64, usize) -> f64 {
         lo[k] + (w - lo[0]) / (hi[0] - lo[0]) * (hi[k] - lo[k])
     }
 }
+
+/// The NREL 5-MW flown by ROSCO with its DISCON.IN (`tests/data/rosco/nrel5mw/`), steady wind
+/// at 7 and 16 m/s (`out`'s two cases): holds the targets DISCON.IN was tuned to, below rated
+/// the tip-speed ratio within 2 % of VS_TSRopt = 7.5 (ROSCO tracks its own wind-speed
+/// estimate, so not exactly), above rated the rotor speed within 0.1 % of PC_RefSpd / 97 and
+/// the generator torque within 0.5 % of VS_RtTq = 43,093.5 N·m.
+pub fn assert_rosco_targets(out: &RunOutput) {
+    let mean = |r: &gale::ensemble::CaseResult, name: &str| {
+        r.channels[gale::model::channels::index_of(name).unwrap()]
+            .stats
+            .mean()
+    };
+    let (low, high) = (&out.results[0], &out.results[1]);
+    assert_eq!(low.status.as_str(), "ok");
+    assert_eq!(high.status.as_str(), "ok");
+    let tsr = mean(low, "RotSpeed") * std::f64::consts::PI / 30.0 * 63.0 / 7.0;
+    eprintln!(
+        "7 m/s: TSR {tsr:.4}; 16 m/s: {:.4} rpm, {:.3} kN·m",
+        mean(high, "RotSpeed"),
+        mean(high, "GenTq")
+    );
+    assert!((tsr / 7.5 - 1.0).abs() < 0.02, "TSR {tsr}");
+    let rated_rpm = 122.90967 / 97.0 * 30.0 / std::f64::consts::PI;
+    assert!((mean(high, "RotSpeed") / rated_rpm - 1.0).abs() < 1e-3);
+    assert!((mean(high, "GenTq") / 43.0935 - 1.0).abs() < 5e-3);
+}

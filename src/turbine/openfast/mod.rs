@@ -237,14 +237,7 @@ pub fn import(fst: &Path, opts: &ImportOptions) -> Result<Import, TurbineError> 
         (_, None) if opts.builtin_rosco => {
             let input = controller_input()?;
             // Read now, so that a mode gale does not implement is named at import.
-            let ipc = match crate::turbine::discon::read_discon(&input, false) {
-                Ok(_) => false,
-                Err(e) if e.to_string().contains("IPC_ControlMode") => {
-                    crate::turbine::discon::read_discon(&input, true)?;
-                    true
-                }
-                Err(e) => return Err(e),
-            };
+            let ipc = crate::turbine::discon::read_discon(&input, true)?.ipc_ignored;
             notes.push(format!(
                 "the controller is gale's built-in ROSCO with input {} ([controller] kind = \"rosco\", absolute path){}",
                 abs(&input).display(),
