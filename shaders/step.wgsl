@@ -2,7 +2,8 @@
 // CPU twin: src/kernel/step.rs (same names, same order of operations).
 // Prepended at load time: shared/types.wgsl, shared/mathf.wgsl, shared/bem.wgsl,
 // shared/controller.wgsl, shared/inflow.wgsl, shared/tower.wgsl, shared/unsteady.wgsl,
-// shared/layout.wgsl, shared/aero.wgsl, shared/dynamics.wgsl.
+// shared/layout.wgsl, shared/aero.wgsl, shared/dynamics.wgsl, and either shared/rosco.wgsl with
+// shared/rosco_step.wgsl (the stage with the built-in ROSCO) or shared/rosco_off.wgsl.
 
 @group(0) @binding(0) var<storage, read> params: Params;
 @group(0) @binding(1) var<storage, read> elements: array<Element>;
@@ -173,6 +174,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         let gstep = d.step0 + i;
         let record = d.record != 0u && i % p.decimation == 0u;
         let slot = d.slot0 + i / p.decimation;
+        if s.status == STATUS_OK && p.ctrl_mode == CTRL_ROSCO && gstep % p.ctrl_every == 0u {
+            s = rosco_control(p, s, inst, gstep, case_in.wind_speed);
+        }
         if s.status != STATUS_OK {
             if record {
                 for (var c = 0u; c < N_CHANNELS; c++) {

@@ -78,7 +78,12 @@ pub fn make_stepper_on(
         }
         return cpu();
     }
-    if let Some(h) = &prep.host_controller {
+    // A controller library runs on the host; the built-in ROSCO runs in the GPU's kernel.
+    let library = prep
+        .host_controller
+        .as_ref()
+        .filter(|h| matches!(h, crate::turbine::HostControllerSpec::Library(_)));
+    if let Some(h) = library {
         if choice == BackendChoice::Gpu {
             return Err(RunError::Gpu(format!(
                 "{} runs on the CPU backend only; use --backend cpu or auto",

@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 
 use gale::ensemble::rosco::RoscoController;
 use gale::ensemble::{CpuStepper, RunOptions, prepare, run_observed};
+use gale::kernel::rosco::{Demand, Measured, RoscoParams, RoscoState, rosco_update};
 use gale::kernel::types::InstanceState;
 
 fn data(rel: &str) -> PathBuf {
@@ -103,14 +104,23 @@ struct OpenLoop {
     mean_pitch: f64,
 }
 
-/// Feeds the states `hist` to a fresh copy of the library `lib` and to the built-in
-/// controller, both with `discon`.
-fn open_loop(
+/// The measurements of the states `hist` of `prep`'s first case, one per controller call.
+fn measurements(prep: &gale::ensemble::Prepared, hist: &[InstanceState]) -> Vec<Measured> {
+    let p = &prep.model.params;
+    let wind = prep.inputs[0].wind_speed;
+    hist.iter()
+        .enumerate()
+        .map(|(k, s)| RoscoController::measured(p, s, k as f64 * p.ctrl_dt as f64, wind))
+        .collect()
+}
+
+/// The demands of a fresh copy of the library `lib` with `discon`, fed the states `hist`.
+fn library_demands(
     prep: &gale::ensemble::Prepared,
     hist: &[InstanceState],
     lib: &Path,
     discon: &Path,
-) -> OpenLoop {
+) -> Vec<Demand> {
     let p = &prep.model.params;
     let wind = prep.inputs[0].wind_speed;
     let spec = gale::turbine::DllSpec {
@@ -120,45 +130,79 @@ fn open_loop(
         timeout_s: 10.0,
     };
     let mut library = gale::ensemble::dll::DllController::load(&spec, 0).unwrap();
-    let params = gale::turbine::discon::read_discon(discon, true).unwrap();
-    let rt_tq = params.vs_rt_tq as f64;
-    let mut builtin = RoscoController::new(std::sync::Arc::new(params));
+    hist.iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let mut a = *s;
+            library
+                .step(p, &mut a, k as f64 * p.ctrl_dt as f64, wind)
+                .unwrap();
+            Demand {
+                gen_torque: a.gen_tq,
+                pitch: a.pitch,
+            }
+        })
+        .collect()
+}
+
+/// The demands of the built-in controller's CPU twin with `params`, fed `measured`.
+fn cpu_demands(params: &RoscoParams, measured: &[Measured], dt: f32) -> Vec<Demand> {
+    let mut st = RoscoState::default();
+    measured
+        .iter()
+        .map(|m| rosco_update(params, &mut st, m, dt))
+        .collect()
+}
+
+/// How far demands `b` are from demands `a` (`what` names the pair in the message).
+fn compare_demands(a: &[Demand], b: &[Demand], rt_tq: f64, what: &str) -> OpenLoop {
     let (mut worst_tq, mut worst_pitch) = (0.0f64, 0.0f64);
-    let (mut sum_lib, mut sum_gale) = ([0.0f64; 2], [0.0f64; 2]);
-    for (k, s) in hist.iter().enumerate() {
-        let (mut a, mut b) = (*s, *s);
-        library
-            .step(p, &mut a, k as f64 * p.ctrl_dt as f64, wind)
-            .unwrap();
-        builtin
-            .step(p, &mut b, k as f64 * p.ctrl_dt as f64, wind)
-            .unwrap();
-        worst_tq = worst_tq.max((a.gen_tq as f64 - b.gen_tq as f64).abs() / rt_tq);
+    let (mut sum_a, mut sum_b) = ([0.0f64; 2], [0.0f64; 2]);
+    for (a, b) in a.iter().zip(b) {
+        worst_tq = worst_tq.max((a.gen_torque as f64 - b.gen_torque as f64).abs() / rt_tq);
         worst_pitch = worst_pitch.max((a.pitch as f64 - b.pitch as f64).abs().to_degrees());
-        sum_lib[0] += a.gen_tq as f64;
-        sum_lib[1] += a.pitch as f64;
-        sum_gale[0] += b.gen_tq as f64;
-        sum_gale[1] += b.pitch as f64;
+        sum_a[0] += a.gen_torque as f64;
+        sum_a[1] += a.pitch as f64;
+        sum_b[0] += b.gen_torque as f64;
+        sum_b[1] += b.pitch as f64;
     }
-    let n = hist.len() as f64;
+    let n = a.len() as f64;
     let r = OpenLoop {
-        calls: hist.len(),
+        calls: a.len(),
         worst_tq,
         worst_pitch,
-        mean_tq: (sum_gale[0] / sum_lib[0] - 1.0).abs(),
-        mean_pitch: (sum_gale[1] - sum_lib[1]).abs().to_degrees() / n,
+        mean_tq: (sum_b[0] / sum_a[0] - 1.0).abs(),
+        mean_pitch: (sum_b[1] - sum_a[1]).abs().to_degrees() / n,
     };
     eprintln!(
-        "{}: {} calls: worst torque {:.4} % of VS_RtTq, worst pitch {:.4} deg; mean torque {:.5} %, mean pitch {:.5} deg (library's mean pitch {:.3} deg)",
-        discon.display(),
+        "{what}: {} calls: worst torque {:.3e} of VS_RtTq, worst pitch {:.3e} deg; mean torque {:.3e}, mean pitch {:.3e} deg (first's mean pitch {:.3} deg)",
         r.calls,
-        r.worst_tq * 100.0,
+        r.worst_tq,
         r.worst_pitch,
-        r.mean_tq * 100.0,
+        r.mean_tq,
         r.mean_pitch,
-        (sum_lib[1] / n).to_degrees()
+        (sum_a[1] / n).to_degrees()
     );
     r
+}
+
+/// Feeds the states `hist` to a fresh copy of the library `lib` and to the built-in
+/// controller, both with `discon`.
+fn open_loop(
+    prep: &gale::ensemble::Prepared,
+    hist: &[InstanceState],
+    lib: &Path,
+    discon: &Path,
+) -> OpenLoop {
+    let params = gale::turbine::discon::read_discon(discon, true).unwrap();
+    let library = library_demands(prep, hist, lib, discon);
+    let builtin = cpu_demands(
+        &params,
+        &measurements(prep, hist),
+        prep.model.params.ctrl_dt,
+    );
+    let what = format!("{}, library against built-in", discon.display());
+    compare_demands(&library, &builtin, params.vs_rt_tq as f64, &what)
 }
 
 /// Open loop, NREL 5-MW, ROSCO's own DISCON.IN (VS_ControlMode 2 with the extended Kalman
@@ -532,4 +576,91 @@ fn open_loop_shutdown_matches_the_library() {
     let r = open_loop(&prep, &hist, &lib, &discon);
     assert!(r.worst_tq < 2e-4, "{r:?}");
     assert!(r.worst_pitch < 0.005, "{r:?}");
+}
+
+/// The GPU twin (`shaders/shared/rosco.wgsl`, the update the step stage calls) open loop:
+/// the measurements of 120 s turbulent runs with the library in the loop go into the GPU
+/// twin, the CPU twin and a fresh library copy, for three DISCON.IN files: the 5-MW's
+/// (VS_ControlMode 2, the extended Kalman estimator, setpoint smoothing, peak shaving), the
+/// 2.8-127's (VS_ControlMode 3), and the 5-MW's edited to switch on every other mode the
+/// twins implement (second-order speed filter, a generator-speed notch, the second-order
+/// pitch actuator, VS_ConstPower 0, and the shutdown, by time at 60 s, staged by pitch).
+///
+/// GPU against CPU: both compute the same f32 operations in the same order, except the cube
+/// root (VS_ControlMode 3: `pow(x, 1/3)` on the GPU, `cbrt` on the CPU) and the multiply-adds
+/// the GPU compiler may fuse; bounds 1e-5 of VS_RtTq in torque and 0.001° in pitch. Measured
+/// on lavapipe (llvmpipe, Mesa 22.3.6) when written: 1.8e-7 of VS_RtTq and 7.7e-6° (the
+/// 5-MW), 4.8e-6 and 2.4e-5° (the 2.8-127: the cube root), 4.5e-7 and 4.6e-4° (every mode:
+/// the second-order filters' f32 rounding, fused differently, on a 1,170 rad/s signal).
+///
+/// GPU against the library: the bounds of the CPU twin's open-loop tests (0.02 % of VS_RtTq,
+/// 0.005°), but 0.01° in pitch with every mode. That case's difference is the CPU twin's own
+/// (library against CPU: 0.0151 % and 0.0051°, the same as against the GPU): f32 against the
+/// library's f64 in the second-order speed filter, the notch and the actuator, whose poles
+/// lie within ωΔt ≈ 0.01–0.04 of z = 1, so that they pile up the rounding of a 1,170 rad/s
+/// speed; without those three it is 0.0006° (measured by switching them off one by one).
+#[test]
+fn open_loop_gpu_twin_matches_the_cpu_twin_and_the_library() {
+    let Some(lib) = common::rosco_lib() else {
+        return;
+    };
+    let Some(ctx) = common::gpu_context() else {
+        return;
+    };
+    let (_d, edited) = edited_discon_keys(&[
+        ("F_LPFType", "2"),
+        ("F_LPFDamping", "0.7"),
+        ("F_NumNotchFilts", "1"),
+        ("F_NotchFreqs", "3.35"),
+        ("F_NotchBetaNum", "0.0"),
+        ("F_NotchBetaDen", "0.25"),
+        ("F_GenSpdNotch_N", "1"),
+        ("F_GenSpdNotch_Ind", "1"),
+        ("PA_Mode", "2"),
+        ("VS_ConstPower", "0"),
+        ("SD_Mode", "1"),
+        ("SD_EnableTime", "1"),
+        ("SD_Time", "60.0"),
+        ("SD_Method", "2"),
+        ("SD_Stage_N", "2"),
+        ("SD_StagePitch", "0.5 1.5"),
+        ("SD_MaxTorqueRate", "2000.0 8000.0"),
+        ("SD_MaxPitchRate", "0.02 0.05"),
+    ]);
+    // (name, DISCON.IN, wind (m/s), the 2.8-127, pitch bound against the library (deg)).
+    let cases: [(&str, PathBuf, f64, bool, f64); 3] = [
+        ("5-MW", discon_5mw(), 13.0, false, 0.005),
+        ("2.8-127", discon_2p8(), 9.0, true, 0.005),
+        ("5-MW, every mode", edited, 13.0, false, 0.01),
+    ];
+    for (name, discon, wind, is_2p8, pitch_bound) in cases {
+        let controller = format!(
+            "kind = \"dll\"\nlibrary = {:?}\ninput = {:?}",
+            lib.display().to_string(),
+            discon.display().to_string()
+        );
+        let (_dir, toml) = if is_2p8 {
+            nrel2p8_with(&controller)
+        } else {
+            nrel5mw_with(&controller)
+        };
+        let (prep, hist) = library_histories(&toml, wind, 90.0);
+        let params = gale::turbine::discon::read_discon(&discon, true).unwrap();
+        let dt = prep.model.params.ctrl_dt;
+        let measured = measurements(&prep, &hist);
+        let gpu = gale::gpu::rosco::open_loop(&ctx, &params, std::slice::from_ref(&measured), dt)
+            .unwrap()
+            .remove(0);
+        let cpu = cpu_demands(&params, &measured, dt);
+        let library = library_demands(&prep, &hist, &lib, &discon);
+        let rt = params.vs_rt_tq as f64;
+        let twin = compare_demands(&cpu, &gpu, rt, &format!("{name}: CPU twin against GPU"));
+        let oracle = compare_demands(&library, &gpu, rt, &format!("{name}: library against GPU"));
+        let _ = compare_demands(&library, &cpu, rt, &format!("{name}: library against CPU"));
+        assert!(twin.calls >= 9_600, "{twin:?}");
+        assert!(twin.worst_tq < 1e-5, "{name}: {twin:?}");
+        assert!(twin.worst_pitch < 1e-3, "{name}: {twin:?}");
+        assert!(oracle.worst_tq < 2e-4, "{name}: {oracle:?}");
+        assert!(oracle.worst_pitch < pitch_bound, "{name}: {oracle:?}");
+    }
 }

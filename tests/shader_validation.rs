@@ -3,6 +3,8 @@
 //! GPU run.
 
 use gale::gpu::shaders;
+use gale::kernel::rosco::{Biquad, Demand, Ekf, Lpf1, Measured, RoscoState};
+use gale::kernel::rosco_tables::RoscoHeader;
 use gale::kernel::types::{
     BladeMode, CaseInput, Dispatch, Element, InstanceState, Params, PolarRow, TowerMode, TowerNode,
 };
@@ -61,6 +63,26 @@ fn shared_structs_match_rust_layout() {
             "{name}: WGSL and Rust sizes differ"
         );
     }
+    let module = validate(
+        "step with ROSCO",
+        &shaders::step_source_with(gale::gpu::Layout::default(), true),
+    );
+    let pairs = [
+        ("Lpf1", std::mem::size_of::<Lpf1>()),
+        ("Biquad", std::mem::size_of::<Biquad>()),
+        ("Ekf", std::mem::size_of::<Ekf>()),
+        ("Measured", std::mem::size_of::<Measured>()),
+        ("Demand", std::mem::size_of::<Demand>()),
+        ("RoscoState", std::mem::size_of::<RoscoState>()),
+        ("RoscoHeader", std::mem::size_of::<RoscoHeader>()),
+    ];
+    for (name, rust) in pairs {
+        assert_eq!(
+            struct_size(&module, name) as usize,
+            rust,
+            "{name}: WGSL and Rust sizes differ"
+        );
+    }
 }
 
 /// Field names must agree too, in order: a swapped pair of f32 fields keeps the size and
@@ -68,7 +90,7 @@ fn shared_structs_match_rust_layout() {
 #[test]
 fn shared_struct_fields_match_rust_order() {
     let module = validate("step", &shaders::step_source(gale::gpu::Layout::default()));
-    let rust_src = include_str!("../src/kernel/types.rs");
+    let types = include_str!("../src/kernel/types.rs");
     for name in [
         "Params",
         "Element",
@@ -80,32 +102,50 @@ fn shared_struct_fields_match_rust_order() {
         "TowerMode",
         "BladeMode",
     ] {
-        let wgsl: Vec<String> = module
-            .types
-            .iter()
-            .find(|(_, t)| t.name.as_deref() == Some(name))
-            .map(|(_, t)| match &t.inner {
-                naga::TypeInner::Struct { members, .. } => members
-                    .iter()
-                    .map(|m| m.name.clone().unwrap_or_default())
-                    .collect(),
-                _ => Vec::new(),
-            })
-            .unwrap_or_default();
-        let start = rust_src
-            .find(&format!("pub struct {name} {{"))
-            .unwrap_or_else(|| panic!("{name} not in types.rs"));
-        let body = &rust_src[start..start + rust_src[start..].find("\n}").unwrap_or(0)];
-        let rust: Vec<String> = body
-            .lines()
-            .filter_map(|l| l.trim().strip_prefix("pub "))
-            .filter_map(|l| l.split(':').next())
-            .filter(|f| !f.starts_with("struct"))
-            .map(|f| f.trim().to_string())
-            .collect();
-        assert_eq!(
-            wgsl, rust,
-            "{name}: field order differs between WGSL and Rust"
-        );
+        assert_same_fields(&module, types, name);
     }
+    let module = validate(
+        "step with ROSCO",
+        &shaders::step_source_with(gale::gpu::Layout::default(), true),
+    );
+    let rosco = include_str!("../src/kernel/rosco.rs");
+    for name in ["Lpf1", "Biquad", "Ekf", "Measured", "Demand", "RoscoState"] {
+        assert_same_fields(&module, rosco, name);
+    }
+    assert_same_fields(
+        &module,
+        include_str!("../src/kernel/rosco_tables.rs"),
+        "RoscoHeader",
+    );
+}
+
+/// The fields of struct `name` in `module` and in the Rust source `rust_src`, in order.
+fn assert_same_fields(module: &naga::Module, rust_src: &str, name: &str) {
+    let wgsl: Vec<String> = module
+        .types
+        .iter()
+        .find(|(_, t)| t.name.as_deref() == Some(name))
+        .map(|(_, t)| match &t.inner {
+            naga::TypeInner::Struct { members, .. } => members
+                .iter()
+                .map(|m| m.name.clone().unwrap_or_default())
+                .collect(),
+            _ => Vec::new(),
+        })
+        .unwrap_or_default();
+    let start = rust_src
+        .find(&format!("pub struct {name} {{"))
+        .unwrap_or_else(|| panic!("{name} not in the Rust source"));
+    let body = &rust_src[start..start + rust_src[start..].find("\n}").unwrap_or(0)];
+    let rust: Vec<String> = body
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("pub "))
+        .filter_map(|l| l.split(':').next())
+        .filter(|f| !f.starts_with("struct"))
+        .map(|f| f.trim().to_string())
+        .collect();
+    assert_eq!(
+        wgsl, rust,
+        "{name}: field order differs between WGSL and Rust"
+    );
 }

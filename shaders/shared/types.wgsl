@@ -33,6 +33,7 @@ const SHEAR_LOG: u32 = 2u;
 
 const CTRL_BASELINE: u32 = 0u;
 const CTRL_FIXED: u32 = 1u;
+const CTRL_ROSCO: u32 = 2u;
 
 const SUP_NONE: u32 = 0u;
 const SUP_STARTUP: u32 = 1u;
@@ -41,6 +42,7 @@ const SUP_SHUTDOWN: u32 = 2u;
 const STATUS_OK: u32 = 0u;
 const STATUS_NON_FINITE: u32 = 1u;
 const STATUS_OVERSPEED: u32 = 2u;
+const STATUS_CONTROLLER: u32 = 3u;
 
 const PI: f32 = 3.14159265358979;
 

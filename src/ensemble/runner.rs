@@ -137,7 +137,8 @@ pub struct Prepared {
     pub wohler: Vec<f64>,
     /// Turbulent inflow, if any.
     pub wind: Option<super::inflow::WindPlan>,
-    /// The turbine's controller library, if it has one (CPU backend only).
+    /// The turbine's host controller, if it has one: a library (CPU backend only) or the
+    /// built-in ROSCO (both backends).
     pub host_controller: Option<crate::turbine::HostControllerSpec>,
 }
 

@@ -34,6 +34,16 @@ pub const LAVAPIPE_LOOP_BUDGET: u32 = 60_000;
 /// one per tower node for the drag of a recorded step. Rounded down to whole output
 /// intervals so that samples stay on the global decimation grid.
 pub fn max_steps_per_dispatch(software: bool, p: &crate::kernel::types::Params) -> u32 {
+    max_steps_per_dispatch_with(software, p, 0)
+}
+
+/// [`max_steps_per_dispatch`] with `controller_trips` more loop trips at each controller step
+/// (the built-in ROSCO's, `RoscoTables::loop_trips`).
+pub fn max_steps_per_dispatch_with(
+    software: bool,
+    p: &crate::kernel::types::Params,
+    controller_trips: u32,
+) -> u32 {
     if !software {
         return u32::MAX;
     }
@@ -48,7 +58,8 @@ pub fn max_steps_per_dispatch(software: bool, p: &crate::kernel::types::Params) 
             + 1)
         + 4 * structural_loops(p)
         + p.n_tower
-        + 8;
+        + 8
+        + controller_trips;
     let steps = (LAVAPIPE_LOOP_BUDGET / per_step).max(1);
     (steps / p.decimation * p.decimation).max(p.decimation)
 }

@@ -52,9 +52,11 @@ impl Mapping {
     }
 }
 
-/// The bind group layout both stages share: bindings 0–9 as declared in `shaders/step.wgsl`,
-/// and binding 10 (the operation counters of `gpu::count`) when `counted`.
-pub fn bind_group_layout(ctx: &GpuContext, counted: bool) -> wgpu::BindGroupLayout {
+/// The bind group layout both stages share: bindings 0–9 as declared in `shaders/step.wgsl`;
+/// binding 10 (the operation counters of `gpu::count`) when `counted`; bindings 10 and 11
+/// (the built-in ROSCO's tables and memories, `shaders/shared/rosco.wgsl`) when `rosco`.
+/// Not both.
+pub fn bind_group_layout(ctx: &GpuContext, counted: bool, rosco: bool) -> wgpu::BindGroupLayout {
     let storage = |binding: u32, read_only: bool| wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::COMPUTE,
@@ -88,6 +90,9 @@ pub fn bind_group_layout(ctx: &GpuContext, counted: bool) -> wgpu::BindGroupLayo
     ];
     if counted {
         entries.push(storage(10, false));
+    } else if rosco {
+        entries.push(storage(10, true));
+        entries.push(storage(11, false));
     }
     ctx.device
         .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {

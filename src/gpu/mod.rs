@@ -7,6 +7,7 @@ pub mod count;
 pub mod layout;
 pub mod limits;
 pub mod mapping;
+pub mod rosco;
 pub mod shaders;
 pub mod step;
 

@@ -53,6 +53,26 @@ pub const DYNAMICS: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/shaders/shared/dynamics.wgsl"
 ));
+/// `shaders/shared/rosco.wgsl`: twin of `kernel::rosco` (the built-in ROSCO's update).
+pub const ROSCO: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/shaders/shared/rosco.wgsl"
+));
+/// `shaders/shared/rosco_step.wgsl`: the built-in ROSCO at a controller step of the step stage.
+pub const ROSCO_STEP: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/shaders/shared/rosco_step.wgsl"
+));
+/// `shaders/shared/rosco_off.wgsl`: the controller step of stages built without ROSCO.
+pub const ROSCO_OFF: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/shaders/shared/rosco_off.wgsl"
+));
+/// `shaders/rosco_open_loop.wgsl`: the built-in ROSCO fed recorded measurements (tests).
+pub const ROSCO_OPEN_LOOP: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/shaders/rosco_open_loop.wgsl"
+));
 /// `shaders/shared/aero_wg.wgsl`: the rotor loads with the elements across a workgroup.
 pub const AERO_WG: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -69,13 +89,30 @@ fn layout_source(layout: Layout) -> String {
     LAYOUT.replace(super::layout::SOURCE_LINE, layout.source_line())
 }
 
-/// The full source of the step stage, with the per-instance buffers laid out by `layout`.
+/// The full source of the step stage, with the per-instance buffers laid out by `layout`,
+/// without the built-in ROSCO.
 pub fn step_source(layout: Layout) -> String {
+    step_source_with(layout, false)
+}
+
+/// The full source of the step stage laid out by `layout`; with `rosco`, with the built-in
+/// ROSCO and its bindings 10 and 11 (`Params::ctrl_mode` `CTRL_ROSCO`).
+pub fn step_source_with(layout: Layout, rosco: bool) -> String {
     let lay = layout_source(layout);
+    let rosco = if rosco {
+        format!("{ROSCO}\n{ROSCO_STEP}")
+    } else {
+        ROSCO_OFF.to_string()
+    };
     [
-        TYPES, MATHF, &lay, BEM, CONTROLLER, INFLOW, TOWER, UNSTEADY, AERO, DYNAMICS, STEP,
+        TYPES, MATHF, &lay, BEM, CONTROLLER, INFLOW, TOWER, UNSTEADY, AERO, DYNAMICS, &rosco, STEP,
     ]
     .join("\n")
+}
+
+/// The stage that feeds the built-in ROSCO recorded measurements (`rosco_open_loop`).
+pub fn rosco_open_loop_source() -> String {
+    [TYPES, ROSCO, ROSCO_OPEN_LOOP].join("\n")
 }
 
 /// Markers around the entry point of `shaders/step.wgsl`.
@@ -85,7 +122,7 @@ const ENTRY_END: &str = "// END entry point";
 /// The full source of the workgroup-per-instance step stage (entry point `main_wg`): the step
 /// stage without its entry point, with the evaluation's rotor loads taken by
 /// `rotor_loads_wg`, and `shaders/step_wg.wgsl`, with the per-instance buffers laid out by
-/// `layout`.
+/// `layout`. It has no built-in ROSCO (a ROSCO ensemble runs one invocation per instance).
 pub fn step_wg_source(layout: Layout) -> String {
     let call = "rotor_loads(p, wbase, inst, inp)";
     assert_eq!(
@@ -104,7 +141,7 @@ pub fn step_wg_source(layout: Layout) -> String {
     let lay = layout_source(layout);
     [
         TYPES, MATHF, &lay, BEM, CONTROLLER, INFLOW, TOWER, UNSTEADY, AERO, AERO_WG, &dynamics,
-        &step, STEP_WG,
+        ROSCO_OFF, &step, STEP_WG,
     ]
     .join("\n")
 }
@@ -119,5 +156,14 @@ pub fn stages() -> Vec<(&'static str, String)> {
             "step_wg (instance-major)",
             step_wg_source(Layout::InstanceMajor),
         ),
+        (
+            "step with ROSCO",
+            step_source_with(Layout::Interleaved, true),
+        ),
+        (
+            "step with ROSCO (instance-major)",
+            step_source_with(Layout::InstanceMajor, true),
+        ),
+        ("rosco_open_loop", rosco_open_loop_source()),
     ]
 }

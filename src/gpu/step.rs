@@ -53,9 +53,14 @@ pub struct GpuOptions {
     pub layout: Layout,
     /// Pipelines of an earlier stepper on the same device ([`GpuStepper::pipelines`]), used
     /// instead of building new ones where they fit (same layout, not counted, the
-    /// workgroup stage present where the mapping needs it): a driver that compiles at the
-    /// first dispatch (lavapipe) then compiles once for many steppers.
+    /// workgroup stage present where the mapping needs it, the built-in ROSCO in both or
+    /// neither): a driver that compiles at the first dispatch (lavapipe) then compiles once
+    /// for many steppers.
     pub pipelines: Option<Pipelines>,
+    /// The built-in ROSCO's parameters (`[controller] kind = "rosco"`): the step stage is
+    /// built with ROSCO (`shaders/shared/rosco.wgsl`), which every instance calls at each
+    /// controller step. Such an ensemble runs one invocation per instance.
+    pub rosco: Option<std::sync::Arc<crate::kernel::rosco::RoscoParams>>,
 }
 
 /// A stepper's compiled pipelines and their bind group layout, to share with later steppers
@@ -66,6 +71,8 @@ pub struct Pipelines {
     /// Whether they are the instrumented module's (their bind group layout has binding 10);
     /// such pipelines are never reused.
     counted: bool,
+    /// Whether the step stage has the built-in ROSCO (bindings 10 and 11).
+    rosco: bool,
     bind_layout: wgpu::BindGroupLayout,
     per_instance: wgpu::ComputePipeline,
     per_workgroup: Option<wgpu::ComputePipeline>,
@@ -81,6 +88,11 @@ impl Pipelines {
     pub fn has_workgroup_stage(&self) -> bool {
         self.per_workgroup.is_some()
     }
+
+    /// Whether the step stage has the built-in ROSCO.
+    pub fn has_rosco(&self) -> bool {
+        self.rosco
+    }
 }
 
 impl Default for GpuOptions {
@@ -92,6 +104,7 @@ impl Default for GpuOptions {
             mapping: Mapping::Auto,
             layout: Layout::default(),
             pipelines: None,
+            rosco: None,
         }
     }
 }
@@ -128,6 +141,9 @@ pub struct GpuStepper {
     ring: usize,
     /// Submitted chunks of steps not yet collected, oldest first.
     in_flight: VecDeque<InFlight>,
+    /// Which controller runs in the kernel besides its own, for the device line (empty
+    /// without one).
+    controller_note: String,
 }
 
 /// The buffers of one chunk of instances: instances `first..first + n` of the ensemble.
@@ -149,6 +165,8 @@ struct Chunk {
     out_staging: Vec<wgpu::Buffer>,
     /// The operation counters of an instrumented module (binding 10).
     counters: Option<wgpu::Buffer>,
+    /// The built-in ROSCO's memory of each instance (binding 11), where it runs.
+    rosco_states: Option<wgpu::Buffer>,
 }
 
 impl Chunk {
@@ -198,6 +216,9 @@ struct Shared<'a> {
     tower: &'a wgpu::Buffer,
     /// Whether the module is instrumented (each chunk binds counters at binding 10).
     counted: bool,
+    /// The built-in ROSCO's packed parameters (binding 10), where it runs (each chunk then
+    /// binds its instances' ROSCO memories at binding 11).
+    rosco: Option<&'a wgpu::Buffer>,
 }
 
 impl GpuStepper {
@@ -229,14 +250,31 @@ impl GpuStepper {
         Self::with_options(ctx, model, cases, states, aero, opts)
     }
 
-    /// A stepper for a prepared ensemble, laid out by `opts`.
+    /// A stepper for a prepared ensemble, laid out by `opts`, with the turbine's built-in
+    /// ROSCO where it has one. A controller library runs on the CPU only.
     pub fn for_prepared(
         ctx: GpuContext,
         prep: &crate::ensemble::Prepared,
-        opts: GpuOptions,
+        mut opts: GpuOptions,
     ) -> Result<GpuStepper, GpuError> {
+        match &prep.host_controller {
+            Some(crate::turbine::HostControllerSpec::Rosco(r)) => {
+                opts.rosco = Some(r.params.clone());
+            }
+            Some(h) => {
+                return Err(GpuError::Unsupported(format!(
+                    "{} runs on the CPU backend only",
+                    h.describe()
+                )));
+            }
+            None => {}
+        }
         let (m, c, s, a) = (&prep.model, &prep.inputs, &prep.initial, &prep.initial_aero);
-        Self::with_options(ctx, m, c, s, a, opts)
+        let mut stepper = Self::with_options(ctx, m, c, s, a, opts)?;
+        if let Some(h) = &prep.host_controller {
+            stepper.controller_note = format!(", {}", h.provenance());
+        }
+        Ok(stepper)
     }
 
     /// As [`GpuStepper::new`], laid out by `opts`.
@@ -268,9 +306,21 @@ impl GpuStepper {
         };
         let per_aero = p.aero_stride as usize;
         let counted = opts.counted.is_some();
+        let rosco = opts.rosco.as_deref().map(crate::kernel::rosco_tables::pack);
+        if counted && rosco.is_some() {
+            return Err(GpuError::Unsupported(
+                "operation counts with the built-in ROSCO (the counted kernel has no ROSCO)".into(),
+            ));
+        }
         let software = ctx.info.device_type == wgpu::DeviceType::Cpu;
         let wg_fits = p.n_blades * p.n_elements <= WG_MAX_ELEMENTS;
         let mapping = match opts.mapping {
+            Mapping::PerWorkgroup if rosco.is_some() => {
+                return Err(GpuError::Unsupported(
+                    "one workgroup per instance with the built-in ROSCO (it runs one invocation per instance)".into(),
+                ));
+            }
+            Mapping::Auto | Mapping::Measure if rosco.is_some() => Mapping::PerInstance,
             Mapping::Auto if software || counted || !wg_fits => Mapping::PerInstance,
             Mapping::Auto => Mapping::Measure,
             Mapping::Measure if counted || !wg_fits => Mapping::PerInstance,
@@ -289,12 +339,15 @@ impl GpuStepper {
         };
         let module = match opts.counted {
             Some(m) => wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(m)),
-            None => wgpu::ShaderSource::Wgsl(super::shaders::step_source(opts.layout).into()),
+            None => wgpu::ShaderSource::Wgsl(
+                super::shaders::step_source_with(opts.layout, rosco.is_some()).into(),
+            ),
         };
         let reuse = opts.pipelines.as_ref().filter(|p| {
             p.layout == opts.layout
                 && !counted
                 && !p.counted
+                && p.rosco == rosco.is_some()
                 && (mapping == Mapping::PerInstance || p.per_workgroup.is_some())
         });
         let built = ctx.scoped("pipeline creation", || {
@@ -305,7 +358,7 @@ impl GpuStepper {
                     p.per_workgroup.clone().map(Ok),
                 ),
                 None => {
-                    let layout = super::mapping::bind_group_layout(&ctx, counted);
+                    let layout = super::mapping::bind_group_layout(&ctx, counted, rosco.is_some());
                     let per_instance =
                         super::mapping::pipeline(&ctx, &layout, "step", module, "main");
                     // Where the mapping is to be measured, a device that cannot build the
@@ -321,7 +374,14 @@ impl GpuStepper {
                 }
             };
             let copy = wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST;
-            let params = storage(&ctx, "params", bytemuck::bytes_of(&model.params), copy);
+            let mut uploaded = model.params;
+            if rosco.is_some() {
+                uploaded.ctrl_mode = crate::kernel::types::CTRL_ROSCO;
+            }
+            let params = storage(&ctx, "params", bytemuck::bytes_of(&uploaded), copy);
+            let rosco_tab = rosco
+                .as_ref()
+                .map(|t| storage(&ctx, "ROSCO tables", &t.bytes(), copy));
             let elements = storage(
                 &ctx,
                 "elements",
@@ -349,6 +409,7 @@ impl GpuStepper {
                 polars: &polars,
                 tower: &tower,
                 counted,
+                rosco: rosco_tab.as_ref(),
             };
             let mut chunks = Vec::new();
             let mut largest = 16u64;
@@ -408,7 +469,9 @@ impl GpuStepper {
                 c.initial = None;
             }
         }
-        let mut max_steps = max_steps_per_dispatch(software, &model.params);
+        let rosco_trips = rosco.as_ref().map_or(0, |t| t.loop_trips());
+        let mut max_steps =
+            super::limits::max_steps_per_dispatch_with(software, &model.params, rosco_trips);
         if counted {
             // The instrumented kernel's private counters are u32 per dispatch.
             let d = model.params.decimation;
@@ -432,6 +495,7 @@ impl GpuStepper {
             next_slot: 0,
             ring,
             in_flight: VecDeque::new(),
+            controller_note: String::new(),
         })
     }
 
@@ -473,6 +537,11 @@ impl GpuStepper {
             let words = n * super::count::WORDS_PER_INSTANCE;
             storage(ctx, "operation counters", &vec![0u8; words * 4], copy)
         });
+        // Every ROSCO memory starts zeroed: `RoscoState::default()`, before the first call.
+        let rosco_states = shared.rosco.map(|_| {
+            let zeros = vec![crate::kernel::rosco::RoscoState::default(); n];
+            storage(ctx, "ROSCO states", bytemuck::cast_slice(&zeros), copy)
+        });
         let out_staging = (0..ring)
             .map(|_| {
                 plain(
@@ -499,6 +568,8 @@ impl GpuStepper {
                     &aero_buf,
                 ];
                 buffers.extend(counters.as_ref());
+                buffers.extend(shared.rosco);
+                buffers.extend(rosco_states.as_ref());
                 let entries: Vec<wgpu::BindGroupEntry> = buffers
                     .iter()
                     .enumerate()
@@ -526,6 +597,7 @@ impl GpuStepper {
             wind_bufs,
             out_staging,
             counters,
+            rosco_states,
         }
     }
 
@@ -593,6 +665,7 @@ impl GpuStepper {
         Pipelines {
             layout: self.layout,
             counted: self.chunks.iter().any(|c| c.counters.is_some()),
+            rosco: self.chunks.iter().any(|c| c.rosco_states.is_some()),
             bind_layout: self.bind_layout.clone(),
             per_instance: self.per_instance.clone(),
             per_workgroup: self.per_workgroup.clone(),
@@ -746,7 +819,7 @@ impl Stepper for GpuStepper {
     }
 
     fn device(&self) -> String {
-        self.ctx.device_name()
+        format!("{}{}", self.ctx.device_name(), self.controller_note)
     }
 
     fn depth(&self) -> usize {

@@ -18,6 +18,7 @@ pub mod lanes;
 pub mod mathf;
 pub mod polar_index;
 pub mod rosco;
+pub mod rosco_tables;
 pub mod step;
 pub mod tower;
 pub mod types;

@@ -21,8 +21,12 @@
 //! The state lives in [`RoscoState`], the parameters in [`RoscoParams`]; this is the CPU
 //! side. The WGSL twin is not written yet: the GPU backend refuses `kind = "rosco"`.
 
+use bytemuck::{Pod, Zeroable};
+
 /// A first-order low-pass filter's memory (bilinear discretisation): last input and output.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// Keep in sync with `Lpf1` in `shaders/shared/rosco.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Lpf1 {
     /// Last input (signal units).
     pub x: f32,
@@ -48,8 +52,10 @@ impl Lpf1 {
     }
 }
 
-/// A second-order filter's memory: the last two inputs and outputs.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// A second-order filter's memory: the last two inputs and outputs. Keep in sync with
+/// `Biquad` in `shaders/shared/rosco.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Biquad {
     /// Inputs one and two steps back.
     pub x: [f32; 2],
@@ -309,8 +315,9 @@ pub fn interp1(xs: &[f32], ys: &[f32], x: f32) -> f32 {
 }
 
 /// The extended Kalman filter's state: rotor speed, turbulent and mean wind, and the 3×3
-/// covariance and gain.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// covariance and gain. Keep in sync with `Ekf` in `shaders/shared/rosco.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Ekf {
     /// Estimated rotor speed (rad/s).
     pub om_r: f32,
@@ -331,8 +338,10 @@ impl Ekf {
     }
 }
 
-/// What ROSCO measures at one call (SI units).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// What ROSCO measures at one call (SI units). Keep in sync with `Measured` in
+/// `shaders/shared/rosco.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Measured {
     /// Generator speed (rad/s), `avrSWAP(20)`.
     pub gen_speed: f32,
@@ -349,11 +358,13 @@ pub struct Measured {
     pub time: f32,
 }
 
-/// ROSCO's memory between calls for one turbine.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// ROSCO's memory between calls for one turbine; all zero before the first call. Keep in
+/// sync with `RoscoState` in `shaders/shared/rosco.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct RoscoState {
-    /// Whether the first call has been made.
-    pub started: bool,
+    /// Whether the first call has been made (0 or 1).
+    pub started: u32,
     /// Generator-speed filter (first-order).
     pub f_gen: Lpf1,
     /// Rotor-speed filter (first-order).
@@ -393,8 +404,8 @@ pub struct RoscoState {
     pub ekf: Ekf,
     /// Wind-speed estimate (m/s).
     pub we_vw: f32,
-    /// Whether the estimator's inputs were within its table at the last call.
-    pub we_op: bool,
+    /// Whether the estimator's inputs were within its table at the last call (0 or 1).
+    pub we_op: u32,
     /// The previous call's minimum pitch (rad).
     pub pc_min_pit: f32,
     /// Speed shift of the setpoint smoother (rad/s).
@@ -424,8 +435,9 @@ pub struct RoscoState {
     pub f_sd: [Lpf1; 2],
 }
 
-/// The demands of one call.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// The demands of one call. Keep in sync with `Demand` in `shaders/shared/rosco.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Demand {
     /// Generator torque (N·m), never negative.
     pub gen_torque: f32,
@@ -501,7 +513,7 @@ fn wind_estimate(
         trq_f
     };
     let op_last = st.we_op;
-    st.we_op = pitch_in == pitch && trq_in == trq_f && speed == rot_f;
+    st.we_op = (pitch_in == pitch && trq_in == trq_f && speed == rot_f) as u32;
     let mut restart = first;
     if r.we_mode > 0 && st.we_op != op_last {
         restart = true;
@@ -509,7 +521,7 @@ fn wind_estimate(
     let hub_f = st
         .f_hub
         .step(hub, dt, r.f_we_corner / 10.0, restart, st.we_vw);
-    if r.we_mode != 2 || !st.we_op {
+    if r.we_mode != 2 || st.we_op == 0 {
         st.we_vw = hub_f;
         return;
     }
@@ -662,17 +674,17 @@ fn shutdown(
 }
 
 /// One call of the controller at step `dt` (s) with measurements `m`: updates `st` and gives
-/// the demands. The first call (`st.started` false) initialises every filter and integrator
+/// the demands. The first call (`st.started` 0) initialises every filter and integrator
 /// from the measurements, as ROSCO's first call does.
 pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32) -> Demand {
-    let first = !st.started;
+    let first = st.started == 0;
     let eff = r.vs_gen_eff_pct / 100.0;
     let mut gen_power = m.gen_power;
     if first {
-        st.started = true;
+        st.started = 1;
         st.pitch_act = m.pitch;
         st.we_vw = m.hub_wind;
-        st.we_op = true;
+        st.we_op = 1;
         st.ss_del_omega = 0.0;
         st.gen_tq = if m.gen_speed > 0.98 * r.pc_ref_spd {
             r.vs_rt_tq

@@ -90,6 +90,10 @@ pub const DRIVETRAIN_TORSION: u32 = 1;
 pub const CTRL_BASELINE: u32 = 0;
 /// `Params::ctrl_mode`: pitch and generator torque held at their initial values.
 pub const CTRL_FIXED: u32 = 1;
+/// `Params::ctrl_mode`: the built-in ROSCO in the GPU's step stage (`shaders/shared/rosco_step.wgsl`),
+/// at every controller step; pitch and torque are held between its calls. On the CPU the same
+/// controller runs as a host controller (`ensemble::rosco`) with `CTRL_FIXED`.
+pub const CTRL_ROSCO: u32 = 2;
 
 /// `Params::sup_mode`: no supervisory event; the controller runs throughout.
 pub const SUP_NONE: u32 = 0;
@@ -107,8 +111,8 @@ pub const STATUS_OK: u32 = 0;
 pub const STATUS_NON_FINITE: u32 = 1;
 /// Instance status: the rotor exceeded [`Params::overspeed`]; the instance has stopped.
 pub const STATUS_OVERSPEED: u32 = 2;
-/// Instance status: its controller library failed (CPU backend only); the instance has
-/// stopped.
+/// Instance status: its controller failed (a library's error, or a demand of the built-in
+/// ROSCO that is not finite); the instance has stopped.
 pub const STATUS_CONTROLLER: u32 = 3;
 
 /// Run-wide parameters: turbine, integrator and controller constants.
@@ -213,7 +217,7 @@ pub struct Params {
     pub hub_height: f32,
     /// Aerodynamic corrections switched on: `AERO_*` bits (-).
     pub aero_flags: u32,
-    /// Controller: `CTRL_BASELINE` or `CTRL_FIXED` (-).
+    /// Controller: `CTRL_BASELINE`, `CTRL_FIXED` or `CTRL_ROSCO` (-).
     pub ctrl_mode: u32,
     /// Steady-wind profile: `SHEAR_NONE`, `SHEAR_POWER` or `SHEAR_LOG` (-).
     pub shear_law: u32,

@@ -234,7 +234,8 @@ pub struct Turbine {
     pub environment: EnvironmentSpec,
     /// A controller run on the host at every controller step instead of the kernels'
     /// baseline controller: a Bladed-style library (`[controller] kind = "dll"`) or gale's
-    /// built-in ROSCO (`kind = "rosco"`). CPU backend only.
+    /// built-in ROSCO (`kind = "rosco"`). A library runs on the CPU backend only; the
+    /// built-in ROSCO on both (in the GPU's step kernel there).
     pub host_controller: Option<HostControllerSpec>,
     /// Baseline controller parameters; `None` for a turbine without a `[controller]` section
     /// (an OpenFAST import whose controller is a library), which `gale modes` and `gale
