@@ -381,7 +381,7 @@ fn simulate_runs_the_fem_tower_and_names_its_step_limit() {
 /// suite.json and suite.md; its figures hang together: the parity within its bound, every
 /// throughput row's rate equal to its instance-steps over its wall time, and the projections
 /// equal to their cases × steps over the rate they name. Small sizes, one mapping and one
-/// layout keep it to kernels the other tests compile anyway.
+/// layout, and no built-in ROSCO keep it to kernels the other tests compile anyway.
 #[test]
 fn bench_suite_measures_the_adapter_and_writes_its_table() {
     let dir = std::env::temp_dir().join(format!("gale-cli-suite-{}", std::process::id()));
@@ -399,6 +399,7 @@ fn bench_suite_measures_the_adapter_and_writes_its_table() {
         "interleaved",
         "--run-seconds",
         "0.1",
+        "--skip-rosco",
         "--out",
         dir.to_str().unwrap(),
     ]);

@@ -356,6 +356,65 @@ fn gpu_mappings_compute_the_same_function() {
     }
 }
 
+/// The built-in ROSCO in the GPU's step stage (`shaders/shared/rosco.wgsl`) against its CPU
+/// twin flying the same turbulent cases: the NREL 2.8-127 with its own DISCON.IN
+/// (VS_ControlMode 3) at 6, 10 and 15 m/s, and the NREL 5-MW with ROSCO's DISCON.IN
+/// (VS_ControlMode 2, the extended Kalman estimator) at 8 and 14 m/s; class A, 20 s each, one
+/// controller call per step. Every sample of every channel, every statistic and DEL, within
+/// [`ROSCO_TOL`] of the channel's scale. The open-loop agreement of the two twins, call by
+/// call, is `tests/rosco_builtin.rs`'s (in CI). Measured on lavapipe (llvmpipe, Mesa
+/// 22.3.6): 1.165e-5 of scale (the 2.8-127, BldPitch1 at 10 m/s, sample 645) and 7.76e-6
+/// (the 5-MW, TwrBsMyt at 14 m/s), within the baseline ensembles' bound.
+///
+/// Ignored in CI: the step stage built with ROSCO is one more pipeline, and lavapipe compiles
+/// a step stage in about 9 minutes with an empty shader cache (this 2-core Xeon: 520 s for
+/// this one, 549 s for the default stage; this test took 84 s from the cache). `gale bench
+/// --suite` checks the same parity on the 2.8-127 wherever it runs.
+#[test]
+#[ignore = "compiles the step stage with ROSCO on lavapipe (about 9 minutes cold); run on demand"]
+fn gpu_matches_cpu_with_the_builtin_rosco() {
+    compare_within(
+        &rosco_spec("nrel2p8", "[6.0, 10.0, 15.0]"),
+        "rosco-2p8",
+        false,
+        ROSCO_TOL,
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    common::copy_dir(&root.join("ensembles/turbines/nrel5mw"), dir.path());
+    let toml = dir.path().join("turbine.toml");
+    let text = std::fs::read_to_string(&toml).unwrap();
+    let (i, j) = (
+        text.find("[controller]").unwrap(),
+        text.find("\n[tower]").unwrap(),
+    );
+    let discon = root.join("tests/data/rosco/nrel5mw/DISCON.IN");
+    let controller = format!(
+        "[controller]\nkind = \"rosco\"\ninput = {:?}\n",
+        discon.display().to_string()
+    );
+    std::fs::write(&toml, format!("{}{controller}{}", &text[..i], &text[j..])).unwrap();
+    let turbine = toml.display().to_string();
+    compare_within(
+        &rosco_spec(&turbine, "[8.0, 14.0]"),
+        "rosco-5mw",
+        false,
+        ROSCO_TOL,
+    );
+}
+
+/// A 20 s turbulent ensemble (class A, 9 × 9 grid) of `turbine` at `winds` (m/s), the
+/// controller called at every step.
+fn rosco_spec(turbine: &str, winds: &str) -> String {
+    format!(
+        "name = \"parity-rosco\"\nturbine = {turbine:?}\nwind_speeds = {winds}\nseeds = 1\nduration_s = 20.0\ntransient_s = 0.0\ndt_s = 0.0125\ncontroller_dt_s = 0.0125\ndecimation = 2\nturbulence_class = \"A\"\n[turbulence]\ngrid = 9\nsize_m = 145.0\ndt_s = 0.1\n"
+    )
+}
+
+/// The built-in ROSCO ensembles' tolerance (of each channel's scale): the baseline ensembles'
+/// (measured figures where it is used).
+const ROSCO_TOL: f64 = REL_TOL;
+
 /// GPU against CPU on `spec`; with `early`, the first [`EARLY_SAMPLES`] samples of every case
 /// are held to [`EARLY_TOL`] as well (the steady ensemble, whose cases outlast that window).
 fn compare(spec: &str, tag: &str, early_check: bool) {

@@ -377,7 +377,7 @@ fn edited_discon_keys(edits: &[(&str, &str)]) -> (tempfile::TempDir, PathBuf) {
 /// Bad input names the file and the key: an unimplemented mode (WE_Mode 1, the
 /// immersion-and-invariance estimator; IPC without `ignore_ipc`), a value that is not a
 /// number, a missing key, a missing performance file; a missing DISCON.IN named in the
-/// turbine's error. The GPU backend refuses the built-in ROSCO.
+/// turbine's error.
 #[test]
 fn bad_input_names_the_file_and_key() {
     let read = |key: &str, value: &str| {
@@ -420,15 +420,6 @@ fn bad_input_names_the_file_and_key() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("missing/DISCON.IN"), "{e}");
-
-    let (_dir, toml) = nrel5mw_with(&builtin_controller());
-    let spec = turbulent_spec(&toml, 13.0, 10.0, 4);
-    let prep = prepare(&spec, "<test>").unwrap();
-    let e = gale::backend::make_stepper(gale::backend::BackendChoice::Gpu, &prep, &mut |_| {})
-        .err()
-        .expect("the GPU backend refuses")
-        .to_string();
-    assert!(e.contains("built-in ROSCO") && e.contains("CPU"), "{e}");
 }
 
 /// NREL 2.8-127, steady wind at 6, 12, 16 and 20 m/s: the built-in controller with the deck's
@@ -663,4 +654,17 @@ fn open_loop_gpu_twin_matches_the_cpu_twin_and_the_library() {
         assert!(oracle.worst_tq < 2e-4, "{name}: {oracle:?}");
         assert!(oracle.worst_pitch < pitch_bound, "{name}: {oracle:?}");
     }
+    // The step stage runs ROSCO with one invocation per instance; one workgroup per instance
+    // is refused, before any pipeline is built.
+    let (_dir, toml) = nrel5mw_with(&builtin_controller());
+    let prep = prepare(&turbulent_spec(&toml, 13.0, 10.0, 4), "<test>").unwrap();
+    let opts = gale::gpu::GpuOptions {
+        mapping: gale::gpu::Mapping::PerWorkgroup,
+        ..Default::default()
+    };
+    let e = gale::gpu::GpuStepper::for_prepared(ctx, &prep, opts)
+        .err()
+        .expect("one workgroup per instance is refused")
+        .to_string();
+    assert!(e.contains("ROSCO") && e.contains("workgroup"), "{e}");
 }

@@ -77,6 +77,10 @@ pub struct Args {
     /// Wall time each of the suite's throughput runs aims at (s), its steps set from a probe.
     #[arg(long, default_value_t = 5.0)]
     pub run_seconds: f64,
+    /// Leave out the suite's parity check of the built-in ROSCO (the NREL 2.8-127 flying its
+    /// own DISCON.IN), whose step stage is one more pipeline to compile.
+    #[arg(long)]
+    pub skip_rosco: bool,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,

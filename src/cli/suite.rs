@@ -39,6 +39,14 @@ const AIM_CASE_S: f64 = 600.0;
 /// The ensemble of a suite run: `n` wind speeds over 5–24 m/s, `steps` steps, steady or in
 /// class-B turbulence (a 9 × 9 grid, as the parity tests).
 fn suite_spec(n: usize, steps: u64, turbulent: bool) -> Result<Spec> {
+    Ok(Spec::parse(
+        &suite_text(n, steps, turbulent),
+        "<gale bench --suite>",
+    )?)
+}
+
+/// The text of [`suite_spec`].
+fn suite_text(n: usize, steps: u64, turbulent: bool) -> String {
     let speeds = super::bench::spread_speeds(n);
     let mut text = format!(
         "name = \"suite\"\nwind_speeds = [{}]\nduration_s = {}\ntransient_s = 0.0\ndt_s = {DT}\ndecimation = 4\n",
@@ -48,7 +56,7 @@ fn suite_spec(n: usize, steps: u64, turbulent: bool) -> Result<Spec> {
     if turbulent {
         text += "turbulence_class = \"B\"\n[turbulence]\ngrid = 9\nsize_m = 140.0\ndt_s = 0.1\n";
     }
-    Ok(Spec::parse(&text, "<gale bench --suite>")?)
+    text
 }
 
 /// The largest GPU–CPU difference over every sample of every channel of every case,
@@ -312,6 +320,40 @@ pub fn run_suite(args: &Args) -> Result<()> {
             if ok { "ok" } else { "FAILED" }
         );
         parity.push(json!({"mapping": format!("{m:?}"), "layout": format!("{l:?}"), "worst_relative": worst, "at": at, "bound": PARITY_TOL, "ok": ok}));
+    }
+
+    // The built-in ROSCO in the step stage built with it (the NREL 2.8-127 flying its own
+    // DISCON.IN, one invocation per instance), against its CPU twin.
+    if !args.skip_rosco {
+        let rosco_text = format!(
+            "turbine = \"nrel2p8\"\ncontroller_dt_s = {DT}\n{}",
+            suite_text(4, 400, true)
+        );
+        let rosco_prep = prepare(
+            &Spec::parse(&rosco_text, "<gale bench --suite>")?,
+            "<gale bench --suite>",
+        )?;
+        let mut cpu = CpuStepper::for_prepared(&rosco_prep)?;
+        let cpu_out = run(
+            &rosco_prep,
+            &mut cpu,
+            RunOptions {
+                capture: true,
+                ..RunOptions::default()
+            },
+            &mut |_| {},
+        )?;
+        let rosco_start = Instant::now();
+        let g = suite.run(&rosco_prep, Mapping::PerInstance, Layout::Interleaved, true)?;
+        let rosco_s = rosco_start.elapsed().as_secs_f64();
+        let (worst, at) = worst_difference(&cpu_out, &g)?;
+        let ok = worst <= PARITY_TOL;
+        parity_ok &= ok;
+        eprintln!(
+            "gale: parity with the built-in ROSCO (nrel2p8), PerInstance, Interleaved: {worst:.3e} of scale ({at}) {}; its pipeline built and run in {rosco_s:.2} s",
+            if ok { "ok" } else { "FAILED" }
+        );
+        parity.push(json!({"mapping": "PerInstance, built-in ROSCO (nrel2p8)", "layout": "Interleaved", "worst_relative": worst, "at": at, "bound": PARITY_TOL, "ok": ok, "build_and_run_s": rosco_s}));
     }
 
     // Throughput: every size with every variant (steady), then the DLC 1.2 size and one

@@ -18,8 +18,9 @@
 //! generator speed or time; stages by time or by pitch). Every other mode is refused when DISCON.IN is read
 //! ([`crate::turbine::discon`]).
 //!
-//! The state lives in [`RoscoState`], the parameters in [`RoscoParams`]; this is the CPU
-//! side. The WGSL twin is not written yet: the GPU backend refuses `kind = "rosco"`.
+//! The state lives in [`RoscoState`], the parameters in [`RoscoParams`]. This is the CPU
+//! twin of `shaders/shared/rosco.wgsl` (same names, same order of operations; the GPU reads
+//! the parameters packed by [`super::rosco_tables`]).
 
 use bytemuck::{Pod, Zeroable};
 

@@ -81,7 +81,8 @@ pub fn gpu_context() -> Option<GpuContext> {
 }
 
 /// One device for every GPU run of a test binary, and the pipelines its steppers built (one
-/// per layout, the latest with the workgroup stage where one had it): lavapipe compiles a
+/// per layout with and without the built-in ROSCO, the latest with the workgroup stage where
+/// one had it): lavapipe compiles a
 /// pipeline at its first dispatch, seconds from Mesa's disk cache and minutes without, so
 /// the tests of a binary share them.
 static SHARED: std::sync::OnceLock<Option<GpuContext>> = std::sync::OnceLock::new();
@@ -98,14 +99,24 @@ pub fn run_gpu_stepper(
     let _one_at_a_time = GPU_LOCK.lock().unwrap_or_else(|e| e.into_inner());
     let ctx = SHARED.get_or_init(gpu_context).clone()?;
     let counted = opts.counted.is_some();
+    let rosco = matches!(
+        prep.host_controller,
+        Some(gale::turbine::HostControllerSpec::Rosco(_))
+    );
     let mut kept = PIPELINES.lock().unwrap_or_else(|e| e.into_inner());
     if opts.pipelines.is_none() && !counted {
-        opts.pipelines = kept.iter().find(|p| p.layout() == opts.layout).cloned();
+        opts.pipelines = kept
+            .iter()
+            .find(|p| p.layout() == opts.layout && p.has_rosco() == rosco)
+            .cloned();
     }
     let mut s = GpuStepper::for_prepared(ctx, prep, opts).expect("GPU set-up");
     if !counted {
         let built = s.pipelines();
-        match kept.iter_mut().find(|p| p.layout() == built.layout()) {
+        match kept
+            .iter_mut()
+            .find(|p| p.layout() == built.layout() && p.has_rosco() == built.has_rosco())
+        {
             Some(p) if built.has_workgroup_stage() || !p.has_workgroup_stage() => *p = built,
             Some(_) => {}
             None => kept.push(built),
