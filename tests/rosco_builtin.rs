@@ -668,3 +668,112 @@ fn open_loop_gpu_twin_matches_the_cpu_twin_and_the_library() {
         .to_string();
     assert!(e.contains("ROSCO") && e.contains("workgroup"), "{e}");
 }
+
+/// Every sample of the first case of a steady 13 m/s shutdown (DLC 4.1) at 20 s, 70 s long,
+/// flown by `controller` on the built-in 5-MW (its `[supervisory]` kept): the traces of
+/// pitch (deg) and generator torque (kN·m), one per step.
+fn shutdown_traces(controller: &str) -> (Vec<f64>, Vec<f64>) {
+    let (_dir, toml) = nrel5mw_with(controller);
+    // `nrel5mw_with` replaced `[supervisory]` with the controller: put it back.
+    let original =
+        std::fs::read_to_string(data("ensembles/turbines/nrel5mw/turbine.toml")).unwrap();
+    let i = original.find("[supervisory]").unwrap();
+    let j = i + original[i..].find("\n[").unwrap();
+    let mut text = std::fs::read_to_string(&toml).unwrap();
+    text.push_str(&format!("\n{}\n", &original[i..j]));
+    std::fs::write(&toml, text).unwrap();
+    let text = format!(
+        "name = \"rosco-shutdown\"\nmode = \"shutdown\"\nturbine = {:?}\nwind_speeds = [13.0]\nduration_s = 70.0\ntransient_s = 0.0\nevent_time_s = 20.0\ndt_s = 0.0125\ncontroller_dt_s = 0.0125\ndecimation = 1\n[aero]\nshear = \"none\"\n",
+        toml.display().to_string()
+    );
+    let prep = common::prepared(&text);
+    let out = common::run_cpu(&prep, true);
+    assert_eq!(out.results[0].status.as_str(), "ok");
+    let n = gale::model::channels::CHANNELS.len();
+    let (pitch, tq) = (
+        gale::model::channels::index_of("BldPitch1").unwrap(),
+        gale::model::channels::index_of("GenTq").unwrap(),
+    );
+    let ts = &out.timeseries.unwrap()[0];
+    let col = |c: usize| ts.chunks(n).map(|s| s[c] as f64).collect::<Vec<_>>();
+    (col(pitch), col(tq))
+}
+
+/// A shutdown (DLC 4.1) with the built-in ROSCO flies ROSCO's own shutdown, triggered by time
+/// at the first controller call after the event (20 s: step 1,601; its rates act from the
+/// next call, as ROSCO's stage starts). With the 5-MW's DISCON.IN (SD_Mode 0) the one stage
+/// takes the `[supervisory]` rates: the pitch follows 2°/s from its value at the trigger,
+/// within the f32 sum's rounding (0.02°, as `tests/events.rs`), to PC_MaxPit (1.57 rad), and the
+/// torque never falls faster than 15 kN·m/s and ends at 0. With DISCON.IN's own shutdown
+/// (SD_Mode 1, two timed stages: 0.01 rad/s for 5 s, then 0.05 rad/s) the pitch follows
+/// those rates instead. A turbine with neither (the 2.8-127: SD_Mode 0, no `[supervisory]`)
+/// and a start-up with the built-in ROSCO (SU_Mode is not implemented) are refused by name.
+#[test]
+fn a_shutdown_dlc_flies_roscos_shutdown() {
+    let dt = 0.0125;
+    let trigger = 1601;
+    let (pitch, tq) = shutdown_traces(&builtin_controller());
+    let rate = 2.0 * dt;
+    let params = gale::turbine::discon::read_discon(&discon_5mw(), false).unwrap();
+    let feather = (params.pc_max_pit as f64).to_degrees();
+    let end = pitch
+        .iter()
+        .position(|&p| p >= feather - 1e-3)
+        .expect("feathered");
+    assert!(end > trigger + 1000, "{end}");
+    for (k, &p) in pitch.iter().enumerate().take(end).skip(trigger) {
+        let expect = pitch[trigger] + rate * (k - trigger) as f64;
+        assert!((p - expect).abs() < 0.02, "{k}: {p} against {expect}");
+    }
+    assert!(pitch[end..].iter().all(|&p| (p - feather).abs() < 1e-3));
+    for k in trigger..tq.len() {
+        assert!(tq[k - 1] - tq[k] <= 15.0 * dt * (1.0 + 1e-4) + 1e-3, "{k}");
+    }
+    assert!(
+        tq[trigger] > 30.0 && *tq.last().unwrap() == 0.0,
+        "{}",
+        tq[trigger]
+    );
+    eprintln!(
+        "shutdown with the [supervisory] rates: pitch {:.3} deg at the trigger, feathered at {:.2} s; torque {:.1} kN·m at the trigger",
+        pitch[trigger],
+        end as f64 * dt,
+        tq[trigger]
+    );
+
+    let (_d, discon) = edited_discon_keys(&[
+        ("SD_Mode", "1"),
+        ("SD_Stage_N", "2"),
+        ("SD_StageTime", "5.0 1000.0"),
+        ("SD_MaxTorqueRate", "2000.0 8000.0"),
+        ("SD_MaxPitchRate", "0.01 0.05"),
+    ]);
+    let controller = format!(
+        "kind = \"rosco\"\ninput = {:?}",
+        discon.display().to_string()
+    );
+    let (pitch, _) = shutdown_traces(&controller);
+    let slope = |a: usize, b: usize| (pitch[b] - pitch[a]).to_radians() / ((b - a) as f64 * dt);
+    let (first, second) = (
+        slope(trigger + 1, trigger + 351),
+        slope(trigger + 450, trigger + 650),
+    );
+    eprintln!("shutdown by DISCON.IN's stages: {first:.5} then {second:.5} rad/s");
+    assert!((first - 0.01).abs() < 1e-4, "{first}");
+    assert!((second - 0.05).abs() < 5e-4, "{second}");
+
+    let refused = |turbine: &str, mode: &str| {
+        let text = format!(
+            "name = \"refused\"\nmode = \"{mode}\"\nturbine = {turbine:?}\nwind_speeds = [13.0]\nduration_s = 10.0\ntransient_s = 0.0\ndt_s = 0.0125\n"
+        );
+        match prepare(&common::spec(&text), "<test>") {
+            Ok(_) => panic!("mode `{mode}` on {turbine} was not refused"),
+            Err(e) => e.to_string(),
+        }
+    };
+    let e = refused("nrel2p8", "shutdown");
+    assert!(e.contains("SD_Mode") && e.contains("[supervisory]"), "{e}");
+    let (_dir, toml) = nrel5mw_with(&builtin_controller());
+    let e = refused(&toml.display().to_string(), "startup");
+    assert!(e.contains("SU_Mode"), "{e}");
+}

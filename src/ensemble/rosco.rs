@@ -6,7 +6,7 @@
 
 use std::sync::Arc;
 
-use crate::kernel::rosco::{Measured, RoscoParams, RoscoState, rosco_update};
+use crate::kernel::rosco::{Measured, RoscoParams, RoscoState, Shutdown, rosco_update};
 use crate::kernel::types::{InstanceState, Params};
 
 /// One instance's built-in ROSCO.
@@ -61,4 +61,37 @@ impl RoscoController {
         s.pitch = d.pitch;
         Ok(())
     }
+}
+
+/// The built-in ROSCO's parameters `r` for a normal shutdown (DLC 4.1) at `at` (s): ROSCO's
+/// own shutdown (SD_Mode 1), triggered by time at the first call after `at`. Its stages and
+/// rates are DISCON.IN's where it sets SD_Mode 1 (its other triggers stay on), else one
+/// stage at the `[supervisory]` pitch and torque rates `sv`. `None` where neither defines a
+/// shutdown.
+pub fn shutdown_at(
+    r: &RoscoParams,
+    at: f64,
+    sv: Option<&crate::turbine::SupervisorySpec>,
+) -> Option<RoscoParams> {
+    let mut p = r.clone();
+    let sd = match p.sd.take() {
+        Some(sd) => sd,
+        None => {
+            let sv = sv?;
+            Shutdown {
+                method: 1,
+                // One stage, longer than any case.
+                stage_time: vec![1e9],
+                max_torque_rate: vec![sv.shutdown_torque_rate_nm_s as f32],
+                max_pitch_rate: vec![sv.shutdown_pitch_rate_deg_s.to_radians() as f32],
+                ..Shutdown::default()
+            }
+        }
+    };
+    p.sd = Some(Shutdown {
+        on_time: true,
+        time: at as f32,
+        ..sd
+    });
+    Some(p)
 }

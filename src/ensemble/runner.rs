@@ -310,13 +310,32 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
         initial_aero,
         wohler: spec.wohler_exponents(),
         wind,
-        host_controller: turbine.host_controller.clone(),
+        host_controller: event_controller(spec, &turbine),
     })
+}
+
+/// The turbine's host controller for `spec`: for a shutdown with the built-in ROSCO, its
+/// parameters with ROSCO's shutdown at the event time (`check_event_turbine` has made sure
+/// there is one to fly).
+fn event_controller(spec: &Spec, turbine: &Turbine) -> Option<crate::turbine::HostControllerSpec> {
+    use crate::turbine::{HostControllerSpec, RoscoSpec};
+    match &turbine.host_controller {
+        Some(HostControllerSpec::Rosco(r)) if spec.mode == OperatingMode::Shutdown => {
+            let at = spec.event_time_s.unwrap_or(spec.transient_s);
+            let params = super::rosco::shutdown_at(&r.params, at, turbine.supervisory.as_ref())?;
+            Some(HostControllerSpec::Rosco(RoscoSpec {
+                input: r.input.clone(),
+                params: std::sync::Arc::new(params),
+            }))
+        }
+        h => h.clone(),
+    }
 }
 
 /// Refuses a start-up or shutdown where the turbine cannot fly one: it needs the built-in
 /// baseline controller (a library's own supervisory logic is not driven yet) and a
-/// `[supervisory]` section.
+/// `[supervisory]` section, or, for a shutdown, the built-in ROSCO with a shutdown to fly
+/// (SD_Mode 1 in DISCON.IN, or `[supervisory]`'s rates).
 fn check_event_turbine(
     spec: &Spec,
     origin: &str,
@@ -331,11 +350,31 @@ fn check_event_turbine(
         },
     };
     let mode = spec.mode.as_str();
-    if let Some(h) = &turbine.host_controller {
-        return Err(refuse(format!(
-            "mode `{mode}` needs the built-in baseline controller; `{turbine_ref}` runs {}, whose own start-up and shutdown logic gale does not drive yet",
-            h.describe()
-        )));
+    match &turbine.host_controller {
+        Some(crate::turbine::HostControllerSpec::Rosco(r))
+            if spec.mode == OperatingMode::Shutdown =>
+        {
+            // ROSCO's own shutdown, at the event time (`rosco::shutdown_at`).
+            if r.params.sd.is_none() && turbine.supervisory.is_none() {
+                return Err(refuse(format!(
+                    "mode `shutdown` with the built-in ROSCO needs a shutdown to fly: `{}` has SD_Mode 0 and `{turbine_ref}` no [supervisory] section; set SD_Mode 1 with its stages in DISCON.IN, or add [supervisory] (docs/model.md)",
+                    r.input.display()
+                )));
+            }
+            return Ok(());
+        }
+        Some(crate::turbine::HostControllerSpec::Rosco(_)) => {
+            return Err(refuse(format!(
+                "mode `{mode}` with the built-in ROSCO needs ROSCO's start-up (SU_Mode), which gale does not implement yet; `{turbine_ref}` can fly `shutdown`, or a start-up with the baseline controller"
+            )));
+        }
+        Some(h) => {
+            return Err(refuse(format!(
+                "mode `{mode}` needs the built-in baseline controller or the built-in ROSCO; `{turbine_ref}` runs {}, whose own start-up and shutdown logic gale does not drive",
+                h.describe()
+            )));
+        }
+        None => {}
     }
     if turbine.supervisory.is_none() {
         return Err(refuse(format!(
