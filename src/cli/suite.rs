@@ -59,6 +59,16 @@ fn suite_text(n: usize, steps: u64, turbulent: bool) -> String {
     text
 }
 
+/// `prep` run on the CPU, every sample captured (the parity checks' reference).
+fn cpu_run(prep: &Prepared) -> Result<RunOutput> {
+    let mut cpu = CpuStepper::for_prepared(prep)?;
+    let opts = RunOptions {
+        capture: true,
+        ..RunOptions::default()
+    };
+    Ok(run(prep, &mut cpu, opts, &mut |_| {})?)
+}
+
 /// The largest GPU–CPU difference over every sample of every channel of every case,
 /// relative to the channel's scale in the case, and where it was.
 fn worst_difference(cpu: &RunOutput, gpu: &RunOutput) -> Result<(f64, String)> {
@@ -298,16 +308,7 @@ pub fn run_suite(args: &Args) -> Result<()> {
 
     // Parity on a small turbulent ensemble, every variant against the CPU.
     let parity_prep = prepare(&suite_spec(4, 400, true)?, "<gale bench --suite>")?;
-    let mut cpu = CpuStepper::for_prepared(&parity_prep)?;
-    let cpu_out = run(
-        &parity_prep,
-        &mut cpu,
-        RunOptions {
-            capture: true,
-            ..RunOptions::default()
-        },
-        &mut |_| {},
-    )?;
+    let cpu_out = cpu_run(&parity_prep)?;
     let mut parity = Vec::new();
     let mut parity_ok = true;
     for &(m, l) in &variants {
@@ -333,16 +334,7 @@ pub fn run_suite(args: &Args) -> Result<()> {
             &Spec::parse(&rosco_text, "<gale bench --suite>")?,
             "<gale bench --suite>",
         )?;
-        let mut cpu = CpuStepper::for_prepared(&rosco_prep)?;
-        let cpu_out = run(
-            &rosco_prep,
-            &mut cpu,
-            RunOptions {
-                capture: true,
-                ..RunOptions::default()
-            },
-            &mut |_| {},
-        )?;
+        let cpu_out = cpu_run(&rosco_prep)?;
         let rosco_start = Instant::now();
         let g = suite.run(&rosco_prep, Mapping::PerInstance, Layout::Interleaved, true)?;
         let rosco_s = rosco_start.elapsed().as_secs_f64();
