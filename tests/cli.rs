@@ -469,8 +469,7 @@ fn gpu_suite_script_parses_and_runs_the_suite() {
 }
 
 /// The built-in NREL 2.8-127 flies its own ROSCO (`[controller] kind = "rosco"`) through
-/// `gale simulate` and `gale steady` with no controller named; `--backend gpu` is refused with
-/// the reason, as the built-in ROSCO has no WGSL twin yet.
+/// `gale simulate` and `gale steady` with no controller named.
 #[test]
 fn simulate_and_steady_fly_the_builtin_rosco() {
     let dir = tempfile::tempdir().unwrap();
@@ -524,23 +523,27 @@ fn simulate_and_steady_fly_the_builtin_rosco() {
     // RotSpeed (rpm) in the second column: near the schedule's 9.63 rpm at 8 m/s
     // (NREL-2.8-127_pitch-speed.csv), after a short settling.
     assert!(row[0] == 8.0 && row[1] > 8.5 && row[1] < 11.0, "{stdout}");
+    // On the GPU the built-in ROSCO runs one invocation per instance: one workgroup per
+    // instance is refused with the reason, before any pipeline is built (a run on lavapipe
+    // is `tests/gpu_cpu_parity.rs`'s, on demand).
     let out = gale(&[
-        "simulate",
+        "bench",
         "--turbine",
         "nrel2p8",
-        "--wind",
+        "--instances",
+        "2",
+        "--steps",
         "8",
-        "--time",
-        "1",
         "--backend",
         "gpu",
-        "--out",
-        csv.to_str().unwrap(),
+        "--mapping",
+        "per-workgroup",
     ]);
-    assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("built-in ROSCO") && err.contains("CPU"),
-        "{err}"
-    );
+    if !out.status.success() && err.contains("GPU adapter") && !gale::gpu::gpu_required() {
+        eprintln!("\n*** SKIPPING GPU CHECK: {err} ***\n");
+        return;
+    }
+    assert!(!out.status.success());
+    assert!(err.contains("ROSCO") && err.contains("workgroup"), "{err}");
 }
