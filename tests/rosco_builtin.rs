@@ -571,18 +571,21 @@ fn open_loop_shutdown_matches_the_library() {
 
 /// The GPU twin (`shaders/shared/rosco.wgsl`, the update the step stage calls) open loop:
 /// the measurements of 120 s turbulent runs with the library in the loop go into the GPU
-/// twin, the CPU twin and a fresh library copy, for three DISCON.IN files: the 5-MW's
+/// twin, the CPU twin and a fresh library copy, for five DISCON.IN files: the 5-MW's
 /// (VS_ControlMode 2, the extended Kalman estimator, setpoint smoothing, peak shaving), the
-/// 2.8-127's (VS_ControlMode 3), and the 5-MW's edited to switch on every other mode the
-/// twins implement (second-order speed filter, a generator-speed notch, the second-order
-/// pitch actuator, VS_ConstPower 0, and the shutdown, by time at 60 s, staged by pitch).
+/// 2.8-127's (VS_ControlMode 3), the 5-MW's edited to switch on every other mode the twins
+/// implement (second-order speed filter, a generator-speed notch, the second-order pitch
+/// actuator, VS_ConstPower 0, and the shutdown, by time at 60 s, staged by pitch), and the
+/// 5-MW's with VS_ControlMode 1 (the PI transitions' state machine, at 11 m/s) and 4
+/// (torque-based TSR tracking, at 9 m/s).
 ///
 /// GPU against CPU: both compute the same f32 operations in the same order, except the cube
 /// root (VS_ControlMode 3: `pow(x, 1/3)` on the GPU, `cbrt` on the CPU) and the multiply-adds
 /// the GPU compiler may fuse; bounds 1e-5 of VS_RtTq in torque and 0.001° in pitch. Measured
 /// on lavapipe (llvmpipe, Mesa 22.3.6) when written: 1.8e-7 of VS_RtTq and 7.7e-6° (the
 /// 5-MW), 4.8e-6 and 2.4e-5° (the 2.8-127: the cube root), 4.5e-7 and 4.6e-4° (every mode:
-/// the second-order filters' f32 rounding, fused differently, on a 1,170 rad/s signal).
+/// the second-order filters' f32 rounding, fused differently, on a 1,170 rad/s signal),
+/// 5.4e-7 and 6.0e-6° (VS_ControlMode 1), 0 and 0 (VS_ControlMode 4).
 ///
 /// GPU against the library: the bounds of the CPU twin's open-loop tests (0.02 % of VS_RtTq,
 /// 0.005°), but 0.01° in pitch with every mode. That case's difference is the CPU twin's own
@@ -618,11 +621,15 @@ fn open_loop_gpu_twin_matches_the_cpu_twin_and_the_library() {
         ("SD_MaxTorqueRate", "2000.0 8000.0"),
         ("SD_MaxPitchRate", "0.02 0.05"),
     ]);
+    let (_d1, mode1) = edited_discon_keys(&[("VS_ControlMode", "1")]);
+    let (_d4, mode4) = edited_discon_keys(&[("VS_ControlMode", "4")]);
     // (name, DISCON.IN, wind (m/s), the 2.8-127, pitch bound against the library (deg)).
-    let cases: [(&str, PathBuf, f64, bool, f64); 3] = [
+    let cases: [(&str, PathBuf, f64, bool, f64); 5] = [
         ("5-MW", discon_5mw(), 13.0, false, 0.005),
         ("2.8-127", discon_2p8(), 9.0, true, 0.005),
         ("5-MW, every mode", edited, 13.0, false, 0.01),
+        ("5-MW, VS_ControlMode 1", mode1, 11.0, false, 0.005),
+        ("5-MW, VS_ControlMode 4", mode4, 9.0, false, 0.005),
     ];
     for (name, discon, wind, is_2p8, pitch_bound) in cases {
         let controller = format!(
