@@ -41,11 +41,12 @@ fn discon_5mw() -> PathBuf {
     data("tests/data/rosco/nrel5mw/DISCON.IN")
 }
 
-fn library_controller(lib: &Path) -> String {
+/// `[controller]` keys for the library `lib` with `discon`.
+fn library_controller(lib: &Path, discon: &Path) -> String {
     format!(
         "kind = \"dll\"\nlibrary = {:?}\ninput = {:?}",
         lib.display().to_string(),
-        discon_5mw().display().to_string()
+        discon.display().to_string()
     )
 }
 
@@ -218,7 +219,7 @@ fn open_loop_demands_match_the_library() {
     let Some(lib) = common::rosco_lib() else {
         return;
     };
-    let (_dir, toml) = nrel5mw_with(&library_controller(&lib));
+    let (_dir, toml) = nrel5mw_with(&library_controller(&lib, &discon_5mw()));
     let (prep, hist) = library_histories(&toml, 13.0, 600.0);
     let r = open_loop(&prep, &hist, &lib, &discon_5mw());
     assert!(r.calls >= 50_000);
@@ -254,11 +255,7 @@ fn open_loop_nrel2p8_matches_the_library() {
     let Some(lib) = common::rosco_lib() else {
         return;
     };
-    let (_dir, toml) = nrel2p8_with(&format!(
-        "kind = \"dll\"\nlibrary = {:?}\ninput = {:?}",
-        lib.display().to_string(),
-        discon_2p8().display().to_string()
-    ));
+    let (_dir, toml) = nrel2p8_with(&library_controller(&lib, &discon_2p8()));
     let (prep, hist) = library_histories(&toml, 9.0, 300.0);
     let r = open_loop(&prep, &hist, &lib, &discon_2p8());
     assert!(r.calls >= 26_000);
@@ -282,7 +279,7 @@ fn closed_loop_dels_match_the_library() {
         let prep = prepare(&turbulent_spec(&toml, 13.0, 600.0, 4), "<test>").unwrap();
         common::run_cpu(&prep, false).results.remove(0)
     };
-    let a = run(library_controller(&lib));
+    let a = run(library_controller(&lib, &discon_5mw()));
     let b = run(builtin_controller());
     assert_eq!(a.status.as_str(), "ok");
     assert_eq!(b.status.as_str(), "ok");
@@ -442,10 +439,7 @@ fn nrel2p8_steady_matches_the_library_and_its_schedule() {
         common::run_cpu(&prep, false)
     };
     let input = discon_2p8().display().to_string();
-    let a = steady(format!(
-        "kind = \"dll\"\nlibrary = {:?}\ninput = {input:?}",
-        lib.display().to_string()
-    ));
+    let a = steady(library_controller(&lib, &discon_2p8()));
     let b = steady(format!(
         "kind = \"rosco\"\ninput = {input:?}\nignore_ipc = true"
     ));
@@ -545,11 +539,7 @@ fn open_loop_shutdown_matches_the_library() {
     ]);
     let params = gale::turbine::discon::read_discon(&discon, false).unwrap();
     assert!(params.sd.is_some());
-    let (_dir, toml) = nrel5mw_with(&format!(
-        "kind = \"dll\"\nlibrary = {:?}\ninput = {:?}",
-        lib.display().to_string(),
-        discon.display().to_string()
-    ));
+    let (_dir, toml) = nrel5mw_with(&library_controller(&lib, &discon));
     let (prep, hist) = library_histories(&toml, 13.0, 130.0);
     let last = hist.last().unwrap();
     eprintln!(
@@ -592,7 +582,8 @@ fn open_loop_shutdown_matches_the_library() {
 /// (library against CPU: 0.0151 % and 0.0051°, the same as against the GPU): f32 against the
 /// library's f64 in the second-order speed filter, the notch and the actuator, whose poles
 /// lie within ωΔt ≈ 0.01–0.04 of z = 1, so that they pile up the rounding of a 1,170 rad/s
-/// speed; without those three it is 0.0006° (measured by switching them off one by one).
+/// speed. Measured by editing DISCON.IN (CPU against the library): any two of the three on,
+/// 0.0042–0.0072°; all three and the shutdown off, 0.0006°.
 #[test]
 fn open_loop_gpu_twin_matches_the_cpu_twin_and_the_library() {
     let Some(lib) = common::rosco_lib() else {
@@ -632,11 +623,7 @@ fn open_loop_gpu_twin_matches_the_cpu_twin_and_the_library() {
         ("5-MW, VS_ControlMode 4", mode4, 9.0, false, 0.005),
     ];
     for (name, discon, wind, is_2p8, pitch_bound) in cases {
-        let controller = format!(
-            "kind = \"dll\"\nlibrary = {:?}\ninput = {:?}",
-            lib.display().to_string(),
-            discon.display().to_string()
-        );
+        let controller = library_controller(&lib, &discon);
         let (_dir, toml) = if is_2p8 {
             nrel2p8_with(&controller)
         } else {

@@ -204,6 +204,7 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
         // Idling and parked: the controller is off; no library is called.
         turbine.host_controller = None;
     }
+    let host_controller = event_controller(spec, origin, &turbine, &turbine_ref)?;
     if operating && turbine.controller.is_none() && turbine.host_controller.is_none() {
         return Err(RunError::Model {
             origin: origin.to_string(),
@@ -310,32 +311,50 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
         initial_aero,
         wohler: spec.wohler_exponents(),
         wind,
-        host_controller: event_controller(spec, &turbine),
+        host_controller,
     })
 }
 
 /// The turbine's host controller for `spec`: for a shutdown with the built-in ROSCO, its
-/// parameters with ROSCO's shutdown at the event time (`check_event_turbine` has made sure
-/// there is one to fly).
-fn event_controller(spec: &Spec, turbine: &Turbine) -> Option<crate::turbine::HostControllerSpec> {
+/// parameters with ROSCO's shutdown at the event time (`rosco::shutdown_at`), or an error
+/// where neither DISCON.IN (SD_Mode 0) nor `[supervisory]` gives it one to fly.
+fn event_controller(
+    spec: &Spec,
+    origin: &str,
+    turbine: &Turbine,
+    turbine_ref: &str,
+) -> Result<Option<crate::turbine::HostControllerSpec>, RunError> {
     use crate::turbine::{HostControllerSpec, RoscoSpec};
     match &turbine.host_controller {
         Some(HostControllerSpec::Rosco(r)) if spec.mode == OperatingMode::Shutdown => {
             let at = spec.event_time_s.unwrap_or(spec.transient_s);
-            let params = super::rosco::shutdown_at(&r.params, at, turbine.supervisory.as_ref())?;
-            Some(HostControllerSpec::Rosco(RoscoSpec {
+            let Some(params) =
+                super::rosco::shutdown_at(&r.params, at, turbine.supervisory.as_ref())
+            else {
+                return Err(RunError::Model {
+                    origin: origin.to_string(),
+                    source: ModelError::Setting {
+                        field: "mode",
+                        message: format!(
+                            "mode `shutdown` with the built-in ROSCO needs a shutdown to fly: `{}` has SD_Mode 0 and `{turbine_ref}` no [supervisory] section; set SD_Mode 1 with its stages in DISCON.IN, or add [supervisory] (docs/model.md)",
+                            r.input.display()
+                        ),
+                    },
+                });
+            };
+            Ok(Some(HostControllerSpec::Rosco(RoscoSpec {
                 input: r.input.clone(),
                 params: std::sync::Arc::new(params),
-            }))
+            })))
         }
-        h => h.clone(),
+        h => Ok(h.clone()),
     }
 }
 
 /// Refuses a start-up or shutdown where the turbine cannot fly one: it needs the built-in
 /// baseline controller (a library's own supervisory logic is not driven yet) and a
-/// `[supervisory]` section, or, for a shutdown, the built-in ROSCO with a shutdown to fly
-/// (SD_Mode 1 in DISCON.IN, or `[supervisory]`'s rates).
+/// `[supervisory]` section, or, for a shutdown, the built-in ROSCO (whose shutdown
+/// `event_controller` sets up, or refuses where there is none to fly).
 fn check_event_turbine(
     spec: &Spec,
     origin: &str,
@@ -351,16 +370,10 @@ fn check_event_turbine(
     };
     let mode = spec.mode.as_str();
     match &turbine.host_controller {
-        Some(crate::turbine::HostControllerSpec::Rosco(r))
+        Some(crate::turbine::HostControllerSpec::Rosco(_))
             if spec.mode == OperatingMode::Shutdown =>
         {
-            // ROSCO's own shutdown, at the event time (`rosco::shutdown_at`).
-            if r.params.sd.is_none() && turbine.supervisory.is_none() {
-                return Err(refuse(format!(
-                    "mode `shutdown` with the built-in ROSCO needs a shutdown to fly: `{}` has SD_Mode 0 and `{turbine_ref}` no [supervisory] section; set SD_Mode 1 with its stages in DISCON.IN, or add [supervisory] (docs/model.md)",
-                    r.input.display()
-                )));
-            }
+            // ROSCO's own shutdown at the event time; `event_controller` finds its stages.
             return Ok(());
         }
         Some(crate::turbine::HostControllerSpec::Rosco(_)) => {

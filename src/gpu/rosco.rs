@@ -3,8 +3,6 @@
 //! stage calls, so that it can be compared open loop with the CPU twin
 //! ([`crate::kernel::rosco::rosco_update`]) and with ROSCO's own library.
 
-use std::sync::mpsc;
-
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
@@ -131,28 +129,17 @@ pub fn open_loop(
                 pass.set_bind_group(0, &bind, &[]);
                 pass.dispatch_workgroups((n as u32).div_ceil(64), 1, 1);
             }
-            if first + n_calls == calls as u32 {
-                enc.copy_buffer_to_buffer(&demands, 0, &staging, 0, demands.size());
-            }
             ctx.queue.submit([enc.finish()]);
         })?;
         first += n_calls;
     }
-    let slice = staging.slice(..);
-    let (tx, rx) = mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    let read = |e: String| GpuError::Readback(e);
-    dev.poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| read(e.to_string()))?;
-    rx.recv()
-        .map_err(|e| read(e.to_string()))?
-        .map_err(|e| read(e.to_string()))?;
-    let out: Vec<Demand> = {
-        let view = slice.get_mapped_range().map_err(|e| read(e.to_string()))?;
-        bytemuck::cast_slice(&view).to_vec()
-    };
-    staging.unmap();
+    let mut out = vec![Demand::default(); n * calls];
+    super::step::read_back(
+        ctx,
+        &demands,
+        &staging,
+        demands.size(),
+        bytemuck::cast_slice_mut(&mut out),
+    )?;
     Ok(out.chunks(calls).map(<[Demand]>::to_vec).collect())
 }

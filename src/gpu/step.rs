@@ -208,6 +208,45 @@ fn plain(ctx: &GpuContext, label: &str, size: u64, usage: wgpu::BufferUsages) ->
     })
 }
 
+/// Copies the first `len` bytes of `src` through the mappable buffer `staging` into `dst`,
+/// waiting for the device.
+pub fn read_back(
+    ctx: &GpuContext,
+    src: &wgpu::Buffer,
+    staging: &wgpu::Buffer,
+    len: u64,
+    dst: &mut [u8],
+) -> Result<(), GpuError> {
+    ctx.scoped("readback copy", || {
+        let mut enc = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("readback"),
+            });
+        enc.copy_buffer_to_buffer(src, 0, staging, 0, len);
+        ctx.queue.submit([enc.finish()]);
+    })?;
+    let slice = staging.slice(..len);
+    let (tx, rx) = mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    ctx.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| GpuError::Readback(e.to_string()))?;
+    rx.recv()
+        .map_err(|e| GpuError::Readback(e.to_string()))?
+        .map_err(|e| GpuError::Readback(e.to_string()))?;
+    {
+        let view = slice
+            .get_mapped_range()
+            .map_err(|e| GpuError::Readback(e.to_string()))?;
+        dst.copy_from_slice(&view);
+    }
+    staging.unmap();
+    Ok(())
+}
+
 /// The buffers shared by every chunk of instances.
 struct Shared<'a> {
     params: &'a wgpu::Buffer,
@@ -608,35 +647,7 @@ impl GpuStepper {
 
     /// Copies `len` bytes of `src` to the state staging buffer and reads them back.
     fn read_back(&self, src: &wgpu::Buffer, len: u64, dst: &mut [u8]) -> Result<(), GpuError> {
-        let ctx = &self.ctx;
-        ctx.scoped("readback copy", || {
-            let mut enc = ctx
-                .device
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                    label: Some("readback"),
-                });
-            enc.copy_buffer_to_buffer(src, 0, &self.staging, 0, len);
-            ctx.queue.submit([enc.finish()]);
-        })?;
-        let slice = self.staging.slice(..len);
-        let (tx, rx) = mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        ctx.device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| GpuError::Readback(e.to_string()))?;
-        rx.recv()
-            .map_err(|e| GpuError::Readback(e.to_string()))?
-            .map_err(|e| GpuError::Readback(e.to_string()))?;
-        {
-            let view = slice
-                .get_mapped_range()
-                .map_err(|e| GpuError::Readback(e.to_string()))?;
-            dst.copy_from_slice(&view);
-        }
-        self.staging.unmap();
-        Ok(())
+        read_back(&self.ctx, src, &self.staging, len, dst)
     }
 
     /// What every instance executed so far, counted by the instrumented module

@@ -189,12 +189,15 @@ impl RoscoTables {
     }
 
     /// An upper bound on the loop trips of one controller update in
-    /// `shaders/shared/rosco.wgsl` (each table lookup scans its table; the notches; the
-    /// estimator's 3 × 3 products; the shutdown's stages), for lavapipe's loop limiter.
+    /// `shaders/shared/rosco.wgsl`, for lavapipe's loop limiter: each table lookup scans its
+    /// table (the gain schedule twice, the peak-shaving and pole tables once, two Cp lookups
+    /// of two cells each), the notches, the shutdown's stages, and the estimator's loops
+    /// (P's update: 3 + 9 + 27 trips; the state's correction: 3; P = (I − KH)P: 3 + 9).
     pub fn loop_trips(&self) -> u32 {
         let h = &self.header;
         let cp = 2 * (h.perf_tsr_n + h.perf_pitch_n);
-        2 * h.gs_n + h.ps_n + h.we_n + cp + h.notch_n + 3 * 3 * (1 + 3) + 9 + h.sd_stage_pitch_n
+        let ekf = (3 + 9 + 27) + 3 + (3 + 9);
+        2 * h.gs_n + h.ps_n + h.we_n + cp + h.notch_n + h.sd_stage_pitch_n + ekf
     }
 }
 
