@@ -360,7 +360,8 @@ fn gpu_mappings_compute_the_same_function() {
 /// twin flying the same turbulent cases: the NREL 2.8-127 with its own DISCON.IN
 /// (VS_ControlMode 3) at 6, 10 and 15 m/s, and the NREL 5-MW with ROSCO's DISCON.IN
 /// (VS_ControlMode 2, the extended Kalman estimator) at 8 and 14 m/s; class A, 20 s each, one
-/// controller call per step. Every sample of every channel, every statistic and DEL, within
+/// controller call per step; and the 5-MW's start-up with ROSCO's own (SU_Mode 1, stages
+/// shortened) at 12 and 20 m/s, 40 s from idling. Every sample of every channel, every statistic and DEL, within
 /// [`ROSCO_TOL`] of the channel's scale. The open-loop agreement of the two twins, call by
 /// call, is `tests/rosco_builtin.rs`'s (in CI). Measured on lavapipe (llvmpipe, Mesa
 /// 22.3.6): 1.165e-5 of scale (the 2.8-127, BldPitch1 at 10 m/s, sample 645) and 7.76e-6
@@ -401,6 +402,47 @@ fn gpu_matches_cpu_with_the_builtin_rosco() {
         false,
         ROSCO_TOL,
     );
+    // ROSCO's start-up (SU_Mode 1, shortened): a DLC 3.1 from idling feathered, begun at 2 s.
+    let edits = [
+        ("SU_Mode", "1"),
+        ("SU_FW_MinDuration", "2.0"),
+        ("SU_RotorSpeedThresh", "0.1"),
+        ("SU_LoadStages_N", "2"),
+        ("SU_LoadStages", "0.2 1.0"),
+        ("SU_LoadRampDuration", "5.0 5.0"),
+        ("SU_LoadHoldDuration", "2.0 2.0"),
+    ];
+    let startup: String = std::fs::read_to_string(&discon)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let key = l
+                .split_once('!')
+                .and_then(|(_, c)| c.split_whitespace().next());
+            match edits.iter().find(|(k, _)| Some(*k) == key) {
+                Some((_, v)) => format!("{v} !{}\n", l.split_once('!').unwrap().1),
+                None => format!("{l}\n"),
+            }
+        })
+        .collect();
+    let su = dir.path().join("DISCON-startup.IN");
+    std::fs::write(&su, startup).unwrap();
+    std::fs::copy(
+        root.join("tests/data/rosco/nrel5mw/Cp_Ct_Cq.NREL5MW.txt"),
+        dir.path().join("Cp_Ct_Cq.NREL5MW.txt"),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(&toml).unwrap();
+    std::fs::write(
+        &toml,
+        text.replace(&discon.display().to_string(), &su.display().to_string()),
+    )
+    .unwrap();
+    let spec = rosco_spec(&turbine, "[12.0, 20.0]").replace(
+        "duration_s = 20.0\n",
+        "mode = \"startup\"\nevent_time_s = 2.0\nduration_s = 40.0\n",
+    );
+    compare_within(&spec, "rosco-5mw-startup", false, ROSCO_TOL);
 }
 
 /// A 20 s turbulent ensemble (class A, 9 × 9 grid) of `turbine` at `winds` (m/s), the

@@ -11,6 +11,7 @@
 
 mod common;
 
+use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
 use gale::ensemble::rosco::RoscoController;
@@ -567,7 +568,8 @@ fn open_loop_shutdown_matches_the_library() {
 /// implement (second-order speed filter, a generator-speed notch, the second-order pitch
 /// actuator, VS_ConstPower 0, and the shutdown, by time at 60 s, staged by pitch), and the
 /// 5-MW's with VS_ControlMode 1 (the PI transitions' state machine, at 11 m/s) and 4
-/// (torque-based TSR tracking, at 9 m/s).
+/// (torque-based TSR tracking, at 9 m/s), and with ROSCO's start-up (`startup_discon`,
+/// 160 s from idling feathered: `startup_histories`).
 ///
 /// GPU against CPU: both compute the same f32 operations in the same order, except the cube
 /// root (VS_ControlMode 3: `pow(x, 1/3)` on the GPU, `cbrt` on the CPU) and the multiply-adds
@@ -614,13 +616,16 @@ fn open_loop_gpu_twin_matches_the_cpu_twin_and_the_library() {
     ]);
     let (_d1, mode1) = edited_discon_keys(&[("VS_ControlMode", "1")]);
     let (_d4, mode4) = edited_discon_keys(&[("VS_ControlMode", "4")]);
-    // (name, DISCON.IN, wind (m/s), the 2.8-127, pitch bound against the library (deg)).
-    let cases: [(&str, PathBuf, f64, bool, f64); 5] = [
+    let (_ds, startup) = startup_discon();
+    // (name, DISCON.IN, wind (m/s) or 0 for `startup_histories`, the 2.8-127, pitch bound
+    // against the library (deg)).
+    let cases: [(&str, PathBuf, f64, bool, f64); 6] = [
         ("5-MW", discon_5mw(), 13.0, false, 0.005),
         ("2.8-127", discon_2p8(), 9.0, true, 0.005),
         ("5-MW, every mode", edited, 13.0, false, 0.01),
         ("5-MW, VS_ControlMode 1", mode1, 11.0, false, 0.005),
         ("5-MW, VS_ControlMode 4", mode4, 9.0, false, 0.005),
+        ("5-MW, start-up", startup, 0.0, false, 0.005),
     ];
     for (name, discon, wind, is_2p8, pitch_bound) in cases {
         let controller = library_controller(&lib, &discon);
@@ -629,7 +634,11 @@ fn open_loop_gpu_twin_matches_the_cpu_twin_and_the_library() {
         } else {
             nrel5mw_with(&controller)
         };
-        let (prep, hist) = library_histories(&toml, wind, 90.0);
+        let (prep, hist) = if wind > 0.0 {
+            library_histories(&toml, wind, 90.0)
+        } else {
+            startup_histories(&toml)
+        };
         let params = gale::turbine::discon::read_discon(&discon, true).unwrap();
         let dt = prep.model.params.ctrl_dt;
         let measured = measurements(&prep, &hist);
@@ -701,7 +710,7 @@ fn shutdown_traces(controller: &str) -> (Vec<f64>, Vec<f64>) {
 /// torque never falls faster than 15 kN·m/s and ends at 0. With DISCON.IN's own shutdown
 /// (SD_Mode 1, two timed stages: 0.01 rad/s for 5 s, then 0.05 rad/s) the pitch follows
 /// those rates instead. A turbine with neither (the 2.8-127: SD_Mode 0, no `[supervisory]`)
-/// and a start-up with the built-in ROSCO (SU_Mode is not implemented) are refused by name.
+/// and a start-up with a DISCON.IN whose SU_Mode is 0 are refused by name.
 #[test]
 fn a_shutdown_dlc_flies_roscos_shutdown() {
     let dt = 0.0125;
@@ -769,5 +778,218 @@ fn a_shutdown_dlc_flies_roscos_shutdown() {
     assert!(e.contains("SD_Mode") && e.contains("[supervisory]"), "{e}");
     let (_dir, toml) = nrel5mw_with(&builtin_controller());
     let e = refused(&toml.display().to_string(), "startup");
+    assert!(e.contains("SU_Mode"), "{e}");
+}
+
+/// ROSCO's 5-MW DISCON.IN with its start-up on (SU_Mode 1), shortened to fit a test: free-
+/// wheeling from 10 s, at least 10 s above 0.95 × 0.1 rad/s, then two load stages (0.2 of
+/// rated torque ramped over 20 s and held 10 s, then 1.0 over 20 s, held 10 s).
+fn startup_discon() -> (tempfile::TempDir, PathBuf) {
+    edited_discon_keys(&[
+        ("SU_Mode", "1"),
+        ("SU_StartTime", "10.0"),
+        ("SU_FW_MinDuration", "5.0"),
+        ("SU_RotorSpeedThresh", "0.5"),
+        ("SU_LoadStages_N", "2"),
+        ("SU_LoadStages", "0.2 1.0"),
+        ("SU_LoadRampDuration", "20.0 20.0"),
+        ("SU_LoadHoldDuration", "10.0 10.0"),
+    ])
+}
+
+/// Open loop with ROSCO's start-up (SU_Mode 1, `startup_discon`): 160 s in turbulence at
+/// 12 m/s (class B), from idling feathered at 90° and 3 rpm with the library in the loop:
+/// held to 10 s, free-wheeling, both load stages, then production. The built-in's demands
+/// follow the library's call by call within the bounds of the production case. Measured when
+/// written: 2.5e-5 of VS_RtTq and 6.2e-4°; with ROSCO 2.10.3's free-wheeling set point (the
+/// rotor-speed threshold not multiplied by the gearbox ratio) the pitch was 23° apart.
+#[test]
+fn open_loop_startup_matches_the_library() {
+    let Some(lib) = common::rosco_lib() else {
+        return;
+    };
+    let (_d, discon) = startup_discon();
+    let params = gale::turbine::discon::read_discon(&discon, false).unwrap();
+    let su = params.su.clone().expect("SU_Mode 1 read");
+    assert_eq!(su.load_stages, [0.2, 1.0]);
+    let (_dir, toml) = nrel5mw_with(&library_controller(&lib, &discon));
+    let (prep, hist) = startup_histories(&toml);
+    let at = |t: f64| hist[(t / 0.0125).round() as usize];
+    for t in [
+        5.0, 15.0, 30.0, 45.0, 60.0, 75.0, 90.0, 105.0, 120.0, 135.0, 159.0,
+    ] {
+        let s = at(t);
+        eprintln!(
+            "library at {t:5.1} s: rotor {:.3} rad/s, pitch {:.2} deg, torque {:.0} N·m",
+            s.omega,
+            s.pitch.to_degrees(),
+            s.gen_tq
+        );
+    }
+    // Held feathered to 10 s; no torque while free-wheeling (to 30 s at least); in production
+    // at the end.
+    assert!((at(9.9).pitch - params.pc_max_pit).abs() < 1e-6);
+    assert!(hist[..2400].iter().all(|s| s.gen_tq == 0.0));
+    assert!(at(159.0).gen_tq > 0.9 * params.vs_rt_tq);
+    let r = open_loop(&prep, &hist, &lib, &discon);
+    assert!(r.calls >= 12_800);
+    assert!(r.worst_tq < 2e-4, "{r:?}");
+    assert!(r.worst_pitch < 0.005, "{r:?}");
+}
+
+/// The instance's state at every controller step of 160 s of a start-up on `toml` (whose
+/// controller library has ROSCO's start-up on): turbulence at 12 m/s (class B), from idling
+/// feathered at 90° and 3 rpm.
+fn startup_histories(toml: &Path) -> (gale::ensemble::Prepared, Vec<InstanceState>) {
+    let text = format!(
+        "name = \"rosco-startup\"\nturbine = {:?}\nwind_speeds = [12.0]\nseeds = 1\nsweep_seed = 7\nduration_s = 160.0\ntransient_s = 0.0\ndt_s = 0.0125\ncontroller_dt_s = 0.0125\ndecimation = 1\nwind_class = \"I\"\nturbulence_class = \"B\"\n[turbulence]\ngrid = 9\nsize_m = 145.0\ndt_s = 0.1\n[initial]\npitch_deg = 90.0\nrotor_speed_rpm = 3.0\n",
+        toml.display().to_string()
+    );
+    let prep = prepare(&common::spec(&text), "<test>").unwrap();
+    let mut stepper = CpuStepper::for_prepared(&prep).unwrap();
+    let mut hist = Vec::new();
+    run_observed(
+        &prep,
+        &mut stepper,
+        RunOptions {
+            states_every: 1,
+            ..RunOptions::default()
+        },
+        &mut |_| {},
+        &mut |_, s| hist.push(s[0]),
+    )
+    .unwrap();
+    (prep, hist)
+}
+
+/// ROSCO's smooth step (`sigma` in ROSCO's Functions.f90) from `y0` at `x0` to `y1` at `x1`,
+/// written out again here: 3s² − 2s³ in s = (x − x0)/(x1 − x0).
+fn smooth_step(x: f64, x0: f64, x1: f64, y0: f64, y1: f64) -> f64 {
+    let s = ((x - x0) / (x1 - x0)).clamp(0.0, 1.0);
+    y0 + (y1 - y0) * s * s * (3.0 - 2.0 * s)
+}
+
+/// A start-up (DLC 3.1) with the built-in ROSCO flies ROSCO's own start-up (`startup_discon`,
+/// with VS_ConstPower 0 so that the torque limit is VS_RtTq times the torque rating), begun
+/// at the spec's `event_time_s` (25 s, replacing DISCON.IN's SU_StartTime of 10 s), in steady
+/// 12 m/s wind without shear. The case starts idling feathered at PC_MaxPit (the turbine has
+/// no `[supervisory]`), generator off. The traces follow the sequence's parameters:
+/// - the pitch is held at PC_MaxPit to the event; the torque is 0 until free-wheeling has
+///   lasted SU_FW_MinDuration (5 s) above 0.95 SU_RotorSpeedThresh;
+/// - from the first torque, for the first load stage's ramp and hold (30 s), the torque stays
+///   under VS_RtTq · sigma(t; 0 → 0.2 over 20 s) (within 1e-4 of VS_RtTq: the one call by
+///   which the stage's start is not seen in the output), and for the second stage's ramp
+///   under VS_RtTq · sigma(0.2 → 1);
+/// - the pitch never moves faster than PC_MaxRat, the torque never faster than VS_MaxRat;
+/// - at the end the turbine is producing: rotor speed within 1 % of PC_RefSpd / WE_GearboxRatio,
+///   torque above 0.9 VS_RtTq (setpoint smoothing keeps it under VS_RtTq near rated).
+///
+/// With a DISCON.IN without SU_Mode 1 the start-up is refused naming SU_Mode.
+#[test]
+fn a_startup_dlc_flies_roscos_startup() {
+    let (_d, discon) = edited_discon_keys(&[
+        ("SU_Mode", "1"),
+        ("SU_StartTime", "10.0"),
+        ("SU_FW_MinDuration", "5.0"),
+        ("SU_RotorSpeedThresh", "0.5"),
+        ("SU_LoadStages_N", "2"),
+        ("SU_LoadStages", "0.2 1.0"),
+        ("SU_LoadRampDuration", "20.0 20.0"),
+        ("SU_LoadHoldDuration", "10.0 10.0"),
+        ("VS_ConstPower", "0"),
+    ]);
+    let params = gale::turbine::discon::read_discon(&discon, false).unwrap();
+    let controller = format!(
+        "kind = \"rosco\"\ninput = {:?}",
+        discon.display().to_string()
+    );
+    let (_dir, toml) = nrel5mw_with(&controller);
+    let dt = 0.0125;
+    let event = 25.0;
+    let text = format!(
+        "name = \"rosco-startup\"\nmode = \"startup\"\nturbine = {:?}\nwind_speeds = [12.0]\nduration_s = 180.0\ntransient_s = 0.0\nevent_time_s = {event}\ndt_s = {dt}\ncontroller_dt_s = {dt}\ndecimation = 1\n[aero]\nshear = \"none\"\n",
+        toml.display().to_string()
+    );
+    let prep = common::prepared(&text);
+    let out = common::run_cpu(&prep, true);
+    assert_eq!(out.results[0].status.as_str(), "ok");
+    let n = gale::model::channels::CHANNELS.len();
+    let col = |name: &str| {
+        let c = gale::model::channels::index_of(name).unwrap();
+        out.timeseries.as_ref().unwrap()[0]
+            .chunks(n)
+            .map(|s| s[c] as f64)
+            .collect::<Vec<_>>()
+    };
+    let (pitch, tq, rpm) = (col("BldPitch1"), col("GenTq"), col("RotSpeed"));
+    let feather = (params.pc_max_pit as f64).to_degrees();
+    let rt = params.vs_rt_tq as f64 / 1000.0;
+    let k_event = (event / dt) as usize;
+    assert!(
+        pitch[..=k_event]
+            .iter()
+            .all(|&p| (p - feather).abs() < 1e-4)
+    );
+    assert!(
+        pitch[k_event + 160] < feather - 1.0,
+        "{}",
+        pitch[k_event + 160]
+    );
+    let k2 = tq
+        .iter()
+        .position(|&q| q > 0.0)
+        .expect("the generator engaged");
+    let t2 = (k2 - 1) as f64 * dt;
+    assert!(t2 >= event + 5.0, "{t2}");
+    eprintln!(
+        "start-up: event {event} s, first torque at {:.4} s ({:.2} rpm), end {:.3} rpm, {:.2} kN·m, {:.2} deg",
+        k2 as f64 * dt,
+        rpm[k2],
+        rpm.last().unwrap(),
+        tq.last().unwrap(),
+        pitch.last().unwrap()
+    );
+    let mut worst = f64::MIN;
+    for (k, &q) in tq.iter().enumerate().skip(k2) {
+        let t = k as f64 * dt;
+        let limit = if t < t2 + 30.0 {
+            smooth_step(t, t2, t2 + 20.0, 0.0, 0.2)
+        } else if t < t2 + 50.0 {
+            smooth_step(t, t2 + 30.0, t2 + 50.0, 0.2, 1.0)
+        } else {
+            break;
+        };
+        worst = worst.max(q / rt - limit);
+    }
+    eprintln!("torque over VS_RtTq · its rating: largest excess {worst:.2e}");
+    assert!(worst < 1e-4, "{worst}");
+    // The torque did follow the first stage's rating (not merely stay under it).
+    let k_hold = k2 + (25.0 / dt) as usize;
+    assert!((tq[k_hold] / rt - 0.2).abs() < 1e-3, "{}", tq[k_hold] / rt);
+    let pmax = (params.pc_max_rat as f64).to_degrees() * dt;
+    let qmax = params.vs_max_rat as f64 / 1000.0 * dt;
+    for k in 1..tq.len() {
+        assert!(
+            (pitch[k] - pitch[k - 1]).abs() <= pmax * (1.0 + 1e-4) + 1e-6,
+            "{k}"
+        );
+        assert!(
+            (tq[k] - tq[k - 1]).abs() <= qmax * (1.0 + 1e-4) + 1e-6,
+            "{k}"
+        );
+    }
+    let rated_rpm = params.pc_ref_spd as f64 / params.we_gearbox_ratio as f64 * 30.0 / PI;
+    assert!((rpm.last().unwrap() / rated_rpm - 1.0).abs() < 0.01);
+    assert!(*tq.last().unwrap() > 0.9 * rt);
+
+    let (_dir, toml) = nrel5mw_with(&builtin_controller());
+    let text = format!(
+        "name = \"refused\"\nmode = \"startup\"\nturbine = {:?}\nwind_speeds = [13.0]\nduration_s = 10.0\ntransient_s = 0.0\ndt_s = 0.0125\n",
+        toml.display().to_string()
+    );
+    let e = prepare(&common::spec(&text), "<test>")
+        .err()
+        .unwrap()
+        .to_string();
     assert!(e.contains("SU_Mode"), "{e}");
 }

@@ -77,6 +77,9 @@ struct RoscoState {
     sd_rates: array<f32, 2>,
     sd_com: array<f32, 2>,
     f_sd: array<Lpf1, 2>,
+    su_stage: i32,
+    su_stage_start: f32,
+    f_su: Lpf1,
 }
 
 // Keep in sync with kernel::rosco_tables::RoscoHeader.
@@ -153,6 +156,15 @@ struct RoscoHeader {
     sd_rates_n: u32,
     sd_torque_rate_off: u32,
     sd_pitch_rate_off: u32,
+    su_on: u32,
+    su_start_time: f32,
+    su_fw_min_duration: f32,
+    su_rotor_speed_thresh: f32,
+    su_rotor_speed_corner: f32,
+    su_n: u32,
+    su_load_off: u32,
+    su_ramp_off: u32,
+    su_hold_off: u32,
     perf_pitch_n: u32,
     perf_pitch_off: u32,
     perf_tsr_n: u32,
@@ -477,6 +489,78 @@ fn rosco_shutdown(r: RoscoHeader, st_in: RoscoState, m: Measured, pitch: f32, dt
     return st;
 }
 
+// ROSCO's smooth step sigma from y0 at x0 to y1 at x1 (x1 > x0): 3s² − 2s³ in
+// s = (x − x0)/(x1 − x0).
+fn rosco_sigma(x: f32, x0: f32, x1: f32, y0: f32, y1: f32) -> f32 {
+    if x < x0 {
+        return y0;
+    }
+    if x > x1 {
+        return y1;
+    }
+    let s = (x - x0) / (x1 - x0);
+    return y0 + (y1 - y0) * (s * s * (3.0 - 2.0 * s));
+}
+
+struct RoscoStartup {
+    st: RoscoState,
+    // PRC_R_Speed and PRC_R_Torque (-).
+    ratings: vec2<f32>,
+}
+
+// ROSCO's start-up block: advances the stage and gives the speed and torque ratings.
+fn rosco_startup(r: RoscoHeader, st_in: RoscoState, m: Measured, dt: f32, first: bool) -> RoscoStartup {
+    var st = st_in;
+    st.f_su = lpf1_step(st.f_su, m.rot_speed, dt, r.su_rotor_speed_corner, first, m.rot_speed);
+    let rot_f = st.f_su.y;
+    if first {
+        st.su_stage = -1;
+    }
+    let n = i32(r.su_n);
+    if st.su_stage == -1 && m.time > r.su_start_time {
+        st.su_stage = 1;
+    }
+    if st.su_stage == 1 && rot_f < 0.95 * r.su_rotor_speed_thresh {
+        st.su_stage_start = m.time;
+    }
+    if st.su_stage == 1 && m.time >= r.su_fw_min_duration + st.su_stage_start {
+        st.su_stage_start = m.time;
+        st.su_stage = 2;
+    }
+    if st.su_stage >= 2 && st.su_stage <= n + 1 {
+        let k = u32(st.su_stage - 2);
+        if m.time >= st.su_stage_start + rt(r.su_ramp_off + k) + rt(r.su_hold_off + k) {
+            st.su_stage += 1;
+            st.su_stage_start = m.time;
+        }
+    }
+    var r_speed = 1.0;
+    var r_torque = 1.0;
+    var prev = 0.0;
+    let low = r.su_rotor_speed_thresh * r.we_gearbox_ratio / r.pc_ref_spd;
+    if st.su_stage == 1 {
+        r_speed = low;
+    } else if st.su_stage == 2 {
+        r_speed = rosco_sigma(m.time, st.su_stage_start, st.su_stage_start + rt(r.su_ramp_off), low, 1.0);
+    } else if st.su_stage >= 3 && st.su_stage <= n + 1 {
+        prev = rt(r.su_load_off + u32(st.su_stage - 3));
+    } else if st.su_stage == n + 2 {
+        st.su_stage = 0;
+    }
+    if st.su_stage == 1 || st.su_stage == -1 {
+        r_torque = 0.0;
+    } else if st.su_stage >= 2 && st.su_stage <= n + 1 {
+        let k = u32(st.su_stage - 2);
+        let end = st.su_stage_start + rt(r.su_ramp_off + k);
+        if m.time < end {
+            r_torque = rosco_sigma(m.time, st.su_stage_start, end, prev, rt(r.su_load_off + k));
+        } else {
+            r_torque = rt(r.su_load_off + k);
+        }
+    }
+    return RoscoStartup(st, vec2<f32>(r_speed, r_torque));
+}
+
 struct RoscoOut {
     st: RoscoState,
     d: Demand,
@@ -535,11 +619,22 @@ fn rosco_update(st_in: RoscoState, m: Measured, dt: f32) -> RoscoOut {
         st = rosco_shutdown(r, st, m, pitch, dt, first);
     }
     st = wind_estimate(r, st, rot_f, trq_f, pitch, m.hub_wind, dt, first);
+    // The start-up's speed and torque ratings (1 and 1 without one).
+    var r_speed = 1.0;
+    var r_torque = 1.0;
+    if r.su_on != 0u {
+        let su = rosco_startup(r, st, m, dt, first);
+        st = su.st;
+        r_speed = su.ratings.x;
+        r_torque = su.ratings.y;
+    }
+    let held = r.su_on != 0u && st.su_stage == -1;
 
     // Set points.
-    var pc_ref = r.pc_ref_spd;
+    let pc_ref_prc = r.pc_ref_spd * r_speed;
+    var pc_ref = pc_ref_prc;
     if st.ss_del_omega < 0.0 {
-        pc_ref = r.pc_ref_spd - st.ss_del_omega;
+        pc_ref = pc_ref_prc - st.ss_del_omega;
     }
     let pc_err = pc_ref - gen_f;
     var vs_ref_tsr = r.vs_ref_spd;
@@ -552,7 +647,7 @@ fn rosco_update(st_in: RoscoState, m: Measured, dt: f32) -> RoscoOut {
         vs_ref_tsr = sqrt(max(st.gen_tq, 0.0) / r.vs_rgn2k);
     }
     st.f_vs_ref = lpf1_step(st.f_vs_ref, vs_ref_tsr, dt, r.f_vs_ref_corner, first, vs_ref_tsr);
-    var vs_ref = sat(st.f_vs_ref.y, r.vs_min_om_spd, r.vs_ref_spd);
+    var vs_ref = sat(st.f_vs_ref.y, r.vs_min_om_spd, r.vs_ref_spd * r_speed);
     if st.ss_del_omega > 0.0 {
         vs_ref -= st.ss_del_omega;
     }
@@ -588,7 +683,7 @@ fn rosco_update(st_in: RoscoState, m: Measured, dt: f32) -> RoscoOut {
     // Setpoint smoothing.
     if r.ss_on != 0u {
         let d = ((pitch - st.pc_min_pit) / 0.524 * r.ss_vs_gain
-            - (r.vs_rt_pwr - st.last_gen_pwr) / r.vs_rt_pwr * r.ss_pc_gain) * r.pc_ref_spd;
+            - (r.vs_rt_pwr * (r_speed * r_torque) - st.last_gen_pwr) / r.vs_rt_pwr * r.ss_pc_gain) * r.pc_ref_spd;
         st.f_ss = lpf1_step(st.f_ss, d, dt, r.f_ss_corner, first, d);
         st.ss_del_omega = st.f_ss.y;
     } else {
@@ -597,8 +692,8 @@ fn rosco_update(st_in: RoscoState, m: Measured, dt: f32) -> RoscoOut {
 
     // Torque.
     let komega2 = r.vs_rgn2k * gen_f * gen_f;
-    let const_pwr_tq = r.vs_rt_pwr / eff / gen_f;
-    var max_tq = r.vs_rt_tq;
+    let const_pwr_tq = r.vs_rt_pwr / eff / gen_f * r_torque;
+    var max_tq = r.vs_rt_tq * r_torque;
     if r.vs_const_power != 0u {
         max_tq = min(const_pwr_tq, r.vs_max_tq);
     }
@@ -649,7 +744,13 @@ fn rosco_update(st_in: RoscoState, m: Measured, dt: f32) -> RoscoOut {
     }
     let kp = rosco_interp1(r.gs_angles_off, r.gs_kp_off, r.gs_n, pitch_f);
     let ki = rosco_interp1(r.gs_angles_off, r.gs_ki_off, r.gs_n, pitch_f);
-    let pc = rosco_pi(st.i_pc, pc_err, kp, ki, st.pc_min_pit, max_pit, dt, pitch, first);
+    var min_pit = st.pc_min_pit;
+    if held {
+        // Before the start-up begins the pitch is held where it is.
+        min_pit = pitch;
+        max_pit = pitch;
+    }
+    let pc = rosco_pi(st.i_pc, pc_err, kp, ki, min_pit, max_pit, dt, pitch, first);
     st.i_pc = pc.x;
     var com = pc.y;
     if r.ps_on != 0u {

@@ -7,6 +7,7 @@
 use std::sync::Arc;
 
 use crate::kernel::rosco::{Measured, RoscoParams, RoscoState, Shutdown, rosco_update};
+
 use crate::kernel::types::{InstanceState, Params};
 
 /// One instance's built-in ROSCO.
@@ -94,4 +95,15 @@ pub fn shutdown_at(
         ..sd
     });
     Some(p)
+}
+
+/// The built-in ROSCO's parameters `r` for a start-up (DLC 3.1) at `at` (s): ROSCO's own
+/// start-up (SU_Mode 1, which `r` must have) with SU_StartTime replaced by `at`, so that its
+/// free-wheeling begins at the first call after `at`.
+pub fn startup_at(r: &RoscoParams, at: f64) -> RoscoParams {
+    let mut p = r.clone();
+    if let Some(su) = p.su.as_mut() {
+        su.start_time = at as f32;
+    }
+    p
 }

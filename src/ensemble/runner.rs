@@ -242,10 +242,28 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
         pitch: spec.initial.pitch_deg.map(f64::to_radians),
         gen_torque: None,
     };
+    // ROSCO flies its own start-up and shutdown; the kernel's supervisory states stay off.
+    let rosco_event = spec.mode.is_event()
+        && matches!(
+            turbine.host_controller,
+            Some(crate::turbine::HostControllerSpec::Rosco(_))
+        );
+    if rosco_event && spec.mode == OperatingMode::Startup {
+        // A start-up begins idling: feathered (at `[supervisory]`'s feather, else at
+        // PC_MaxPit), generator off, at the idle speed below.
+        if let Some(crate::turbine::HostControllerSpec::Rosco(r)) = &host_controller {
+            let feather = match &turbine.supervisory {
+                Some(sv) => sv.feather_pitch_deg.to_radians(),
+                None => r.params.pc_max_pit as f64,
+            };
+            over.pitch = over.pitch.or(Some(feather));
+            over.gen_torque = Some(0.0);
+        }
+    }
     if let Some(sv) = turbine
         .supervisory
         .as_ref()
-        .filter(|_| spec.mode.is_event())
+        .filter(|_| spec.mode.is_event() && !rosco_event)
     {
         set_supervisory(&mut model.params, spec, sv);
         if spec.mode == OperatingMode::Startup {
@@ -326,6 +344,14 @@ fn event_controller(
 ) -> Result<Option<crate::turbine::HostControllerSpec>, RunError> {
     use crate::turbine::{HostControllerSpec, RoscoSpec};
     match &turbine.host_controller {
+        Some(HostControllerSpec::Rosco(r)) if spec.mode == OperatingMode::Startup => {
+            // `check_event_turbine` refused a DISCON.IN without SU_Mode 1.
+            let at = spec.event_time_s.unwrap_or(spec.transient_s);
+            Ok(Some(HostControllerSpec::Rosco(RoscoSpec {
+                input: r.input.clone(),
+                params: std::sync::Arc::new(super::rosco::startup_at(&r.params, at)),
+            })))
+        }
         Some(HostControllerSpec::Rosco(r)) if spec.mode == OperatingMode::Shutdown => {
             let at = spec.event_time_s.unwrap_or(spec.transient_s);
             let Some(params) =
@@ -376,9 +402,14 @@ fn check_event_turbine(
             // ROSCO's own shutdown at the event time; `event_controller` finds its stages.
             return Ok(());
         }
-        Some(crate::turbine::HostControllerSpec::Rosco(_)) => {
+        Some(crate::turbine::HostControllerSpec::Rosco(r)) => {
+            // A start-up: ROSCO's own (SU_Mode 1), begun at the event time.
+            if r.params.su.is_some() {
+                return Ok(());
+            }
             return Err(refuse(format!(
-                "mode `{mode}` with the built-in ROSCO needs ROSCO's start-up (SU_Mode), which gale does not implement yet; `{turbine_ref}` can fly `shutdown`, or a start-up with the baseline controller"
+                "mode `{mode}` with the built-in ROSCO flies ROSCO's start-up, but `{}` has SU_Mode 0: set SU_Mode 1 with its SU_ keys in DISCON.IN (SU_StartTime is replaced by event_time_s)",
+                r.input.display()
             )));
         }
         Some(h) => {

@@ -15,7 +15,9 @@
 //! the minimum-pitch table); the wind-speed estimator (WE_Mode 0, the filtered hub-height
 //! wind, and 2, the extended Kalman filter on the Cp table); rate and saturation limits; the
 //! pitch actuator (PA_Mode 1, 2); ROSCO's shutdown (SD_Mode 1: triggers on pitch, yaw error,
-//! generator speed or time; stages by time or by pitch). Every other mode is refused when DISCON.IN is read
+//! generator speed or time; stages by time or by pitch); ROSCO's start-up (SU_Mode 1: held
+//! before SU_StartTime, free-wheeling, then load stages, through the speed and torque
+//! ratings PRC_R_Speed and PRC_R_Torque). Every other mode is refused when DISCON.IN is read
 //! ([`crate::turbine::discon`]).
 //!
 //! The state lives in [`RoscoState`], the parameters in [`RoscoParams`]. This is the CPU
@@ -213,6 +215,8 @@ pub struct RoscoParams {
     pub pa_damping: f32,
     /// SD_Mode 1: ROSCO's shutdown, with its triggers and stages.
     pub sd: Option<Shutdown>,
+    /// SU_Mode 1: ROSCO's start-up, with its free-wheeling and load stages.
+    pub su: Option<Startup>,
     /// Whether DISCON.IN asked for individual pitch (IPC_ControlMode ≠ 0) and it was left out
     /// (`ignore_ipc`).
     pub ipc_ignored: bool,
@@ -260,6 +264,31 @@ pub struct Shutdown {
     pub max_torque_rate: Vec<f32>,
     /// SD_MaxPitchRate per stage (rad/s).
     pub max_pitch_rate: Vec<f32>,
+}
+
+/// ROSCO's start-up (SU_Mode 1). Before `start_time` the pitch is held and the generator
+/// is off; then the rotor free-wheels (the generator still off, the pitch controller's speed
+/// set point lowered to `rotor_speed_thresh` at the generator, WE_GearboxRatio times it) until its
+/// filtered speed has stayed above 0.95 `rotor_speed_thresh` for `fw_min_duration`; then
+/// each load stage ramps the torque rating (PRC_R_Torque) to its fraction of rated torque
+/// over its ramp duration (a smooth cubic step, ROSCO's `sigma`) and holds it; the first
+/// stage also ramps the speed rating (PRC_R_Speed) to 1.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Startup {
+    /// SU_StartTime (s).
+    pub start_time: f32,
+    /// SU_FW_MinDuration (s).
+    pub fw_min_duration: f32,
+    /// SU_RotorSpeedThresh (rad/s, compared with the rotor speed).
+    pub rotor_speed_thresh: f32,
+    /// SU_RotorSpeedCornerFreq (rad/s).
+    pub rotor_speed_corner: f32,
+    /// SU_LoadStages: each stage's torque as a fraction of rated (-).
+    pub load_stages: Vec<f32>,
+    /// SU_LoadRampDuration per stage (s, > 0).
+    pub ramp: Vec<f32>,
+    /// SU_LoadHoldDuration per stage (s).
+    pub hold: Vec<f32>,
 }
 
 impl RoscoParams {
@@ -434,6 +463,13 @@ pub struct RoscoState {
     pub sd_com: [f32; 2],
     /// Shutdown's filters of the pitch and the generator speed.
     pub f_sd: [Lpf1; 2],
+    /// Start-up stage (ROSCO's SU_Stage): −1 before SU_StartTime, 1 free-wheeling, 2… the
+    /// load stages, 0 done (and without a start-up).
+    pub su_stage: i32,
+    /// When the start-up's stage began (s).
+    pub su_stage_start: f32,
+    /// Start-up's filter of the rotor speed.
+    pub f_su: Lpf1,
 }
 
 /// The demands of one call. Keep in sync with `Demand` in `shaders/shared/rosco.wgsl`.
@@ -674,6 +710,88 @@ fn shutdown(
     }
 }
 
+/// ROSCO's smooth step `sigma` from `y0` at `x0` to `y1` at `x1` (x1 > x0): the cubic with
+/// zero slope at both ends, 3s² − 2s³ in s = (x − x0)/(x1 − x0). ROSCO expands it in powers
+/// of x, which in f32 at x ≈ 100 s would lose every digit; the value is the same.
+fn sigma(x: f32, x0: f32, x1: f32, y0: f32, y1: f32) -> f32 {
+    if x < x0 {
+        return y0;
+    }
+    if x > x1 {
+        return y1;
+    }
+    let s = (x - x0) / (x1 - x0);
+    y0 + (y1 - y0) * (s * s * (3.0 - 2.0 * s))
+}
+
+/// ROSCO's start-up block: advances the stage and gives the speed and torque ratings
+/// `[PRC_R_Speed, PRC_R_Torque]` (-) of this call.
+fn startup(
+    su: &Startup,
+    r: &RoscoParams,
+    st: &mut RoscoState,
+    m: &Measured,
+    dt: f32,
+    first: bool,
+) -> [f32; 2] {
+    let rot_f = st
+        .f_su
+        .step(m.rot_speed, dt, su.rotor_speed_corner, first, m.rot_speed);
+    if first {
+        st.su_stage = -1;
+    }
+    let n = su.load_stages.len() as i32;
+    if st.su_stage == -1 && m.time > su.start_time {
+        st.su_stage = 1;
+    }
+    if st.su_stage == 1 && rot_f < 0.95 * su.rotor_speed_thresh {
+        st.su_stage_start = m.time;
+    }
+    if st.su_stage == 1 && m.time >= su.fw_min_duration + st.su_stage_start {
+        st.su_stage_start = m.time;
+        st.su_stage = 2;
+    }
+    if st.su_stage >= 2 && st.su_stage <= n + 1 {
+        let k = (st.su_stage - 2) as usize;
+        if m.time >= st.su_stage_start + su.ramp[k] + su.hold[k] {
+            st.su_stage += 1;
+            st.su_stage_start = m.time;
+        }
+    }
+    let (mut r_speed, mut r_torque) = (1.0f32, 1.0f32);
+    let mut prev = 0.0f32;
+    // The threshold as a generator speed over the pitch controller's set point (ROSCO
+    // 2.10.6; 2.10.3 left out the gearbox ratio).
+    let low = su.rotor_speed_thresh * r.we_gearbox_ratio / r.pc_ref_spd;
+    if st.su_stage == 1 {
+        r_speed = low;
+    } else if st.su_stage == 2 {
+        r_speed = sigma(
+            m.time,
+            st.su_stage_start,
+            st.su_stage_start + su.ramp[0],
+            low,
+            1.0,
+        );
+    } else if st.su_stage >= 3 && st.su_stage <= n + 1 {
+        prev = su.load_stages[(st.su_stage - 3) as usize];
+    } else if st.su_stage == n + 2 {
+        st.su_stage = 0;
+    }
+    if st.su_stage == 1 || st.su_stage == -1 {
+        r_torque = 0.0;
+    } else if st.su_stage >= 2 && st.su_stage <= n + 1 {
+        let k = (st.su_stage - 2) as usize;
+        let end = st.su_stage_start + su.ramp[k];
+        r_torque = if m.time < end {
+            sigma(m.time, st.su_stage_start, end, prev, su.load_stages[k])
+        } else {
+            su.load_stages[k]
+        };
+    }
+    [r_speed, r_torque]
+}
+
 /// One call of the controller at step `dt` (s) with measurements `m`: updates `st` and gives
 /// the demands. The first call (`st.started` 0) initialises every filter and integrator
 /// from the measurements, as ROSCO's first call does.
@@ -727,12 +845,20 @@ pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32)
         shutdown(sd, r, st, m, pitch, dt, first);
     }
     wind_estimate(r, st, rot_f, trq_f, pitch, m.hub_wind, dt, first);
+    // The start-up's speed and torque ratings (1 and 1 without one, as ROSCO's power
+    // reference control sets them with PRC_Mode 0).
+    let [r_speed, r_torque] = match &r.su {
+        Some(su) => startup(su, r, st, m, dt, first),
+        None => [1.0, 1.0],
+    };
+    let held = r.su.is_some() && st.su_stage == -1;
 
     // Set points.
+    let pc_ref_prc = r.pc_ref_spd * r_speed;
     let pc_ref = if st.ss_del_omega < 0.0 {
-        r.pc_ref_spd - st.ss_del_omega
+        pc_ref_prc - st.ss_del_omega
     } else {
-        r.pc_ref_spd
+        pc_ref_prc
     };
     let pc_err = pc_ref - gen_f;
     let vs_ref_tsr = match r.vs_control_mode {
@@ -744,7 +870,7 @@ pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32)
     let mut vs_ref = st
         .f_vs_ref
         .step(vs_ref_tsr, dt, r.f_vs_ref_corner, first, vs_ref_tsr);
-    vs_ref = sat(vs_ref, r.vs_min_om_spd, r.vs_ref_spd);
+    vs_ref = sat(vs_ref, r.vs_min_om_spd, r.vs_ref_spd * r_speed);
     if st.ss_del_omega > 0.0 {
         vs_ref -= st.ss_del_omega;
     }
@@ -781,7 +907,7 @@ pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32)
     // Setpoint smoothing.
     st.ss_del_omega = if r.ss_on {
         let d = ((pitch - st.pc_min_pit) / 0.524 * r.ss_vs_gain
-            - (r.vs_rt_pwr - st.last_gen_pwr) / r.vs_rt_pwr * r.ss_pc_gain)
+            - (r.vs_rt_pwr * (r_speed * r_torque) - st.last_gen_pwr) / r.vs_rt_pwr * r.ss_pc_gain)
             * r.pc_ref_spd;
         st.f_ss.step(d, dt, r.f_ss_corner, first, d)
     } else {
@@ -790,11 +916,11 @@ pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32)
 
     // Torque.
     let komega2 = r.vs_rgn2k * gen_f * gen_f;
-    let const_pwr_tq = r.vs_rt_pwr / eff / gen_f;
+    let const_pwr_tq = r.vs_rt_pwr / eff / gen_f * r_torque;
     let max_tq = if r.vs_const_power {
         const_pwr_tq.min(r.vs_max_tq)
     } else {
-        r.vs_rt_tq
+        r.vs_rt_tq * r_torque
     };
     let mut tq = match r.vs_control_mode {
         2..=4 => pi(
@@ -863,7 +989,12 @@ pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32)
     st.last_gen_pwr = gen_power;
 
     // Pitch.
-    let max_pit = if pc_on { r.pc_max_pit } else { r.pc_fine_pit };
+    let mut max_pit = if pc_on { r.pc_max_pit } else { r.pc_fine_pit };
+    let mut min_pit = st.pc_min_pit;
+    if held {
+        // Before the start-up begins the pitch is held where it is.
+        (min_pit, max_pit) = (pitch, pitch);
+    }
     let kp = interp1(&r.pc_gs_angles, &r.pc_gs_kp, pitch_f);
     let ki = interp1(&r.pc_gs_angles, &r.pc_gs_ki, pitch_f);
     let mut com = pi(
@@ -871,7 +1002,7 @@ pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32)
         pc_err,
         kp,
         ki,
-        st.pc_min_pit,
+        min_pit,
         max_pit,
         dt,
         pitch,
@@ -935,6 +1066,30 @@ pub fn rosco_update(r: &RoscoParams, st: &mut RoscoState, m: &Measured, dt: f32)
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The start-up's ramp equals ROSCO's `sigma` as ROSCO writes it (the cubic expanded in
+    /// powers of x with a3 = 2/(x0 − x1)³, a2 = −3(x0 + x1)/(x0 − x1)³, a1 = 6 x1 x0/(x0 − x1)³,
+    /// a0 = (x0 − 3 x1) x0²/(x0 − x1)³, evaluated here in f64) within f32 rounding, across a
+    /// ramp at 100–120 s; and it holds its end values outside the ramp.
+    #[test]
+    fn startup_ramp_is_roscos_sigma() {
+        let (x0, x1, y0, y1) = (100.0f64, 120.0f64, 0.2f64, 1.0f64);
+        let d3 = (x0 - x1).powi(3);
+        let (a3, a2, a1, a0) = (
+            2.0 / d3,
+            -3.0 * (x0 + x1) / d3,
+            6.0 * x1 * x0 / d3,
+            (x0 - 3.0 * x1) * x0 * x0 / d3,
+        );
+        for k in 0..=40 {
+            let x = x0 + 0.5 * k as f64;
+            let rosco = (a3 * x.powi(3) + a2 * x * x + a1 * x + a0) * (y1 - y0) + y0;
+            let ours = sigma(x as f32, x0 as f32, x1 as f32, y0 as f32, y1 as f32) as f64;
+            assert!((ours - rosco).abs() < 1e-6, "{x}: {ours} against {rosco}");
+        }
+        assert_eq!(sigma(99.0, 100.0, 120.0, 0.2, 1.0), 0.2);
+        assert_eq!(sigma(121.0, 100.0, 120.0, 0.2, 1.0), 1.0);
+    }
 
     /// The first-order filter's step response after one time constant is 1 − e⁻¹ within the
     /// bilinear discretisation's error (analytic: y(t) = 1 − exp(−ωt)).

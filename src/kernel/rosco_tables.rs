@@ -1,5 +1,5 @@
 //! [`RoscoParams`] packed for the GPU: the scalars in one `#[repr(C)]` header and every table
-//! (schedules, notches, shutdown stages, the Cp table) in one array of f32 that the header
+//! (schedules, notches, shutdown and start-up stages, the Cp table) in one array of f32 that the header
 //! points into by offset. `shaders/shared/rosco.wgsl` reads them as `RoscoTab`.
 
 use bytemuck::{Pod, Zeroable};
@@ -156,6 +156,24 @@ pub struct RoscoHeader {
     pub sd_torque_rate_off: u32,
     /// Offset of SD_MaxPitchRate (rad/s).
     pub sd_pitch_rate_off: u32,
+    /// SU_Mode 1 (0 or 1).
+    pub su_on: u32,
+    /// SU_StartTime (s).
+    pub su_start_time: f32,
+    /// SU_FW_MinDuration (s).
+    pub su_fw_min_duration: f32,
+    /// SU_RotorSpeedThresh (rad/s).
+    pub su_rotor_speed_thresh: f32,
+    /// SU_RotorSpeedCornerFreq (rad/s).
+    pub su_rotor_speed_corner: f32,
+    /// Load stages of the start-up.
+    pub su_n: u32,
+    /// Offset of SU_LoadStages (-).
+    pub su_load_off: u32,
+    /// Offset of SU_LoadRampDuration (s).
+    pub su_ramp_off: u32,
+    /// Offset of SU_LoadHoldDuration (s).
+    pub su_hold_off: u32,
     /// Pitch angles of the performance table.
     pub perf_pitch_n: u32,
     /// Offset of the performance table's pitch angles (deg).
@@ -232,6 +250,10 @@ pub fn pack(r: &RoscoParams) -> RoscoTables {
     let sd_stage_pitch_off = put(&sd.stage_pitch);
     let sd_torque_rate_off = put(&sd.max_torque_rate);
     let sd_pitch_rate_off = put(&sd.max_pitch_rate);
+    let su = r.su.clone().unwrap_or_default();
+    let su_load_off = put(&su.load_stages);
+    let su_ramp_off = put(&su.ramp);
+    let su_hold_off = put(&su.hold);
     let perf_pitch_off = put(&r.perf_pitch_deg);
     let perf_tsr_off = put(&r.perf_tsr);
     let cp_off = put(&r.cp);
@@ -308,6 +330,15 @@ pub fn pack(r: &RoscoParams) -> RoscoTables {
         sd_rates_n: sd.max_pitch_rate.len().min(sd.max_torque_rate.len()) as u32,
         sd_torque_rate_off,
         sd_pitch_rate_off,
+        su_on: flag(r.su.is_some()),
+        su_start_time: su.start_time,
+        su_fw_min_duration: su.fw_min_duration,
+        su_rotor_speed_thresh: su.rotor_speed_thresh,
+        su_rotor_speed_corner: su.rotor_speed_corner,
+        su_n: su.load_stages.len().min(su.ramp.len()).min(su.hold.len()) as u32,
+        su_load_off,
+        su_ramp_off,
+        su_hold_off,
         perf_pitch_n: r.perf_pitch_deg.len() as u32,
         perf_pitch_off,
         perf_tsr_n: r.perf_tsr.len() as u32,

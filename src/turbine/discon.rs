@@ -11,7 +11,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use super::TurbineError;
-use crate::kernel::rosco::{RoscoParams, Shutdown};
+use crate::kernel::rosco::{RoscoParams, Shutdown, Startup};
 
 /// DISCON.IN's entries: key → (1-based line, value tokens).
 struct Entries {
@@ -167,7 +167,6 @@ pub fn read_discon_with(
     for (key, what) in [
         ("Y_ControlMode", "yaw control"),
         ("PRC_Mode", "power reference control"),
-        ("SU_Mode", "ROSCO's start-up"),
         ("Fl_Mode", "floating feedback"),
         ("TD_Mode", "tower damper"),
         ("TRA_Mode", "tower resonance avoidance"),
@@ -205,6 +204,11 @@ pub fn read_discon_with(
     let ps_on = e.mode("PS_Mode", &[0, 1], "peak shaving")? == 1;
     let sd = if e.mode("SD_Mode", &[0, 1], "shutdown")? == 1 {
         Some(shutdown(&e)?)
+    } else {
+        None
+    };
+    let su = if e.map.contains_key("SU_Mode") && e.mode("SU_Mode", &[0, 1], "start-up")? == 1 {
+        Some(startup(&e)?)
     } else {
         None
     };
@@ -302,6 +306,7 @@ pub fn read_discon_with(
         we_rho_air: e.float("WE_RhoAir")?,
         ps_on,
         sd,
+        su,
         ipc_ignored: ipc != 0,
         ps_wind_speeds: ps.0,
         ps_bld_pitch_min: ps.1,
@@ -403,6 +408,43 @@ fn shutdown(e: &Entries) -> Result<Shutdown, TurbineError> {
         },
         max_torque_rate: e.floats("SD_MaxTorqueRate", n)?,
         max_pitch_rate: e.floats("SD_MaxPitchRate", n)?,
+    })
+}
+
+/// ROSCO's start-up keys (SU_Mode 1).
+fn startup(e: &Entries) -> Result<Startup, TurbineError> {
+    let n = e.int("SU_LoadStages_N")?;
+    if !(1..=100).contains(&n) {
+        return Err(e.err(
+            "SU_LoadStages_N",
+            format!("expected 1 to 100 load stages, found {n}"),
+        ));
+    }
+    let n = n as usize;
+    let ramp = e.floats("SU_LoadRampDuration", n)?;
+    if let Some(d) = ramp.iter().find(|&&d| d <= 0.0 || d.is_nan()) {
+        return Err(e.err(
+            "SU_LoadRampDuration",
+            format!(
+                "every ramp must last longer than 0 s, found {d} s (ROSCO's ramp divides by it)"
+            ),
+        ));
+    }
+    let hold = e.floats("SU_LoadHoldDuration", n)?;
+    if let Some(d) = hold.iter().find(|&&d| d < 0.0 || d.is_nan()) {
+        return Err(e.err(
+            "SU_LoadHoldDuration",
+            format!("a hold cannot be negative, found {d} s"),
+        ));
+    }
+    Ok(Startup {
+        start_time: e.float("SU_StartTime")?,
+        fw_min_duration: e.float("SU_FW_MinDuration")?,
+        rotor_speed_thresh: e.float("SU_RotorSpeedThresh")?,
+        rotor_speed_corner: e.float("SU_RotorSpeedCornerFreq")?,
+        load_stages: e.floats("SU_LoadStages", n)?,
+        ramp,
+        hold,
     })
 }
 
