@@ -1,5 +1,5 @@
-//! Start-up (DLC 3.1) and normal shutdown (DLC 4.1) on the NREL 5-MW in steady wind (issue
-//! 22): the traces follow the sequence of `[supervisory]` in the turbine's `turbine.toml`, and
+//! Start-up (DLC 3.1), normal shutdown (DLC 4.1) and grid loss (a DLC 2.4 fault) on the NREL
+//! 5-MW in steady wind (issue 22): the traces follow the sequence of `[supervisory]` in the turbine's `turbine.toml`, and
 //! the rotor's energy balance over the event closes.
 //!
 //! The expected values come from the sequence's own parameters (the pitch rate, the
@@ -148,6 +148,43 @@ fn a_shutdown_feathers_at_its_rate_and_ramps_the_torque_down() {
     }
 }
 
+/// A grid loss (DLC 2.4) at 13.4 and 25 m/s: from the first controller step after the event
+/// the generator torque is 0; the pitch ramps at the grid-loss rate (8°/s) to feather within
+/// the f32 rounding of the summed steps; the rotor, unloaded, speeds up before the pitch
+/// brakes it (its peak above the 12.1 rpm it ran at) and has run down below 1 rpm at the end.
+#[test]
+fn a_grid_loss_drops_the_torque_and_feathers_at_its_rate() {
+    let rate = 8.0;
+    let text = spec("grid_loss", "[13.4, 25.0]", 60.0, "");
+    let (_, cases) = traces(&text);
+    let (pitch, gen_tq, rot) = (
+        index_of("BldPitch1").unwrap(),
+        index_of("GenTq").unwrap(),
+        index_of("RotSpeed").unwrap(),
+    );
+    for (case, wind) in cases.iter().zip([13.4, 25.0]) {
+        let i0 = (5.0 / DT) as usize;
+        let (p0, q0, w0) = (case[i0 - 1][pitch], case[i0 - 1][gen_tq], case[i0 - 1][rot]);
+        assert!(q0 > 40.0, "{wind}: producing before the event ({q0} kN·m)");
+        for (j, s) in case[i0..].iter().enumerate() {
+            let want_p = (p0 + rate * DT * (j + 1) as f64).min(90.0);
+            assert!(
+                (s[pitch] - want_p).abs() < PITCH_TOL_DEG,
+                "{wind} m/s, sample {j} after the event: pitch {} deg, the sequence gives {want_p}",
+                s[pitch]
+            );
+            assert_eq!(s[gen_tq], 0.0, "{wind} m/s, sample {j} after the event");
+        }
+        let peak = case[i0..].iter().map(|s| s[rot]).fold(f64::MIN, f64::max);
+        let end = case[case.len() - 1][rot];
+        eprintln!(
+            "grid loss at {wind} m/s: {w0:.3} rpm before, peak {peak:.3} rpm, {end:.3} rpm at the end"
+        );
+        assert!(peak > w0 + 0.1, "{wind} m/s: no overspeed ({peak} rpm)");
+        assert!(end.abs() < 1.0, "{wind} m/s: still at {end} rpm");
+    }
+}
+
 #[test]
 fn the_rotor_energy_balance_closes_over_a_startup_and_a_shutdown() {
     // A controller step of 8 integrator steps: the pitch is held over each and changes at
@@ -156,7 +193,7 @@ fn the_rotor_energy_balance_closes_over_a_startup_and_a_shutdown() {
     // (under the new pitch). With a new pitch every step, the trapezoid across each change
     // would count half of it as work: 9 kN·m on the 5-MW pitching at 2°/s.
     let rigid = "controller_dt_s = 0.1\n[model]\ntower = \"rigid\"\nblades = \"rigid\"\ndrivetrain = \"rigid\"\n";
-    for (mode, duration) in [("startup", 70.0), ("shutdown", 50.0)] {
+    for (mode, duration) in [("startup", 70.0), ("shutdown", 50.0), ("grid_loss", 40.0)] {
         let text = spec(mode, "[13.4]", duration, "").replace("[aero]", &format!("{rigid}[aero]"));
         let (prep, cases) = traces(&text);
         let p = &prep.model.params;

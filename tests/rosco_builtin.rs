@@ -710,7 +710,8 @@ fn shutdown_traces(controller: &str) -> (Vec<f64>, Vec<f64>) {
 /// torque never falls faster than 15 kN·m/s and ends at 0. With DISCON.IN's own shutdown
 /// (SD_Mode 1, two timed stages: 0.01 rad/s for 5 s, then 0.05 rad/s) the pitch follows
 /// those rates instead. A turbine with neither (the 2.8-127: SD_Mode 0, no `[supervisory]`)
-/// and a start-up with a DISCON.IN whose SU_Mode is 0 are refused by name.
+/// and a start-up with a DISCON.IN whose SU_Mode is 0 are refused by name, as is a grid loss
+/// (DLC 2.4) with the built-in ROSCO.
 #[test]
 fn a_shutdown_dlc_flies_roscos_shutdown() {
     let dt = 0.0125;
@@ -779,6 +780,9 @@ fn a_shutdown_dlc_flies_roscos_shutdown() {
     let (_dir, toml) = nrel5mw_with(&builtin_controller());
     let e = refused(&toml.display().to_string(), "startup");
     assert!(e.contains("SU_Mode"), "{e}");
+    // A grid loss needs the baseline controller's sequence.
+    let e = refused(&toml.display().to_string(), "grid_loss");
+    assert!(e.contains("grid_loss") && e.contains("baseline"), "{e}");
 }
 
 /// ROSCO's 5-MW DISCON.IN with its start-up on (SU_Mode 1), shortened to fit a test: free-

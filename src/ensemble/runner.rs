@@ -195,7 +195,10 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
     let mut turbine = Turbine::load(&turbine_ref)?;
     let operating = matches!(
         spec.mode,
-        OperatingMode::PowerProduction | OperatingMode::Startup | OperatingMode::Shutdown
+        OperatingMode::PowerProduction
+            | OperatingMode::Startup
+            | OperatingMode::Shutdown
+            | OperatingMode::GridLoss
     );
     if spec.mode.is_event() {
         check_event_turbine(spec, origin, &turbine, &turbine_ref)?;
@@ -402,6 +405,13 @@ fn check_event_turbine(
             // ROSCO's own shutdown at the event time; `event_controller` finds its stages.
             return Ok(());
         }
+        Some(crate::turbine::HostControllerSpec::Rosco(_))
+            if spec.mode == OperatingMode::GridLoss =>
+        {
+            return Err(refuse(format!(
+                "mode `{mode}` needs the built-in baseline controller with a [supervisory] section: `{turbine_ref}` flies the built-in ROSCO, whose response to a grid loss gale does not model"
+            )));
+        }
         Some(crate::turbine::HostControllerSpec::Rosco(r)) => {
             // A start-up: ROSCO's own (SU_Mode 1), begun at the event time.
             if r.params.su.is_some() {
@@ -428,20 +438,33 @@ fn check_event_turbine(
     Ok(())
 }
 
+/// The torque rate of a grid loss (N·m/s): larger than any torque over one controller step,
+/// so that the kernels' shutdown ramp takes the generator torque to 0 at its first step.
+const GRID_LOSS_TORQUE_RATE: f32 = 1e30;
+
 /// Sets the kernel's supervisory parameters of a start-up or shutdown sweep from the
 /// turbine's `[supervisory]` section and the spec's event time.
 fn set_supervisory(p: &mut crate::kernel::types::Params, spec: &Spec, sv: &SupervisorySpec) {
     use crate::kernel::types::{SUP_SHUTDOWN, SUP_STARTUP};
     let at = spec.event_time_s.unwrap_or(spec.transient_s);
     p.sup_step = (at / spec.dt_s).round() as u32;
-    if spec.mode == OperatingMode::Startup {
-        p.sup_mode = SUP_STARTUP;
-        p.sup_pitch_rate = sv.startup_pitch_rate_deg_s.to_radians() as f32;
-    } else {
-        p.sup_mode = SUP_SHUTDOWN;
-        p.sup_pitch_rate = sv.shutdown_pitch_rate_deg_s.to_radians() as f32;
-    }
     p.sup_torque_rate = sv.shutdown_torque_rate_nm_s as f32;
+    match spec.mode {
+        OperatingMode::Startup => {
+            p.sup_mode = SUP_STARTUP;
+            p.sup_pitch_rate = sv.startup_pitch_rate_deg_s.to_radians() as f32;
+        }
+        OperatingMode::GridLoss => {
+            // The shutdown's sequence with the torque gone within the first controller step.
+            p.sup_mode = SUP_SHUTDOWN;
+            p.sup_pitch_rate = sv.grid_loss_pitch_rate().to_radians() as f32;
+            p.sup_torque_rate = GRID_LOSS_TORQUE_RATE;
+        }
+        _ => {
+            p.sup_mode = SUP_SHUTDOWN;
+            p.sup_pitch_rate = sv.shutdown_pitch_rate_deg_s.to_radians() as f32;
+        }
+    }
     p.sup_engage_speed = (sv.startup_engage_speed_rpm * std::f64::consts::PI / 30.0) as f32;
     p.sup_feather = sv.feather_pitch_deg.to_radians() as f32;
 }

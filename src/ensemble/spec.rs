@@ -237,6 +237,10 @@ pub enum OperatingMode {
     /// Normal shutdown (DLC 4.1): from power production, at `event_time_s` the blades pitch to
     /// feather at the shutdown rate and the generator torque ramps down to zero.
     Shutdown,
+    /// Loss of the electrical network (a DLC 2.4 fault): from power production, at
+    /// `event_time_s` the generator torque is lost at once and the blades pitch to feather at
+    /// the turbine's grid-loss rate.
+    GridLoss,
 }
 
 impl OperatingMode {
@@ -248,12 +252,17 @@ impl OperatingMode {
             OperatingMode::Parked => "parked",
             OperatingMode::Startup => "startup",
             OperatingMode::Shutdown => "shutdown",
+            OperatingMode::GridLoss => "grid_loss",
         }
     }
 
-    /// Whether the mode is an event (start-up or shutdown), with a supervisory sequence.
+    /// Whether the mode is an event (start-up, shutdown or grid loss), with a supervisory
+    /// sequence.
     pub fn is_event(self) -> bool {
-        matches!(self, OperatingMode::Startup | OperatingMode::Shutdown)
+        matches!(
+            self,
+            OperatingMode::Startup | OperatingMode::Shutdown | OperatingMode::GridLoss
+        )
     }
 }
 

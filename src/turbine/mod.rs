@@ -215,6 +215,18 @@ pub struct SupervisorySpec {
     /// Pitch a shutdown ends at (deg), ServoDyn's `BlPitchF`; default 90.
     #[serde(default = "default_feather_deg")]
     pub feather_pitch_deg: f64,
+    /// Rate at which the blades pitch to feather after a loss of the electrical network
+    /// (deg/s); default: `shutdown_pitch_rate_deg_s`.
+    #[serde(default)]
+    pub grid_loss_pitch_rate_deg_s: Option<f64>,
+}
+
+impl SupervisorySpec {
+    /// The grid loss's pitch rate (deg/s): its own, else the normal shutdown's.
+    pub fn grid_loss_pitch_rate(&self) -> f64 {
+        self.grid_loss_pitch_rate_deg_s
+            .unwrap_or(self.shutdown_pitch_rate_deg_s)
+    }
 }
 
 fn default_feather_deg() -> f64 {

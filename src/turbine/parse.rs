@@ -563,6 +563,11 @@ fn check_supervisory(turbine: &Source, sv: &super::SupervisorySpec) -> Result<()
             1e9,
         ),
         ("supervisory.feather_pitch_deg", sv.feather_pitch_deg, 90.0),
+        (
+            "supervisory.grid_loss_pitch_rate_deg_s",
+            sv.grid_loss_pitch_rate(),
+            90.0,
+        ),
     ] {
         if !(v > 0.0 && v <= hi) {
             return Err(TurbineError::Value {
