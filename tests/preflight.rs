@@ -184,3 +184,30 @@ fn names_from_a_spec_cannot_leave_the_output_directory() {
     );
     assert!(gale::io::names::confined(dir, "../../x", "csv").is_err());
 }
+
+/// A DLC table whose sweeps differ in length says so in the estimate: the steps of all its
+/// cases together (here 2 × 800 + 1 × 400 = 2,000) and the longest case's, not one length
+/// for every case.
+#[test]
+fn a_dry_run_of_a_table_of_unequal_cases_counts_their_steps() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("table.toml");
+    std::fs::write(
+        &spec,
+        "name = \"table\"\nwind_speeds = [8.0, 12.0]\nduration_s = 10.0\ntransient_s = 0.0\ndt_s = 0.0125\n[[dlc]]\nid = \"a\"\ntime_share = 0.5\n[[dlc]]\nid = \"b\"\nwind_speeds = [10.0]\nduration_s = 5.0\ntime_share = 0.5\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let (ok, _, err) = gale(&[
+        "run",
+        spec.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--dry-run",
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("3 cases (0 done), 2000 steps in all, the longest 800 steps of 10 s"),
+        "{err}"
+    );
+}

@@ -55,6 +55,11 @@ pub struct Estimate {
     pub cpu_time_s: f64,
     /// Grid points of a generated turbulence field, 0 without (-).
     pub grid_points: usize,
+    /// Integrator steps of all the cases together (-).
+    pub total_steps: u64,
+    /// Whether the cases differ in length (a DLC table's sweeps): `steps_per_case` and
+    /// `case_s` are then the longest case's.
+    pub mixed_lengths: bool,
 }
 
 /// Free space where a run writes (B); `None` where it cannot be read.
@@ -200,6 +205,8 @@ pub fn estimate(
         memory_bytes,
         cpu_time_s: todo * steps as f64 / (CPU_INSTANCE_STEPS_PER_THREAD_S * threads.max(1) as f64),
         grid_points,
+        total_steps: n.saturating_mul(steps),
+        mixed_lengths: false,
     }
 }
 
@@ -241,8 +248,12 @@ impl Estimate {
             memory_bytes: 0,
             cpu_time_s: 0.0,
             grid_points: 0,
+            total_steps: 0,
+            mixed_lengths: false,
         };
         for p in parts {
+            e.mixed_lengths |= p.mixed_lengths
+                || (e.cases > 0 && p.cases > 0 && p.steps_per_case != e.steps_per_case);
             e.cases += p.cases;
             e.cases_done += p.cases_done;
             e.steps_per_case = e.steps_per_case.max(p.steps_per_case);
@@ -253,6 +264,7 @@ impl Estimate {
             e.memory_bytes = e.memory_bytes.max(p.memory_bytes);
             e.cpu_time_s += p.cpu_time_s;
             e.grid_points = e.grid_points.max(p.grid_points);
+            e.total_steps = e.total_steps.saturating_add(p.total_steps);
         }
         e
     }
@@ -260,11 +272,19 @@ impl Estimate {
     /// The figures, one line each, as `gale run` prints them.
     pub fn lines(&self, free: &FreeSpace) -> Vec<String> {
         let free_of = |f: Option<u64>| f.map_or("unknown".into(), |b| human_bytes(b) + " free");
-        let mut v = vec![
+        let cases = if self.mixed_lengths {
+            format!(
+                "{} cases ({} done), {} steps in all, the longest {} steps of {} s simulated",
+                self.cases, self.cases_done, self.total_steps, self.steps_per_case, self.case_s
+            )
+        } else {
             format!(
                 "{} cases ({} done), {} steps of {} s simulated each",
                 self.cases, self.cases_done, self.steps_per_case, self.case_s
-            ),
+            )
+        };
+        let mut v = vec![
+            cases,
             format!(
                 "disk: {} in the output directory ({} of time series; {})",
                 human_bytes(self.out_bytes),
