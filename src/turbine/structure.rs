@@ -237,8 +237,8 @@ pub(super) fn tower(
             table,
             "height_m",
             format!(
-                "the stations must run from 0 to tower.height_m = {} m, found {} to {top} m",
-                spec.height_m, stations[0].s
+                "the stations must run from 0 to tower.height_m = {} m ({}), found {} to {top} m",
+                spec.height_m, turbine.origin, stations[0].s
             ),
         ));
     }
