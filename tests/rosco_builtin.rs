@@ -74,7 +74,11 @@ fn library_histories(
     wind: f64,
     duration: f64,
 ) -> (gale::ensemble::Prepared, Vec<InstanceState>) {
-    let prep = prepare(&turbulent_spec(toml, wind, duration, 1), "<test>").unwrap();
+    states_of(prepare(&turbulent_spec(toml, wind, duration, 1), "<test>").unwrap())
+}
+
+/// The first case's state at every step of a CPU run of `prep`.
+fn states_of(prep: gale::ensemble::Prepared) -> (gale::ensemble::Prepared, Vec<InstanceState>) {
     let mut stepper = CpuStepper::for_prepared(&prep).unwrap();
     let mut hist = Vec::new();
     run_observed(
@@ -849,21 +853,7 @@ fn startup_histories(toml: &Path) -> (gale::ensemble::Prepared, Vec<InstanceStat
         "name = \"rosco-startup\"\nturbine = {:?}\nwind_speeds = [12.0]\nseeds = 1\nsweep_seed = 7\nduration_s = 160.0\ntransient_s = 0.0\ndt_s = 0.0125\ncontroller_dt_s = 0.0125\ndecimation = 1\nwind_class = \"I\"\nturbulence_class = \"B\"\n[turbulence]\ngrid = 9\nsize_m = 145.0\ndt_s = 0.1\n[initial]\npitch_deg = 90.0\nrotor_speed_rpm = 3.0\n",
         toml.display().to_string()
     );
-    let prep = prepare(&common::spec(&text), "<test>").unwrap();
-    let mut stepper = CpuStepper::for_prepared(&prep).unwrap();
-    let mut hist = Vec::new();
-    run_observed(
-        &prep,
-        &mut stepper,
-        RunOptions {
-            states_every: 1,
-            ..RunOptions::default()
-        },
-        &mut |_| {},
-        &mut |_, s| hist.push(s[0]),
-    )
-    .unwrap();
-    (prep, hist)
+    states_of(prepare(&common::spec(&text), "<test>").unwrap())
 }
 
 /// ROSCO's smooth step (`sigma` in ROSCO's Functions.f90) from `y0` at `x0` to `y1` at `x1`,
