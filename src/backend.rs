@@ -96,6 +96,17 @@ pub fn make_stepper_on(
         ));
         return cpu();
     }
+    if (prep.model.params.aero_flags & crate::kernel::types::AERO_ONCE_PER_STEP) != 0 {
+        if choice == BackendChoice::Gpu {
+            return Err(RunError::Gpu(
+                "the aerodynamics once per step (aero.once_per_step) runs on the CPU only; use --backend cpu or auto".into(),
+            ));
+        }
+        note(
+            "the aerodynamics once per step (aero.once_per_step) runs on the CPU only; running on the CPU",
+        );
+        return cpu();
+    }
     if prep.model.fem_tower.is_some() {
         if choice == BackendChoice::Gpu {
             return Err(RunError::Gpu(

@@ -4,8 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::kernel::types::{
-    AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_SKEW, AERO_TOWER_DRAG, AERO_TOWER_SHADOW,
-    AERO_UA_EQUILIBRIUM,
+    AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_ONCE_PER_STEP, AERO_SKEW, AERO_TOWER_DRAG,
+    AERO_TOWER_SHADOW, AERO_UA_EQUILIBRIUM,
 };
 use crate::model::{AeroSettings, Shear};
 
@@ -49,6 +49,12 @@ pub struct AeroSpec {
     /// Vertical inflow angle (upflow): wind turned from +x towards +z (deg).
     #[serde(default)]
     pub inflow_vertical_deg: f64,
+    /// The rotor's aerodynamics once per step instead of at each RK4 stage: its loads held
+    /// over the step and the element states advanced by explicit Euler, as OpenFAST's glue
+    /// calls AeroDyn once per step. About 2.5 times faster on the CPU; CPU backend only.
+    /// What it changes in the loads: docs/model.md.
+    #[serde(default, skip_serializing_if = "is_off")]
+    pub once_per_step: bool,
 }
 
 fn on() -> bool {
@@ -56,6 +62,9 @@ fn on() -> bool {
 }
 fn is_on(v: &bool) -> bool {
     *v
+}
+fn is_off(v: &bool) -> bool {
+    !*v
 }
 fn power() -> String {
     "power".into()
@@ -81,6 +90,7 @@ impl Default for AeroSpec {
             roughness_m: roughness(),
             inflow_horizontal_deg: 0.0,
             inflow_vertical_deg: 0.0,
+            once_per_step: false,
         }
     }
 }
@@ -130,6 +140,7 @@ impl AeroSpec {
             (self.dynamic_wake, AERO_DYNAMIC_WAKE),
             (self.dynamic_stall, AERO_DYNAMIC_STALL),
             (self.ua_equilibrium, AERO_UA_EQUILIBRIUM),
+            (self.once_per_step, AERO_ONCE_PER_STEP),
         ] {
             if on {
                 flags |= bit;

@@ -308,6 +308,12 @@ impl GpuStepper {
             }
             None => {}
         }
+        if (prep.model.params.aero_flags & crate::kernel::types::AERO_ONCE_PER_STEP) != 0 {
+            return Err(GpuError::Unsupported(
+                "the aerodynamics once per step (aero.once_per_step) runs on the CPU backend only"
+                    .into(),
+            ));
+        }
         let (m, c, s, a) = (&prep.model, &prep.inputs, &prep.initial, &prep.initial_aero);
         let mut stepper = Self::with_options(ctx, m, c, s, a, opts)?;
         if let Some(h) = &prep.host_controller {

@@ -44,6 +44,9 @@ use std::f32::consts::PI;
 pub const STAGE_READ: u32 = 4;
 /// Sets every element state to its quasi-steady equilibrium at this state, then evaluates.
 pub const STAGE_INIT: u32 = 5;
+/// Reads the states at the step's start and advances them over the whole step by explicit
+/// Euler ([`super::types::AERO_ONCE_PER_STEP`]).
+pub const STAGE_EULER: u32 = 6;
 
 /// The read-only buffers every stage reads, as bound on the GPU.
 #[derive(Clone, Copy, Debug)]
@@ -565,7 +568,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
 
 /// One RK4 stage of element `j`'s states with derivative `k`: the sum of derivatives grows by
 /// the stage's weight, the next stage's value is set, and after the last stage the value at
-/// the step's start becomes the new value.
+/// the step's start becomes the new value; [`STAGE_EULER`] takes the whole step with `k`.
 pub fn stage_update(p: &Params, aero: &mut [f32], j: usize, stage: u32, dt: f32, k: &[f32; 5]) {
     for i in 0..AERO_STATES {
         let y0 = aero[state_index(p, 0, j, i)];
@@ -580,6 +583,10 @@ pub fn stage_update(p: &Params, aero: &mut [f32], j: usize, stage: u32, dt: f32,
         } else if stage == 2 {
             aero[acc] += 2.0 * k[i];
             aero[ys] = y0 + dt * k[i];
+        } else if stage == STAGE_EULER {
+            let y1 = y0 + dt * k[i];
+            aero[state_index(p, 0, j, i)] = y1;
+            aero[ys] = y1;
         } else {
             let y1 = y0 + dt / 6.0 * (aero[acc] + k[i]);
             aero[state_index(p, 0, j, i)] = y1;

@@ -413,8 +413,31 @@ pub fn evaluate(
     x_t: f32,
     stage: u32,
 ) -> Evaluation {
+    evaluate_held(
+        m, wind_speed, wind, aero, y, pitch, gen_tq, x_t, stage, None,
+    )
+}
+
+/// [`evaluate`] with the rotor's aerodynamic loads `held` from an earlier evaluation instead of
+/// evaluated anew (`None`: evaluated, as [`evaluate`] does); the element states are then left
+/// as they are.
+#[allow(clippy::too_many_arguments)]
+pub fn evaluate_held(
+    m: &Buffers,
+    wind_speed: f32,
+    wind: &[f32],
+    aero: &mut [f32],
+    y: &[f32; N_STATE],
+    pitch: f32,
+    gen_tq: f32,
+    x_t: f32,
+    stage: u32,
+    held: Option<&RotorLoads>,
+) -> Evaluation {
     let p = m.p;
-    let fo = forces(m, wind_speed, wind, aero, y, pitch, gen_tq, x_t, stage);
+    let fo = forces_held(
+        m, wind_speed, wind, aero, y, pitch, gen_tq, x_t, stage, held,
+    );
     let nt = p.n_tower_modes as usize;
     let (acc, blade_acc) = solve(
         p,
@@ -443,6 +466,25 @@ pub fn forces(
     gen_tq: f32,
     x_t: f32,
     stage: u32,
+) -> Forces {
+    forces_held(
+        m, wind_speed, wind, aero, y, pitch, gen_tq, x_t, stage, None,
+    )
+}
+
+/// [`forces`] with the rotor's aerodynamic loads `held` (see [`evaluate_held`]).
+#[allow(clippy::too_many_arguments)]
+pub fn forces_held(
+    m: &Buffers,
+    wind_speed: f32,
+    wind: &[f32],
+    aero: &mut [f32],
+    y: &[f32; N_STATE],
+    pitch: f32,
+    gen_tq: f32,
+    x_t: f32,
+    stage: u32,
+    held: Option<&RotorLoads>,
 ) -> Forces {
     let p = m.p;
     let nt = p.n_tower_modes as usize;
@@ -485,7 +527,10 @@ pub fn forces(
         inp.blade_q[k] = y[BQ + k];
         inp.blade_qd[k] = y[BQD + k];
     }
-    let loads = rotor_loads(m, wind, aero, &inp);
+    let loads = match held {
+        Some(l) => *l,
+        None => rotor_loads(m, wind, aero, &inp),
+    };
     let mut modal_drag = [0.0f32; MAX_TOWER_MODES];
     let mut drag = [0.0f32; 4];
     if (p.aero_flags & AERO_TOWER_DRAG) != 0 {

@@ -12,16 +12,16 @@
     reason = "kept comparable to the shader"
 )]
 
-use super::aero::Buffers;
 use super::aero::dot;
+use super::aero::{Buffers, RotorLoads, STAGE_EULER};
 use super::controller::supervised_update;
 use super::dynamics::{
-    Evaluation, N_STATE, blade_root_moments, evaluate, pack, shaft_axis, shaft_thrust,
-    tip_deflection, tower_base_moments, unpack, yaw_bearing_moments,
+    Evaluation, N_STATE, blade_root_moments, evaluate, evaluate_held, pack, shaft_axis,
+    shaft_thrust, tip_deflection, tower_base_moments, unpack, yaw_bearing_moments,
 };
 use super::types::{
-    CTRL_BASELINE, CaseInput, Dispatch, InstanceState, MAX_BLADES, N_CHANNELS, Params,
-    STATUS_NON_FINITE, STATUS_OK, STATUS_OVERSPEED,
+    AERO_ONCE_PER_STEP, CTRL_BASELINE, CaseInput, Dispatch, InstanceState, MAX_BLADES, N_CHANNELS,
+    Params, STATUS_NON_FINITE, STATUS_OK, STATUS_OVERSPEED,
 };
 
 use std::f32::consts::PI;
@@ -215,13 +215,35 @@ pub fn rk4_step(
     // stage's state.
     let mut ys = y0;
     let mut ksum = [0.0f32; N_STATE];
+    let once = (p.aero_flags & AERO_ONCE_PER_STEP) != 0;
+    let mut held: Option<RotorLoads> = None;
     for stage in 0..4u32 {
         let [frac, h, weight] = rk4_stage(dt, stage);
         let mut xt = 0.0f32;
         if p.wind_mode == 1 {
             xt = field_time(p, d, step, frac);
         }
-        let ev = evaluate(m, w, wind, aero, &ys, s.pitch, s.gen_tq, xt, stage);
+        let ev = if once {
+            // The rotor once, at the step's start; its loads held over the other stages.
+            let st = if stage == 0 { STAGE_EULER } else { stage };
+            evaluate_held(
+                m,
+                w,
+                wind,
+                aero,
+                &ys,
+                s.pitch,
+                s.gen_tq,
+                xt,
+                st,
+                held.as_ref(),
+            )
+        } else {
+            evaluate(m, w, wind, aero, &ys, s.pitch, s.gen_tq, xt, stage)
+        };
+        if once && stage == 0 {
+            held = Some(ev.loads);
+        }
         if stage == 0 && record {
             write_sample(p, s, &ev, &y0, out, base);
         }

@@ -56,6 +56,11 @@ pub const AERO_NONE: u32 = 32;
 /// (AeroDyn's UA_Mod 3 in steady flow, `kernel::unsteady::ua_equilibrium`) where an element's
 /// airfoil has its coefficients.
 pub const AERO_UA_EQUILIBRIUM: u32 = 64;
+/// `Params::aero_flags` bit: the rotor's aerodynamics evaluated once per step, at its start:
+/// its loads held over the RK4 stages and the element states advanced by explicit Euler (as
+/// OpenFAST's glue calls AeroDyn once per step), about a quarter of the aerodynamic work.
+/// CPU backend only so far (the GPU stepper refuses it).
+pub const AERO_ONCE_PER_STEP: u32 = 128;
 /// Every correction on: the defaults of a load calculation.
 pub const AERO_ALL: u32 = AERO_TOWER_SHADOW
     | AERO_TOWER_DRAG

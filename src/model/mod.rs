@@ -277,6 +277,12 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
     );
     let mass0 = tower::packed(&mass)?;
     let fem = match &fem_beam {
+        Some(_) if (s.aero.flags & crate::kernel::types::AERO_ONCE_PER_STEP) != 0 => {
+            return Err(ModelError::Setting {
+                field: "aero.once_per_step",
+                message: "the FEM tower (model.tower = \"fem\") evaluates the aerodynamics at every RK4 stage; set aero.once_per_step = false or use the modal tower".into(),
+            });
+        }
         Some(beam) => {
             let scale = tower::DampingScale::new(turbine)?;
             let f = fem_tower::FemTower::new(beam, &mass, &tower, &scale)?;

@@ -1,0 +1,104 @@
+//! `[aero] once_per_step` (`AERO_ONCE_PER_STEP`): the rotor's aerodynamics evaluated once per
+//! RK4 step, at its start, its loads held over the other three stages and the element states
+//! advanced by explicit Euler, as OpenFAST's glue calls AeroDyn once per step. The reference
+//! is gale's own every-stage evaluation (the default, which the OpenFAST comparisons of
+//! `docs/validation.md` use): on the same turbulent cases the statistics and DELs must stay
+//! close, and the option must really change what is computed.
+
+mod common;
+
+use gale::model::channels::CHANNELS;
+
+/// Four turbulent cases (class B, 9 × 9 grid) of the NREL 5-MW at 8, 12, 16 and 20 m/s,
+/// 120 s analysed after 10 s, with `extra` appended.
+fn spec(extra: &str) -> String {
+    format!(
+        "name = \"once\"\nwind_speeds = [8.0, 12.0, 16.0, 20.0]\nseeds = 1\nsweep_seed = 3\nduration_s = 120.0\ntransient_s = 10.0\ndt_s = 0.0125\nturbulence_class = \"B\"\n[turbulence]\ngrid = 9\nsize_m = 145.0\ndt_s = 0.1\n{extra}"
+    )
+}
+
+/// Every case's DEL of every load channel within 1 % of the every-stage evaluation's (RotTorq
+/// within 3 %), and the mean power and rotor speed within 0.1 %, the mean pitch within 0.01°.
+/// Measured when written: RotTorq +1.0 to +2.1 % (8 to 20 m/s); RtAeroMxh up to +0.77 %,
+/// YawBrMxp +0.77 %, LSShftTq +0.75 %, TwrBsMxt +0.59 % (12–20 m/s); the blade roots and
+/// the tower's fore-aft moment within 0.4 %; means within 0.02 %. RotTorq, the rotor torque
+/// with its inertial part, carries the drivetrain's fast in-plane swing, whose aerodynamic
+/// damping within a step the held loads leave out (my reading, not checked further). The
+/// bounds, set from these figures, say what a user of the option gives up on these cases;
+/// a case with faster loads, or a longer step, can differ more.
+#[test]
+fn once_per_step_stays_within_a_percent_of_every_stage() {
+    let every = common::run_cpu(&common::prepared(&spec("")), false);
+    let once = common::run_cpu(
+        &common::prepared(&spec("[aero]\nonce_per_step = true\n")),
+        false,
+    );
+    let mut worst = (0.0f64, String::new());
+    let mut differs = false;
+    for (a, b) in every.results.iter().zip(&once.results) {
+        assert_eq!(b.status.as_str(), "ok", "{}", b.case.id);
+        for (k, info) in CHANNELS.iter().enumerate() {
+            let (da, db) = (a.channels[k].del, b.channels[k].del);
+            differs |= da != db;
+            let load = !matches!(info.name, "Azimuth" | "BldPitch1" | "Wind1VelX") && da > 0.0;
+            if load {
+                let d = (db / da - 1.0).abs();
+                if d > worst.0 {
+                    worst = (d, format!("{} {}", a.case.id, info.name));
+                }
+                let bound = if info.name == "RotTorq" { 0.03 } else { 0.01 };
+                assert!(
+                    d < bound,
+                    "{} {}: DEL {db} against {da}",
+                    a.case.id,
+                    info.name
+                );
+            }
+            if matches!(info.name, "GenPwr" | "RotSpeed") {
+                let (ma, mb) = (a.channels[k].stats.mean(), b.channels[k].stats.mean());
+                assert!(
+                    (mb / ma - 1.0).abs() < 1e-3,
+                    "{} {}: mean {mb} against {ma}",
+                    a.case.id,
+                    info.name
+                );
+            }
+            if info.name == "BldPitch1" {
+                let (ma, mb) = (a.channels[k].stats.mean(), b.channels[k].stats.mean());
+                assert!(
+                    (mb - ma).abs() < 0.01,
+                    "{}: mean pitch {mb} against {ma}",
+                    a.case.id
+                );
+            }
+        }
+    }
+    eprintln!(
+        "once per step against every stage: largest DEL difference {:.3} % ({})",
+        100.0 * worst.0,
+        worst.1
+    );
+    assert!(differs, "the option changed nothing");
+}
+
+/// The GPU backend and the FEM tower refuse the option by name (neither implements it yet),
+/// before anything is built.
+#[test]
+fn the_gpu_and_the_fem_tower_refuse_it_by_name() {
+    let text = spec("[aero]\nonce_per_step = true\n");
+    let fem = format!("{text}[model]\ntower = \"fem\"\n");
+    let e = match gale::ensemble::prepare(&common::spec(&fem), "<test>") {
+        Ok(_) => panic!("the FEM tower took aero.once_per_step"),
+        Err(e) => e.to_string(),
+    };
+    assert!(e.contains("aero.once_per_step"), "{e}");
+    let Some(ctx) = common::gpu_context() else {
+        return;
+    };
+    let prep = common::prepared(&text);
+    let e = gale::gpu::GpuStepper::for_prepared(ctx, &prep, Default::default())
+        .err()
+        .expect("the GPU refuses it")
+        .to_string();
+    assert!(e.contains("aero.once_per_step") && e.contains("CPU"), "{e}");
+}
