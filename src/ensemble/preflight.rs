@@ -28,6 +28,10 @@ pub const MAX_GRID_POINTS: usize = 101 * 101;
 /// Xeon of `docs/performance.md` ran 16,000–25,000 instance-steps/s on two threads
 /// (`gale bench --backend cpu`), so 8,000 per thread errs on the slow side.
 pub const CPU_INSTANCE_STEPS_PER_THREAD_S: f64 = 8_000.0;
+/// How much faster the CPU steps with `[aero] once_per_step` (-): `ensembles/iec-fatigue.toml`
+/// took 621.2 s with the aerodynamics at every RK4 stage and 271.7 s once per step
+/// (docs/performance.md), rounded down.
+pub const ONCE_PER_STEP_SPEEDUP: f64 = 2.2;
 /// Bytes of spectra the turbulence generator holds at once (`wind::field::BLOCK_BYTES`).
 const GENERATOR_BYTES: u64 = crate::wind::field::BLOCK_BYTES as u64;
 
@@ -194,6 +198,13 @@ pub fn estimate(
         .saturating_add(if field_bytes > 0 { GENERATOR_BYTES } else { 0 })
         .saturating_add(64 << 20);
     let todo = cases.len().saturating_sub(cases_done) as f64;
+    // The rotor once per step does about a quarter of the aerodynamic work: the whole IEC set
+    // ran 2.29 times faster (docs/performance.md).
+    let speed = if spec.aero.once_per_step {
+        ONCE_PER_STEP_SPEEDUP
+    } else {
+        1.0
+    };
     Estimate {
         cases: cases.len(),
         cases_done,
@@ -203,7 +214,8 @@ pub fn estimate(
         timeseries_bytes: ts_bytes,
         spill_bytes,
         memory_bytes,
-        cpu_time_s: todo * steps as f64 / (CPU_INSTANCE_STEPS_PER_THREAD_S * threads.max(1) as f64),
+        cpu_time_s: todo * steps as f64
+            / (speed * CPU_INSTANCE_STEPS_PER_THREAD_S * threads.max(1) as f64),
         grid_points,
         total_steps: n.saturating_mul(steps),
         mixed_lengths: false,
