@@ -31,6 +31,7 @@ fn bench(c: &mut Criterion) {
                 s0.gen_tq,
                 0.0,
                 1,
+                None,
             ))
         })
     });

@@ -790,20 +790,23 @@ fn a_shutdown_dlc_flies_roscos_shutdown() {
 }
 
 /// ROSCO's 5-MW DISCON.IN with its start-up on (SU_Mode 1), shortened to fit a test: free-
-/// wheeling from 10 s, at least 10 s above 0.95 × 0.1 rad/s, then two load stages (0.2 of
+/// wheeling from 10 s, at least 5 s above 0.95 × 0.5 rad/s, then two load stages (0.2 of
 /// rated torque ramped over 20 s and held 10 s, then 1.0 over 20 s, held 10 s).
 fn startup_discon() -> (tempfile::TempDir, PathBuf) {
-    edited_discon_keys(&[
-        ("SU_Mode", "1"),
-        ("SU_StartTime", "10.0"),
-        ("SU_FW_MinDuration", "5.0"),
-        ("SU_RotorSpeedThresh", "0.5"),
-        ("SU_LoadStages_N", "2"),
-        ("SU_LoadStages", "0.2 1.0"),
-        ("SU_LoadRampDuration", "20.0 20.0"),
-        ("SU_LoadHoldDuration", "10.0 10.0"),
-    ])
+    edited_discon_keys(&STARTUP_EDITS)
 }
+
+/// `startup_discon`'s edits of ROSCO's 5-MW DISCON.IN.
+const STARTUP_EDITS: [(&str, &str); 8] = [
+    ("SU_Mode", "1"),
+    ("SU_StartTime", "10.0"),
+    ("SU_FW_MinDuration", "5.0"),
+    ("SU_RotorSpeedThresh", "0.5"),
+    ("SU_LoadStages_N", "2"),
+    ("SU_LoadStages", "0.2 1.0"),
+    ("SU_LoadRampDuration", "20.0 20.0"),
+    ("SU_LoadHoldDuration", "10.0 10.0"),
+];
 
 /// Open loop with ROSCO's start-up (SU_Mode 1, `startup_discon`): 160 s in turbulence at
 /// 12 m/s (class B), from idling feathered at 90° and 3 rpm with the library in the loop:
@@ -881,17 +884,9 @@ fn smooth_step(x: f64, x0: f64, x1: f64, y0: f64, y1: f64) -> f64 {
 /// With a DISCON.IN without SU_Mode 1 the start-up is refused naming SU_Mode.
 #[test]
 fn a_startup_dlc_flies_roscos_startup() {
-    let (_d, discon) = edited_discon_keys(&[
-        ("SU_Mode", "1"),
-        ("SU_StartTime", "10.0"),
-        ("SU_FW_MinDuration", "5.0"),
-        ("SU_RotorSpeedThresh", "0.5"),
-        ("SU_LoadStages_N", "2"),
-        ("SU_LoadStages", "0.2 1.0"),
-        ("SU_LoadRampDuration", "20.0 20.0"),
-        ("SU_LoadHoldDuration", "10.0 10.0"),
-        ("VS_ConstPower", "0"),
-    ]);
+    let mut edits = STARTUP_EDITS.to_vec();
+    edits.push(("VS_ConstPower", "0"));
+    let (_d, discon) = edited_discon_keys(&edits);
     let params = gale::turbine::discon::read_discon(&discon, false).unwrap();
     let controller = format!(
         "kind = \"rosco\"\ninput = {:?}",

@@ -59,11 +59,10 @@ pub struct Estimate {
     pub cpu_time_s: f64,
     /// Grid points of a generated turbulence field, 0 without (-).
     pub grid_points: usize,
-    /// Integrator steps of all the cases together (-).
+    /// Integrator steps of all the cases together (-); below `cases × steps_per_case` where
+    /// the cases differ in length (a DLC table's sweeps), `steps_per_case` and `case_s` being
+    /// the longest case's.
     pub total_steps: u64,
-    /// Whether the cases differ in length (a DLC table's sweeps): `steps_per_case` and
-    /// `case_s` are then the longest case's.
-    pub mixed_lengths: bool,
 }
 
 /// Free space where a run writes (B); `None` where it cannot be read.
@@ -218,7 +217,6 @@ pub fn estimate(
             / (speed * CPU_INSTANCE_STEPS_PER_THREAD_S * threads.max(1) as f64),
         grid_points,
         total_steps: n.saturating_mul(steps),
-        mixed_lengths: false,
     }
 }
 
@@ -261,11 +259,8 @@ impl Estimate {
             cpu_time_s: 0.0,
             grid_points: 0,
             total_steps: 0,
-            mixed_lengths: false,
         };
         for p in parts {
-            e.mixed_lengths |= p.mixed_lengths
-                || (e.cases > 0 && p.cases > 0 && p.steps_per_case != e.steps_per_case);
             e.cases += p.cases;
             e.cases_done += p.cases_done;
             e.steps_per_case = e.steps_per_case.max(p.steps_per_case);
@@ -284,7 +279,8 @@ impl Estimate {
     /// The figures, one line each, as `gale run` prints them.
     pub fn lines(&self, free: &FreeSpace) -> Vec<String> {
         let free_of = |f: Option<u64>| f.map_or("unknown".into(), |b| human_bytes(b) + " free");
-        let cases = if self.mixed_lengths {
+        let mixed = self.total_steps != (self.cases as u64).saturating_mul(self.steps_per_case);
+        let cases = if mixed {
             format!(
                 "{} cases ({} done), {} steps in all, the longest {} steps of {} s simulated",
                 self.cases, self.cases_done, self.total_steps, self.steps_per_case, self.case_s

@@ -399,30 +399,12 @@ pub fn spin_inertia(p: &Params, y: &[f32; N_STATE], pitch: f32) -> [f32; 2] {
 }
 
 /// Evaluates the equations of motion at state `y` with the held pitch (rad) and generator
-/// torque (N·m on the high-speed shaft); the aerodynamic element states advance as `stage`
-/// says (see `aero::rotor_loads`): [`forces`], the mass matrix solved, then [`finish`].
+/// torque (N·m on the high-speed shaft): [`forces`], the mass matrix solved, then [`finish`].
+/// The rotor's aerodynamic loads are evaluated anew, the element states advancing as `stage`
+/// says (see `aero::rotor_loads`), or, with `held`, taken from an earlier evaluation and the
+/// element states left as they are (`[aero] once_per_step`).
 #[allow(clippy::too_many_arguments)]
 pub fn evaluate(
-    m: &Buffers,
-    wind_speed: f32,
-    wind: &[f32],
-    aero: &mut [f32],
-    y: &[f32; N_STATE],
-    pitch: f32,
-    gen_tq: f32,
-    x_t: f32,
-    stage: u32,
-) -> Evaluation {
-    evaluate_held(
-        m, wind_speed, wind, aero, y, pitch, gen_tq, x_t, stage, None,
-    )
-}
-
-/// [`evaluate`] with the rotor's aerodynamic loads `held` from an earlier evaluation instead of
-/// evaluated anew (`None`: evaluated, as [`evaluate`] does); the element states are then left
-/// as they are.
-#[allow(clippy::too_many_arguments)]
-pub fn evaluate_held(
     m: &Buffers,
     wind_speed: f32,
     wind: &[f32],
@@ -435,7 +417,7 @@ pub fn evaluate_held(
     held: Option<&RotorLoads>,
 ) -> Evaluation {
     let p = m.p;
-    let fo = forces_held(
+    let fo = forces(
         m, wind_speed, wind, aero, y, pitch, gen_tq, x_t, stage, held,
     );
     let nt = p.n_tower_modes as usize;
@@ -453,28 +435,9 @@ pub fn evaluate_held(
 }
 
 /// The generalized forces at state `y` with the held pitch (rad) and generator torque (N·m
-/// on the high-speed shaft): the first half of [`evaluate`]. The aerodynamic element states
-/// advance as `stage` says (see `aero::rotor_loads`).
+/// on the high-speed shaft): the first half of [`evaluate`], with its `stage` and `held`.
 #[allow(clippy::too_many_arguments)]
 pub fn forces(
-    m: &Buffers,
-    wind_speed: f32,
-    wind: &[f32],
-    aero: &mut [f32],
-    y: &[f32; N_STATE],
-    pitch: f32,
-    gen_tq: f32,
-    x_t: f32,
-    stage: u32,
-) -> Forces {
-    forces_held(
-        m, wind_speed, wind, aero, y, pitch, gen_tq, x_t, stage, None,
-    )
-}
-
-/// [`forces`] with the rotor's aerodynamic loads `held` (see [`evaluate_held`]).
-#[allow(clippy::too_many_arguments)]
-pub fn forces_held(
     m: &Buffers,
     wind_speed: f32,
     wind: &[f32],

@@ -16,8 +16,8 @@ use super::aero::dot;
 use super::aero::{Buffers, RotorLoads, STAGE_EULER};
 use super::controller::supervised_update;
 use super::dynamics::{
-    Evaluation, N_STATE, blade_root_moments, evaluate, evaluate_held, pack, shaft_axis,
-    shaft_thrust, tip_deflection, tower_base_moments, unpack, yaw_bearing_moments,
+    Evaluation, N_STATE, blade_root_moments, evaluate, pack, shaft_axis, shaft_thrust,
+    tip_deflection, tower_base_moments, unpack, yaw_bearing_moments,
 };
 use super::types::{
     AERO_ONCE_PER_STEP, CTRL_BASELINE, CaseInput, Dispatch, InstanceState, MAX_BLADES, N_CHANNELS,
@@ -223,24 +223,25 @@ pub fn rk4_step(
         if p.wind_mode == 1 {
             xt = field_time(p, d, step, frac);
         }
-        let ev = if once {
-            // The rotor once, at the step's start; its loads held over the other stages.
-            let st = if stage == 0 { STAGE_EULER } else { stage };
-            evaluate_held(
-                m,
-                w,
-                wind,
-                aero,
-                &ys,
-                s.pitch,
-                s.gen_tq,
-                xt,
-                st,
-                held.as_ref(),
-            )
+        // Once per step: the rotor at the step's start (its element states over the whole
+        // step), its loads held over the other stages.
+        let st = if once && stage == 0 {
+            STAGE_EULER
         } else {
-            evaluate(m, w, wind, aero, &ys, s.pitch, s.gen_tq, xt, stage)
+            stage
         };
+        let ev = evaluate(
+            m,
+            w,
+            wind,
+            aero,
+            &ys,
+            s.pitch,
+            s.gen_tq,
+            xt,
+            st,
+            held.as_ref(),
+        );
         if once && stage == 0 {
             held = Some(ev.loads);
         }

@@ -127,7 +127,7 @@ fn jacobian(m: &ModelData, p: &Params, map: &StateMap, psi: f32, omega: f32) -> 
                 y[c] += sgn * h as f32;
             }
             let mut aero = aero0.clone();
-            d[out] = evaluate(&b, 0.0, &[], &mut aero, &y, 0.0, 0.0, 0.0, STAGE_READ).dy;
+            d[out] = evaluate(&b, 0.0, &[], &mut aero, &y, 0.0, 0.0, 0.0, STAGE_READ, None).dy;
         }
         for r in 0..n {
             let i = map.rows[r];

@@ -305,7 +305,9 @@ impl FemTower {
         stage: u32,
     ) -> (Evaluation, DVector<f64>) {
         let p = m.p;
-        let fo = forces(m, wind_speed, wind, aero, y, pitch, gen_tq, x_t, stage);
+        let fo = forces(
+            m, wind_speed, wind, aero, y, pitch, gen_tq, x_t, stage, None,
+        );
         let nd = self.n_dof;
         let nbd = blade_dof(p);
         let total = self.n + nd - MAX_TOWER_MODES;
