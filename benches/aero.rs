@@ -6,7 +6,7 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use gale::kernel::aero::{RotorInput, rotor_loads};
-use gale::kernel::bem::{ElementInflow, solve_element};
+use gale::kernel::bem::{BemRotor, ElementInflow, solve_element};
 use gale::kernel::types::AERO_ALL;
 use gale::model::{
     AeroSettings, InitialOverride, Shear, StepSettings, build, initial_aero, initial_state,
@@ -74,10 +74,7 @@ fn bench(c: &mut Criterion) {
             black_box(solve_element(
                 &el,
                 &off.polars,
-                1.5,
-                p.r_tip,
-                p.r_hub,
-                p.rho,
+                &BemRotor::of(&p),
                 black_box(&ElementInflow {
                     vx: 11.0,
                     vy: 40.0,

@@ -5,7 +5,7 @@
 //! come from.
 
 use gale::kernel::aero::{RotorInput, STAGE_READ, rotor_loads, state_index, tower_drag};
-use gale::kernel::bem::{ElementInflow, polar_row, solve_element};
+use gale::kernel::bem::{BemRotor, ElementInflow, polar_row, solve_element};
 use gale::kernel::step::step_instance;
 use gale::kernel::tower::{tower_shadow, wake_deficit};
 use gale::kernel::types::{
@@ -230,10 +230,7 @@ fn shear_gives_the_quasi_steady_once_per_revolution_root_moment() {
             let sol = solve_element(
                 el,
                 &m.polars,
-                1.5,
-                p.r_tip,
-                p.r_hub,
-                p.rho,
+                &BemRotor::of(p),
                 &ElementInflow {
                     vx: vz as f32,
                     vy: omega * el.r,
@@ -342,10 +339,7 @@ fn dynamic_wake_follows_the_filters_after_a_pitch_step() {
             let sol = solve_element(
                 el,
                 &m.polars,
-                1.5,
-                p.r_tip,
-                p.r_hub,
-                p.rho,
+                &BemRotor::of(&p),
                 &ElementInflow {
                     vx: v * cb,
                     vy: s.omega * el.r * cb,

@@ -25,19 +25,28 @@
 //!    model. The bounds below are per group of nodes, each above the largest found.
 //! 2. The element's BEM solution from AeroDyn's undisturbed inflow at the node (`Vx`, `Vy`):
 //!    inflow angle and axial and tangential induction. AeroDyn averages over the revolution
-//!    with shaft tilt and its skew correction on, gale solves the mean inflow once. Nodes
-//!    6–18 agree within 0.062° in φ, 0.0056 in a and 0.0016 in a'; node 5 within 0.11°,
-//!    0.011 and 0.017 (gale's a' there is 0.071 against AeroDyn's 0.086–0.091 at the five
-//!    faster points: not yet explained).
-//! 3. The rotor: power and aerodynamic thrust of `aero::rotor_coefficients` at the same
-//!    tip-speed ratio and pitch, within 1 % of AeroDyn in power and 1.5 % in thrust below
-//!    rated and 2.5 % above (at 16 m/s and 11.9° the thrust is a small difference of large
-//!    opposite element loads), for both UA settings.
+//!    with shaft tilt and its skew correction on, gale solves the mean inflow once. The r-test
+//!    deck has no drag in the induction (`AIDrag`, `TIDrag` False), and neither has the
+//!    built-in turbine (`[rotor] axial_induction_drag`, `tangential_induction_drag`); with the
+//!    drag in, gale's a' was 6–10 % low on every node (node 5: 0.071 against 0.086–0.091).
+//!    Nodes 6–18 agree within 0.066° in φ, 0.0056 in a and 0.0002 in a'; node 5 within 0.12°,
+//!    0.0026 and 0.0005.
+//! 3. The end nodes (1 on the hub radius, 19 on the tip), where AeroDyn's loss factor is zero:
+//!    AeroDyn gives them a = 1, a' = 0 and φ = 0 and the loads of α = −θ at the in-plane speed
+//!    (its node output: `AxInd` 1, `TnInd` 0, `Phi` 0, with `Fn`, `Ft` nonzero), and so does gale
+//!    (`EndNodeLoads::Aerodyn`); the out-of-plane force Fn cos θ − Ft sin θ is compared.
+//! 4. The rotor: power and aerodynamic thrust of `aero::rotor_coefficients` at the same
+//!    tip-speed ratio and pitch, for both UA settings. AeroDyn integrates its node loads by the
+//!    trapezoidal rule, the tip node's load included: at 16 m/s and 11.9° that node's lift is
+//!    negative (α = −12°) and takes 2.6 % off the thrust; at 0° pitch it adds about 1 %. Without
+//!    the end nodes gale's thrust was −1.3 … +2.6 % from AeroDyn's; with them it is within
+//!    0.24 %, and the power within 0.62 % (gale lower at every point). Bounds: 1 % in power,
+//!    0.5 % in thrust.
 
 mod common;
 
 use gale::aero::rotor_coefficients;
-use gale::kernel::bem::{ElementInflow, polar_row, solve_element};
+use gale::kernel::bem::{BemRotor, ElementInflow, polar_row, solve_element};
 use gale::kernel::types::{AERO_UA_EQUILIBRIUM, NO_HINT};
 use gale::kernel::unsteady::ua_equilibrium;
 use gale::model::{ModelData, StepSettings, build};
@@ -64,11 +73,11 @@ fn model(ua: bool) -> ModelData {
     build(&Turbine::nrel5mw(), &s).unwrap()
 }
 
-/// gale's element at AeroDyn's blade node `node` (1-based): gale drops the root and tip nodes
-/// of the 19-node blade file, whose integration weights carry no load.
+/// gale's element at AeroDyn's blade node `node` (1-based): one element per node of the
+/// 19-node blade file, the root and tip nodes included (`EndNodeLoads::Aerodyn`).
 fn element(m: &ModelData, node: usize) -> gale::kernel::types::Element {
-    assert_eq!(m.elements.len(), 17);
-    m.elements[node - 2]
+    assert_eq!(m.elements.len(), 19);
+    m.elements[node - 1]
 }
 
 /// Pitch (deg) of operating point `case` (1-based) from the rotor table.
@@ -141,7 +150,7 @@ fn element_inflow_and_induction_match_aerodyn() {
     let mut failures = Vec::new();
     for r in &rows {
         let node = col(&h, r, "node") as usize;
-        if !(5..=18).contains(&node) {
+        if !(5..=19).contains(&node) && node != 1 {
             continue;
         }
         let el = element(&m, node);
@@ -152,15 +161,7 @@ fn element_inflow_and_induction_match_aerodyn() {
             theta,
             hint: NO_HINT,
         };
-        let sol = solve_element(
-            &el,
-            &m.polars,
-            0.5 * p.n_blades as f32,
-            p.r_tip,
-            p.r_hub,
-            p.rho,
-            &inflow,
-        );
+        let sol = solve_element(&el, &m.polars, &BemRotor::of(p), &inflow);
         let phi = (sol.phi as f64).to_degrees();
         let (ref_phi, ref_a, ref_ap) =
             (col(&h, r, "Phi"), col(&h, r, "AxInd"), col(&h, r, "TnInd"));
@@ -172,10 +173,30 @@ fn element_inflow_and_induction_match_aerodyn() {
             a - ref_a,
             ap - ref_ap
         );
+        if node == 1 || node == 19 {
+            // AeroDyn's out-of-plane force from its chord-normal and chord-tangential ones.
+            let th = (col(&h, r, "Phi") - col(&h, r, "Alpha")).to_radians();
+            let ref_fx = col(&h, r, "Fn") * th.cos() - col(&h, r, "Ft") * th.sin();
+            let fx = sol.f_n as f64;
+            eprintln!(
+                "case {} end node {node:2}: a {a} a' {ap} phi {phi}, Fx {fx:.2} vs {ref_fx:.2} N/m",
+                col(&h, r, "case")
+            );
+            if (ref_a, ref_ap, ref_phi) != (1.0, 0.0, 0.0)
+                || (a, ap, phi) != (1.0, 0.0, 0.0)
+                || (fx - ref_fx).abs() > 0.002 * ref_fx.abs().max(100.0)
+            {
+                failures.push(format!(
+                    "case {} end node {node}: a {a} vs {ref_a}, a' {ap} vs {ref_ap}, phi {phi} vs {ref_phi}, Fx {fx} vs {ref_fx}",
+                    col(&h, r, "case")
+                ));
+            }
+            continue;
+        }
         let (tol_phi, tol_a, tol_ap) = if node == 5 {
-            (0.15, 0.015, 0.02)
+            (0.15, 0.005, 0.002)
         } else {
-            (0.1, 0.008, 0.003)
+            (0.1, 0.008, 0.001)
         };
         if (phi - ref_phi).abs() > tol_phi
             || (a - ref_a).abs() > tol_a
@@ -219,8 +240,7 @@ fn check_rotor(ua: bool) -> Vec<String> {
             100.0 * dp,
             100.0 * dt
         );
-        let tol_t = if pitch > 5.0 { 0.025 } else { 0.015 };
-        if dp.abs() > 0.01 || dt.abs() > tol_t {
+        if dp.abs() > 0.01 || dt.abs() > 0.005 {
             failures.push(format!(
                 "{wind} m/s: power {power} vs {ref_p} kW, thrust {thrust} vs {ref_t} kN"
             ));

@@ -15,7 +15,7 @@
 
 mod common;
 
-use gale::kernel::bem::{ElementInflow, PHI_EPS, residual, solve_element};
+use gale::kernel::bem::{BemRotor, ElementInflow, PHI_EPS, is_end_node, residual, solve_element};
 
 use std::f32::consts::PI;
 
@@ -36,7 +36,7 @@ fn bisection(f: impl Fn(f32) -> f32, mut lo: f32, mut hi: f32) -> f32 {
 fn converges_over_the_whole_operating_envelope() {
     let m = common::nrel5mw_model();
     let p = m.params;
-    let half_b = 0.5 * p.n_blades as f32;
+    let rotor = BemRotor::of(&p);
     let mut worst = (0.0f32, String::new());
     let mut count = 0;
     let mut multi = 0;
@@ -46,13 +46,25 @@ fn converges_over_the_whole_operating_envelope() {
             for rpm in [3.0f32, 6.9, 9.0, 12.1, 15.0] {
                 let omega = rpm * PI / 30.0;
                 for el in &m.elements {
+                    if is_end_node(el.r, p.r_tip, p.r_hub) {
+                        // No solve: AeroDyn's values where the loss factor is zero.
+                        let inflow = ElementInflow {
+                            vx: wind,
+                            vy: omega * el.r,
+                            theta: el.twist,
+                            hint: f32::NAN,
+                        };
+                        let sol = solve_element(el, &m.polars, &rotor, &inflow);
+                        assert_eq!((sol.phi, sol.ind.a, sol.ind.ap), (0.0, 1.0, 0.0));
+                        continue;
+                    }
                     let inflow = ElementInflow {
                         vx: wind,
                         vy: omega * el.r,
                         theta: el.twist + (pitch_deg as f32).to_radians(),
                         hint: f32::NAN,
                     };
-                    let f = |phi| residual(el, &m.polars, half_b, p.r_tip, p.r_hub, &inflow, phi);
+                    let f = |phi| residual(el, &m.polars, &rotor, &inflow, phi);
                     let brackets = [
                         (PHI_EPS, 0.5 * PI - PHI_EPS),
                         (-0.25 * PI, -PHI_EPS),
@@ -93,8 +105,7 @@ fn converges_over_the_whole_operating_envelope() {
                             hint: reference + offset,
                             ..inflow
                         };
-                        let sol =
-                            solve_element(el, &m.polars, half_b, p.r_tip, p.r_hub, p.rho, &inflow);
+                        let sol = solve_element(el, &m.polars, &rotor, &inflow);
                         let err = (sol.phi - reference).abs();
                         count += 1;
                         if err > worst.0 || err.is_nan() {

@@ -9,8 +9,8 @@
 //! solved at once, never a result.
 
 use gale::kernel::bem::{
-    ElementInflow, ElementLanes, ElementSolution, LANES, solve_batch, solve_batch_portable,
-    solve_element,
+    BemRotor, ElementInflow, ElementLanes, ElementSolution, LANES, solve_batch,
+    solve_batch_portable, solve_element,
 };
 
 fn bits(s: &ElementSolution) -> [u32; 7] {
@@ -33,7 +33,7 @@ fn batched_solve_gives_the_scalar_bits_in_every_lane() {
     )
     .expect("model");
     let p = &m.params;
-    let half_b = 0.5 * p.n_blades as f32;
+    let rotor = BemRotor::of(p);
     let n = m.elements.len();
     // A fixed linear congruential sequence: reproducible inputs without a dependency.
     let mut state = 0x2545_f491u32;
@@ -66,7 +66,7 @@ fn batched_solve_gives_the_scalar_bits_in_every_lane() {
             // and a hint far off (its bracket fails and the lane starts cold).
             let pick_hint = next();
             if pick_hint > 0.25 {
-                let cold = solve_element(&el, &m.polars, half_b, p.r_tip, p.r_hub, p.rho, &inflow);
+                let cold = solve_element(&el, &m.polars, &rotor, &inflow);
                 inflow.hint = if pick_hint > 0.75 {
                     -0.7 + 3.8 * next()
                 } else {
@@ -77,10 +77,10 @@ fn batched_solve_gives_the_scalar_bits_in_every_lane() {
             inputs.push((el, inflow));
         }
         let ix = &m.polar_index;
-        let fast = solve_batch(&m.polars, ix, half_b, p.r_tip, p.r_hub, p.rho, &lanes);
-        let portable = solve_batch_portable(&m.polars, ix, half_b, p.r_tip, p.r_hub, p.rho, &lanes);
+        let fast = solve_batch(&m.polars, ix, &rotor, &lanes);
+        let portable = solve_batch_portable(&m.polars, ix, &rotor, &lanes);
         for (l, (el, inflow)) in inputs.iter().enumerate() {
-            let one = solve_element(el, &m.polars, half_b, p.r_tip, p.r_hub, p.rho, inflow);
+            let one = solve_element(el, &m.polars, &rotor, inflow);
             assert_eq!(bits(&fast[l]), bits(&one), "lane {l}: {inflow:?}");
             assert_eq!(bits(&portable[l]), bits(&one), "lane {l}: {inflow:?}");
             cases += 1;

@@ -130,9 +130,44 @@ dynamic_wake = true
 dynamic_stall = true
 "#;
 
+/// The steady ensemble's turbine: the built-in NREL 5-MW with `[rotor] end_node_loads =
+/// "zero"`. With AeroDyn's end-node loads (the default) the 18 m/s case's trajectory takes the
+/// node at 56 m across the Beddoes–Leishman equilibrium's jump at the NACA 64's static
+/// zero-lift angle (−3.82°, where the model's line, from the file's α0 = −4.43°, gives way to
+/// the static polar: C_l 0.063 to 0.004), the twins cross it in different RK4 stages, and the
+/// run differs by 4.3e-4 of YawBrMyp's scale from 9.55 s on (1.4e-5 without the end nodes).
+/// That jump is a defect of the equilibrium, recorded in docs/validation.md; the end nodes'
+/// twins are compared in the other ensembles here (turbulent, many, start-up, shutdown,
+/// idling), which run the default turbine.
+fn steady_spec() -> String {
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("ensembles/turbines/nrel5mw");
+    let dir = std::env::temp_dir().join(format!("gale-parity-5mw-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("airfoils")).unwrap();
+    for entry in std::fs::read_dir(&src)
+        .unwrap()
+        .chain(std::fs::read_dir(src.join("airfoils")).unwrap())
+    {
+        let path = entry.unwrap().path();
+        if path.is_file() {
+            let rel = path.strip_prefix(&src).unwrap();
+            std::fs::copy(&path, dir.join(rel)).unwrap();
+        }
+    }
+    let toml = dir.join("turbine.toml");
+    let text = std::fs::read_to_string(&toml).unwrap();
+    assert!(text.contains("end_node_loads = \"aerodyn\""));
+    std::fs::write(
+        &toml,
+        text.replace("end_node_loads = \"aerodyn\"", "end_node_loads = \"zero\""),
+    )
+    .unwrap();
+    format!("turbine = \"{}\"\n{SPEC}", toml.display())
+}
+
 #[test]
 fn gpu_matches_cpu_on_every_channel() {
-    compare(SPEC, "steady", true);
+    compare(&steady_spec(), "steady", true);
 }
 
 /// More instances than one workgroup of 64 holds (132: three workgroups, the last part

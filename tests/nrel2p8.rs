@@ -40,7 +40,9 @@ const CCBLADE: [(f64, f64, f64, f64); 12] = [
 fn cp_ct_match_the_ccblade_table() {
     let mut s = gale::model::StepSettings::default();
     s.aero.flags &= !gale::kernel::types::AERO_UA_EQUILIBRIUM;
-    let m = gale::model::build(&Turbine::nrel2p8(), &s).unwrap();
+    let mut t = Turbine::nrel2p8();
+    t.rotor.end_node_loads = gale::turbine::EndNodeLoads::Zero;
+    let m = gale::model::build(&t, &s).unwrap();
     let mut worst = (0.0f64, 0.0f64);
     for (tsr, pitch, cp, ct) in CCBLADE {
         let c = rotor_coefficients(&m, tsr, pitch.to_radians(), 10.68);

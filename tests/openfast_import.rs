@@ -49,6 +49,20 @@ fn rotor_and_aerodynamics_match_the_builtin() {
     ] {
         assert_eq!(x, y, "{what}");
     }
+    // The BEM's switches: the deck's AIDrag and TIDrag (False), AeroDyn's end-node loads.
+    assert!(!ra.axial_induction_drag && !ra.tangential_induction_drag);
+    assert_eq!(
+        (
+            ra.axial_induction_drag,
+            ra.tangential_induction_drag,
+            ra.end_node_loads
+        ),
+        (
+            rb.axial_induction_drag,
+            rb.tangential_induction_drag,
+            rb.end_node_loads
+        )
+    );
     assert!(
         close(ra.hub_height_m, rb.hub_height_m, 1e-7),
         "{}",

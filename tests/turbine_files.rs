@@ -28,13 +28,18 @@ fn files_on_disk_equal_the_built_in_turbine() {
     let dir = copy_nrel5mw("same");
     let t = Turbine::load(dir.join("turbine.toml").to_str().unwrap()).expect("loads");
     assert_eq!(t, Turbine::nrel5mw());
-    // 19 AeroDyn nodes; the root and tip nodes carry no load, leaving 17 integration nodes.
-    // Their trapezoidal weights plus the root's and tip's half segments cover the 61.5 m blade.
-    assert_eq!(t.elements.len(), 17);
-    let inner: f64 = t.elements.iter().map(|e| e.dspan).sum();
-    let first = t.elements[0].span;
-    let last = t.elements[16].span;
-    let length = inner + 0.5 * first + 0.5 * (61.5 - last);
+    // 19 AeroDyn nodes, the root's and the tip's included (AeroDyn's end-node loads): their
+    // trapezoidal weights cover the 61.5 m blade; without the end nodes (CCBlade's zero end
+    // loads) the other 17 keep theirs.
+    assert_eq!(t.elements.len(), 19);
+    let length: f64 = t.elements.iter().map(|e| e.dspan).sum();
+    assert_eq!(t.aero_elements().len(), 19);
+    let mut zero = t.clone();
+    zero.rotor.end_node_loads = gale::turbine::EndNodeLoads::Zero;
+    let inner = zero.aero_elements();
+    assert_eq!(inner.len(), 17);
+    assert_eq!(inner[0], t.elements[1]);
+    assert_eq!(inner[16], t.elements[17]);
     assert!((length - 61.5).abs() < 1e-9, "{length}");
 }
 

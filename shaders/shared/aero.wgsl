@@ -140,6 +140,7 @@ fn stage_update(p: Params, inst: u32, j: u32, stage: u32, dt: f32, k: array<f32,
 // What a rotor evaluation shares across its elements.
 struct RotorSetup {
     half_b: f32,
+    bem: BemRotor,
     cb: f32,
     ex: vec3<f32>,
     hub: vec3<f32>,
@@ -177,6 +178,7 @@ fn rotor_setup(p: Params, inp: RotorInput) -> RotorSetup {
     }
     return RotorSetup(
         0.5 * f32(p.n_blades),
+        bem_rotor(p),
         cos(p.precone),
         vec3<f32>(ct, 0.0, -st),
         vec3<f32>(-p.overhang * ct + inp.hub_disp.x, inp.hub_disp.y, p.hub_height + inp.hub_disp.z),
@@ -257,10 +259,13 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
         hint = aero[hint_index(p, inst, j)];
     }
     let inflow = ElementInflow(vx, vy, theta, hint);
-    let sol = solve_element(el, half_b, p.r_tip, p.r_hub, p.rho, inflow);
+    let sol = solve_element(el, su.bem, inflow);
     let rr = el.r / p.r_tip;
     var a = sol.ind.a;
-    if (p.aero_flags & AERO_SKEW) != 0u {
+    // An end node keeps a = 1 and its quasi-steady induction (kernel::aero): no skew, no
+    // dynamic wake, so its axial inflow is 0.
+    let end = is_end_node(el.r, p.r_tip, p.r_hub);
+    if (p.aero_flags & AERO_SKEW) != 0u && !end {
         a *= skew_factor(p, sol.ind.a, w, ex, d, rr);
     }
     let wqs = vec2<f32>(a * vx, sol.ind.ap * vy);
@@ -271,7 +276,7 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
         }
     }
     var ind = wqs;
-    if dw && stage != STAGE_INIT {
+    if dw && stage != STAGE_INIT && !end {
         ind = vec2<f32>(y[2], y[3]);
     }
     let u = vx - ind.x;

@@ -103,17 +103,43 @@ struct ElementInflow {
     hint: f32,
 }
 
-fn induction(el: Element, half_b: f32, r_tip: f32, r_hub: f32, inflow: ElementInflow, phi: f32) -> Induction {
+// The rotor's constants of an element solve. Rust twin: kernel::bem::BemRotor.
+struct BemRotor {
+    half_b: f32,
+    r_tip: f32,
+    r_hub: f32,
+    rho: f32,
+    axial_drag: f32,
+    tangential_drag: f32,
+}
+
+// kernel::bem::BemRotor::of.
+fn bem_rotor(p: Params) -> BemRotor {
+    var axial = 1.0;
+    if (p.aero_flags & AERO_NO_AXIAL_DRAG) != 0u {
+        axial = 0.0;
+    }
+    var tangential = 1.0;
+    if (p.aero_flags & AERO_NO_TANGENTIAL_DRAG) != 0u {
+        tangential = 0.0;
+    }
+    return BemRotor(0.5 * f32(p.n_blades), p.r_tip, p.r_hub, p.rho, axial, tangential);
+}
+
+fn induction(el: Element, rotor: BemRotor, inflow: ElementInflow, phi: f32) -> Induction {
     let sc = sincos_k(phi);
     let sphi = sc.x;
     let cphi = sc.y;
     let c = polar_lookup(el.polar_start, el.polar_len, phi - inflow.theta);
     let cn = c.cl * cphi + c.cd * sphi;
     let ct = c.cl * sphi - c.cd * cphi;
+    // The induction's coefficients, with or without the drag (kernel::bem::induction_v).
+    let cn_i = c.cl * cphi + rotor.axial_drag * c.cd * sphi;
+    let ct_i = c.cl * sphi - rotor.tangential_drag * c.cd * cphi;
     let sphi_abs = max(abs(sphi), PHI_EPS);
-    let f = prandtl(half_b, el.r, r_tip, r_hub, sphi_abs);
-    let k = el.sigma_p * cn / (4.0 * f * sphi * sphi);
-    let kp = el.sigma_p * ct / (4.0 * f * sphi * cphi);
+    let f = prandtl(rotor.half_b, el.r, rotor.r_tip, rotor.r_hub, sphi_abs);
+    let k = el.sigma_p * cn_i / (4.0 * f * sphi * sphi);
+    let kp = el.sigma_p * ct_i / (4.0 * f * sphi * cphi);
     var a = 0.0;
     if phi > 0.0 {
         if k <= 2.0 / 3.0 {
@@ -147,7 +173,23 @@ struct ElementSolution {
     f_t: f32,
 }
 
-fn solve_element(el: Element, half_b: f32, r_tip: f32, r_hub: f32, rho: f32, inflow: ElementInflow) -> ElementSolution {
+// Rust twin: kernel::bem::END_NODE_M
+const END_NODE_M: f32 = 2e-4;
+
+// A node on the tip or hub radius, where Prandtl's loss factor is zero: kernel::bem::is_end_node.
+fn is_end_node(r: f32, r_tip: f32, r_hub: f32) -> bool {
+    return r >= r_tip - END_NODE_M || r <= r_hub + END_NODE_M;
+}
+
+fn solve_element(el: Element, rotor: BemRotor, inflow: ElementInflow) -> ElementSolution {
+    let rho = rotor.rho;
+    // An end node takes no solve: inflow angle 0, a = 1, a' = 0, the coefficients at
+    // alpha = -theta (AeroDyn 15's values where the loss factor is zero; kernel::bem).
+    if is_end_node(el.r, rotor.r_tip, rotor.r_hub) {
+        let c = polar_lookup(el.polar_start, el.polar_len, -inflow.theta);
+        let q0 = 0.5 * rho * (inflow.vy * inflow.vy) * el.chord;
+        return ElementSolution(0.0, Induction(0.0, 1.0, 0.0, c.cl, -c.cd), q0 * c.cl, q0 * -c.cd);
+    }
     let cold_lo = PHI_EPS;
     let cold_hi = 0.5 * PI - PHI_EPS;
     // Warm start from a hint in (0, pi/2): see kernel::bem::solve_lanes.
@@ -160,34 +202,34 @@ fn solve_element(el: Element, half_b: f32, r_tip: f32, r_hub: f32, rho: f32, inf
     if hinted {
         // The hint, then a step towards the root as the residual's sign there says.
         hi = h;
-        fhi = induction(el, half_b, r_tip, r_hub, inflow, hi);
+        fhi = induction(el, rotor, inflow, hi);
         if fhi.residual < 0.0 {
             lo = min(h + BEM_WARM_RAD, cold_hi);
         } else {
             lo = max(h - BEM_WARM_RAD, cold_lo);
         }
-        flo = induction(el, half_b, r_tip, r_hub, inflow, lo);
+        flo = induction(el, rotor, inflow, lo);
     } else {
-        flo = induction(el, half_b, r_tip, r_hub, inflow, lo);
-        fhi = induction(el, half_b, r_tip, r_hub, inflow, hi);
+        flo = induction(el, rotor, inflow, lo);
+        fhi = induction(el, rotor, inflow, hi);
     }
     let warm = hinted && flo.residual * fhi.residual <= 0.0;
     if hinted && !warm {
         lo = cold_lo;
         hi = cold_hi;
-        flo = induction(el, half_b, r_tip, r_hub, inflow, lo);
-        fhi = induction(el, half_b, r_tip, r_hub, inflow, hi);
+        flo = induction(el, rotor, inflow, lo);
+        fhi = induction(el, rotor, inflow, hi);
     }
     if flo.residual * fhi.residual > 0.0 {
         lo = -0.25 * PI;
         hi = -PHI_EPS;
-        flo = induction(el, half_b, r_tip, r_hub, inflow, lo);
-        fhi = induction(el, half_b, r_tip, r_hub, inflow, hi);
+        flo = induction(el, rotor, inflow, lo);
+        fhi = induction(el, rotor, inflow, hi);
         if flo.residual * fhi.residual > 0.0 {
             lo = 0.5 * PI + PHI_EPS;
             hi = PI - PHI_EPS;
-            flo = induction(el, half_b, r_tip, r_hub, inflow, lo);
-            fhi = induction(el, half_b, r_tip, r_hub, inflow, hi);
+            flo = induction(el, rotor, inflow, lo);
+            fhi = induction(el, rotor, inflow, hi);
         }
     }
     var rlo = flo.residual;
@@ -198,7 +240,7 @@ fn solve_element(el: Element, half_b: f32, r_tip: f32, r_hub: f32, rho: f32, inf
         if !bisect && den != 0.0 {
             x = hi - fhi.residual * (hi - lo) / den;
         }
-        let fx = induction(el, half_b, r_tip, r_hub, inflow, x);
+        let fx = induction(el, rotor, inflow, x);
         if fx.residual * fhi.residual < 0.0 {
             lo = hi;
             rlo = fhi.residual;

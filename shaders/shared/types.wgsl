@@ -26,6 +26,8 @@ const AERO_DYNAMIC_WAKE: u32 = 8u;
 const AERO_DYNAMIC_STALL: u32 = 16u;
 const AERO_NONE: u32 = 32u;
 const AERO_UA_EQUILIBRIUM: u32 = 64u;
+const AERO_NO_AXIAL_DRAG: u32 = 256u;
+const AERO_NO_TANGENTIAL_DRAG: u32 = 512u;
 
 const SHEAR_NONE: u32 = 0u;
 const SHEAR_POWER: u32 = 1u;

@@ -4,7 +4,7 @@
 pub mod stall;
 
 use crate::kernel::aero::{RotorInput, STAGE_READ, rotor_loads};
-use crate::kernel::types::{AERO_UA_EQUILIBRIUM, SHEAR_NONE};
+use crate::kernel::types::{AERO_INDUCTION_DRAG, AERO_UA_EQUILIBRIUM, SHEAR_NONE};
 use crate::model::ModelData;
 
 /// Steady rotor coefficients at one operating point.
@@ -36,7 +36,7 @@ pub fn rotor_coefficients(m: &ModelData, tsr: f64, pitch: f64, wind: f64) -> Rot
         shear_law: SHEAR_NONE,
         flow_h: 0.0,
         flow_v: 0.0,
-        aero_flags: m.params.aero_flags & AERO_UA_EQUILIBRIUM,
+        aero_flags: m.params.aero_flags & (AERO_UA_EQUILIBRIUM | AERO_INDUCTION_DRAG),
         aero_stride: 0,
         ..m.params
     };

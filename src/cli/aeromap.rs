@@ -43,6 +43,10 @@ pub struct Args {
     /// airfoils that have its coefficients (as CCBlade, and ROSCO's tables, compute them).
     #[arg(long)]
     pub static_polars: bool,
+    /// Zero load at the blade's root and tip (as CCBlade, and ROSCO's tables, integrate),
+    /// instead of the turbine's `[rotor] end_node_loads` (AeroDyn's end-node loads by default).
+    #[arg(long)]
+    pub zero_end_loads: bool,
 }
 
 /// A ROSCO rotor-performance table: pitch (deg) and TSR vectors, Cp and Ct matrices (rows by
@@ -186,7 +190,10 @@ pub fn run(args: &Args) -> Result<()> {
         args.wind > 0.0 && args.wind.is_finite(),
         "--wind: expected a positive speed (m/s)"
     );
-    let turbine = Turbine::load(&args.turbine)?;
+    let mut turbine = Turbine::load(&args.turbine)?;
+    if args.zero_end_loads {
+        turbine.rotor.end_node_loads = gale::turbine::EndNodeLoads::Zero;
+    }
     let mut settings = StepSettings::default();
     if args.static_polars {
         settings.aero.flags &= !AERO_UA_EQUILIBRIUM;

@@ -21,7 +21,10 @@
     clippy::needless_range_loop,
     reason = "index loops kept comparable to the shader"
 )]
-use super::bem::{ElementInflow, ElementLanes, ElementSolution, LANES, polar_rows_v, solve_batch};
+use super::bem::{
+    BemRotor, ElementInflow, ElementLanes, ElementSolution, LANES, is_end_node, polar_rows_v,
+    solve_batch,
+};
 use super::inflow::field_wind;
 use super::lanes::V;
 use super::mathf::atan2_v;
@@ -276,7 +279,6 @@ pub fn hint_index(p: &Params, j: usize) -> usize {
 /// unsteady states and loads. Each element's arithmetic is the shader's.
 pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput) -> RotorLoads {
     let p = m.p;
-    let half_b = 0.5 * p.n_blades as f32;
     let st = p.tilt.sin();
     let ct = p.tilt.cos();
     let cb = p.precone.cos();
@@ -378,6 +380,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     let n_el = nb * ne;
     let slot = |k: usize| (k % nb) * ne + k / nb;
     let mut sols = [ElementSolution::default(); MAX_BLADES * MAX_ELEMENTS];
+    let bem = BemRotor::of(p);
     let mut k0 = 0usize;
     while k0 < n_el {
         let mut lanes = ElementLanes::<LANES>::one(&m.elements[0], &inflows[slot(k0)]);
@@ -385,15 +388,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             let j = slot((k0 + l).min(n_el - 1));
             lanes.set(l, &m.elements[j % ne], &inflows[j]);
         }
-        let out = solve_batch(
-            m.polars,
-            m.polar_index,
-            half_b,
-            p.r_tip,
-            p.r_hub,
-            p.rho,
-            &lanes,
-        );
+        let out = solve_batch(m.polars, m.polar_index, &bem, &lanes);
         for (l, sol) in out.iter().enumerate().take(LANES.min(n_el - k0)) {
             sols[slot(k0 + l)] = *sol;
         }
@@ -432,12 +427,15 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
         let ElementInflow { vx, vy, .. } = inflows[j];
         let sol = sols[j];
         let mut a = sol.ind.a;
-        if (p.aero_flags & AERO_SKEW) != 0 {
+        // An end node keeps a = 1 and its quasi-steady induction, so that its axial inflow is
+        // 0 (AeroDyn's, where the loss factor is 0): no skew and no dynamic wake.
+        let end = is_end_node(m.elements[j % ne].r, p.r_tip, p.r_hub);
+        if (p.aero_flags & AERO_SKEW) != 0 && !end {
             a *= skew[j];
         }
         let wqs = [a * vx, sol.ind.ap * vy];
         let mut ind = wqs;
-        if dw && stage != STAGE_INIT {
+        if dw && stage != STAGE_INIT && !end {
             ind = [0.0, 0.0];
             if p.aero_stride > 0 {
                 ind = [

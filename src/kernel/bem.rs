@@ -19,7 +19,8 @@ use super::lanes::{M, V};
 use super::mathf::{acos_v, exp_v, sincos_v};
 use super::polar_index::PolarIndex;
 use super::types::{
-    BEM_BISECTIONS, BEM_ITERATIONS, BEM_TOL, BEM_WARM_RAD, Element, POLAR_SEARCH_STEPS, PolarRow,
+    AERO_NO_AXIAL_DRAG, AERO_NO_TANGENTIAL_DRAG, BEM_BISECTIONS, BEM_ITERATIONS, BEM_TOL,
+    BEM_WARM_RAD, Element, POLAR_SEARCH_STEPS, Params, PolarRow,
 };
 
 use std::f32::consts::PI;
@@ -42,6 +43,56 @@ pub const A_MAX: f32 = 1.5;
 pub const PHI_EPS: f32 = 1e-4;
 /// Smallest tangential speed used in the residual (m/s), so that a parked rotor stays finite.
 pub const VY_MIN: f32 = 1e-3;
+
+/// The rotor's constants of an element solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BemRotor {
+    /// Half the number of blades, B/2 (-), of Prandtl's loss factors.
+    pub half_b: f32,
+    /// Tip radius (m).
+    pub r_tip: f32,
+    /// Hub radius (m).
+    pub r_hub: f32,
+    /// Air density (kg/m³).
+    pub rho: f32,
+    /// 1 where the axial induction takes the drag's share of the normal force, 0 where it
+    /// takes the lift's alone (AeroDyn's `AIDrag`) (-).
+    pub axial_drag: f32,
+    /// 1 where the tangential induction takes the drag's share of the tangential force, 0
+    /// where the lift's alone (AeroDyn's `TIDrag`) (-).
+    pub tangential_drag: f32,
+}
+
+impl BemRotor {
+    /// The constants of the model's parameters: drag in either induction unless
+    /// [`AERO_NO_AXIAL_DRAG`] or [`AERO_NO_TANGENTIAL_DRAG`] is set.
+    pub fn of(p: &Params) -> Self {
+        let on = |bit: u32| if p.aero_flags & bit != 0 { 0.0 } else { 1.0 };
+        BemRotor {
+            half_b: 0.5 * p.n_blades as f32,
+            r_tip: p.r_tip,
+            r_hub: p.r_hub,
+            rho: p.rho,
+            axial_drag: on(AERO_NO_AXIAL_DRAG),
+            tangential_drag: on(AERO_NO_TANGENTIAL_DRAG),
+        }
+    }
+}
+
+/// Distance of a node from the tip or hub radius within which it is an end node (m): its
+/// Prandtl loss factor is zero. WGSL twin: `END_NODE_M`. Matches the turbine reader's
+/// `END_NODE_M` (1e-4 m), with room for the radius's rounding to f32.
+pub const END_NODE_M: f32 = 2e-4;
+
+/// Whether an element at radius `r` (m) lies on the tip or the hub radius (within
+/// [`END_NODE_M`]), where Prandtl's tip or hub loss factor is zero. AeroDyn 15 gives such a
+/// node a = 1, a' = 0 and an inflow angle of 0 without a solve, and computes its loads from
+/// the in-plane speed at the angle of attack −θ; so does [`solve_element`]. WGSL twin:
+/// `is_end_node`.
+#[inline(always)]
+pub fn is_end_node(r: f32, r_tip: f32, r_hub: f32) -> bool {
+    r >= r_tip - END_NODE_M || r <= r_hub + END_NODE_M
+}
 
 /// Where an angle of attack falls in a polar: the bracketing rows and the fraction between.
 #[derive(Clone, Copy, Debug, Default)]
@@ -179,14 +230,12 @@ pub struct ElementInflow {
 pub fn induction(
     el: &Element,
     polars: &[PolarRow],
-    half_b: f32,
-    r_tip: f32,
-    r_hub: f32,
+    rotor: &BemRotor,
     inflow: &ElementInflow,
     phi: f32,
 ) -> Induction {
     let e = ElementLanes::<1>::one(el, inflow);
-    induction_v::<1, false>(polars, None, half_b, r_tip, r_hub, &e, V([phi])).lane(0)
+    induction_v::<1, false>(polars, None, rotor, &e, V([phi])).lane(0)
 }
 
 /// The residual and its by-products in every lane of `e` at the angles `phi`: [`induction`]
@@ -195,9 +244,7 @@ pub fn induction(
 fn induction_v<const L: usize, const G: bool>(
     polars: &[PolarRow],
     index: Option<&PolarIndex>,
-    half_b: f32,
-    r_tip: f32,
-    r_hub: f32,
+    rotor: &BemRotor,
     e: &ElementLanes<L>,
     phi: V<L>,
 ) -> InductionV<L> {
@@ -207,10 +254,14 @@ fn induction_v<const L: usize, const G: bool>(
         polar_lookup_v::<L, G>(polars, index, &e.polar_start, &e.polar_len, phi - e.theta);
     let cn = cl * cphi + cd * sphi;
     let ct = cl * sphi - cd * cphi;
+    // The induction's force coefficients: with drag, or lift alone (AeroDyn's AIDrag and
+    // TIDrag false); the returned cn and ct, the loads', keep the drag.
+    let cn_i = cl * cphi + rotor.axial_drag * cd * sphi;
+    let ct_i = cl * sphi - rotor.tangential_drag * cd * cphi;
     let sphi_abs = sphi.abs().max(V::splat(PHI_EPS));
-    let f = prandtl_v(half_b, e.r, r_tip, r_hub, sphi_abs);
-    let k = e.sigma_p * cn / (4.0 * f * sphi * sphi);
-    let kp = e.sigma_p * ct / (4.0 * f * sphi * cphi);
+    let f = prandtl_v(rotor.half_b, e.r, rotor.r_tip, rotor.r_hub, sphi_abs);
+    let k = e.sigma_p * cn_i / (4.0 * f * sphi * sphi);
+    let kp = e.sigma_p * ct_i / (4.0 * f * sphi * cphi);
     let g1 = 2.0 * f * k - (10.0 / 9.0 - f);
     let g2 = (2.0 * f * k - f * (4.0 / 3.0 - f)).max(zero);
     let g3 = 2.0 * f * k - (25.0 / 9.0 - 2.0 * f);
@@ -495,14 +546,11 @@ pub struct ElementSolution {
 pub fn solve_element(
     el: &Element,
     polars: &[PolarRow],
-    half_b: f32,
-    r_tip: f32,
-    r_hub: f32,
-    rho: f32,
+    rotor: &BemRotor,
     inflow: &ElementInflow,
 ) -> ElementSolution {
     let e = ElementLanes::<1>::one(el, inflow);
-    solve_lanes::<1, false>(polars, None, half_b, r_tip, r_hub, rho, &e)[0]
+    solve_lanes::<1, false>(polars, None, rotor, &e)[0]
 }
 
 /// [`solve_element`] for the [`LANES`] elements of `e` at once, with the same values lane by
@@ -510,18 +558,15 @@ pub fn solve_element(
 pub fn solve_batch(
     polars: &[PolarRow],
     index: &PolarIndex,
-    half_b: f32,
-    r_tip: f32,
-    r_hub: f32,
-    rho: f32,
+    rotor: &BemRotor,
     e: &ElementLanes<LANES>,
 ) -> [ElementSolution; LANES] {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2, checked just above.
-        return unsafe { solve_batch_avx2(polars, index, half_b, r_tip, r_hub, rho, e) };
+        return unsafe { solve_batch_avx2(polars, index, rotor, e) };
     }
-    solve_batch_portable(polars, index, half_b, r_tip, r_hub, rho, e)
+    solve_batch_portable(polars, index, rotor, e)
 }
 
 /// [`solve_batch`] as CPUs without AVX2 run it (no gather instruction; the compiler's own
@@ -529,13 +574,10 @@ pub fn solve_batch(
 pub fn solve_batch_portable(
     polars: &[PolarRow],
     index: &PolarIndex,
-    half_b: f32,
-    r_tip: f32,
-    r_hub: f32,
-    rho: f32,
+    rotor: &BemRotor,
     e: &ElementLanes<LANES>,
 ) -> [ElementSolution; LANES] {
-    solve_lanes::<LANES, false>(polars, Some(index), half_b, r_tip, r_hub, rho, e)
+    solve_lanes::<LANES, false>(polars, Some(index), rotor, e)
 }
 
 /// [`solve_lanes`] compiled for AVX2.
@@ -544,13 +586,10 @@ pub fn solve_batch_portable(
 fn solve_batch_avx2(
     polars: &[PolarRow],
     index: &PolarIndex,
-    half_b: f32,
-    r_tip: f32,
-    r_hub: f32,
-    rho: f32,
+    rotor: &BemRotor,
     e: &ElementLanes<LANES>,
 ) -> [ElementSolution; LANES] {
-    solve_lanes::<LANES, true>(polars, Some(index), half_b, r_tip, r_hub, rho, e)
+    solve_lanes::<LANES, true>(polars, Some(index), rotor, e)
 }
 
 /// The solve of [`solve_element`] in `L` lanes: each lane takes the scalar path's steps (a
@@ -559,13 +598,11 @@ fn solve_batch_avx2(
 fn solve_lanes<const L: usize, const G: bool>(
     polars: &[PolarRow],
     index: Option<&PolarIndex>,
-    half_b: f32,
-    r_tip: f32,
-    r_hub: f32,
-    rho: f32,
+    rotor: &BemRotor,
     e: &ElementLanes<L>,
 ) -> [ElementSolution; L] {
-    let ind = |phi: V<L>| induction_v::<L, G>(polars, index, half_b, r_tip, r_hub, e, phi);
+    let ind = |phi: V<L>| induction_v::<L, G>(polars, index, rotor, e, phi);
+    let (r_tip, r_hub, rho) = (rotor.r_tip, rotor.r_hub, rotor.rho);
     let zero = V::splat(0.0);
     let (cold_lo, cold_hi) = (V::splat(PHI_EPS), V::splat(0.5 * PI - PHI_EPS));
     // A hint in Ning's first bracket (0, π/2), where the cold solve looks first, brackets the
@@ -613,9 +650,11 @@ fn solve_lanes<const L: usize, const G: bool>(
         fhi = InductionV::select(need, &ghi, &fhi);
     }
     let mut rlo = flo.residual;
+    // End nodes (`is_end_node`) take no solve.
+    let end = e.r.ge(V::splat(r_tip - END_NODE_M)) | e.r.le(V::splat(r_hub + END_NODE_M));
     // Lanes whose last step was within BEM_TOL: they keep their values from then on, as the
     // one-lane solve stops there, and the batch stops when every lane has.
-    let mut done = M([0; L]);
+    let mut done = end;
     for it in 0..BEM_ITERATIONS {
         // Cold lanes bisect first; warm lanes start with Illinois steps.
         let bisect = if it < BEM_BISECTIONS {
@@ -643,6 +682,18 @@ fn solve_lanes<const L: usize, const G: bool>(
     }
     // The loads' induction bounded once the root is found (A_MIN, A_MAX).
     fhi.a = fhi.a.max(V::splat(A_MIN)).min(V::splat(A_MAX));
+    // An end node: inflow angle 0, a = 1, a' = 0, and the coefficients at φ = 0 (normal
+    // force C_l, tangential −C_d), as AeroDyn 15 has them where the loss factor is zero.
+    if end.any() {
+        let [cl0, cd0] =
+            polar_lookup_v::<L, G>(polars, index, &e.polar_start, &e.polar_len, -e.theta);
+        hi = end.select(zero, hi);
+        fhi.a = end.select(V::splat(1.0), fhi.a);
+        fhi.ap = end.select(zero, fhi.ap);
+        fhi.residual = end.select(zero, fhi.residual);
+        fhi.cn = end.select(cl0, fhi.cn);
+        fhi.ct = end.select(-cd0, fhi.ct);
+    }
     let u = e.vx * (1.0 - fhi.a);
     let v = e.vy * (1.0 + fhi.ap);
     let q = 0.5 * rho * (u * u + v * v) * e.chord;
@@ -664,11 +715,9 @@ fn solve_lanes<const L: usize, const G: bool>(
 pub fn residual(
     el: &Element,
     polars: &[PolarRow],
-    half_b: f32,
-    r_tip: f32,
-    r_hub: f32,
+    rotor: &BemRotor,
     inflow: &ElementInflow,
     phi: f32,
 ) -> f32 {
-    induction(el, polars, half_b, r_tip, r_hub, inflow, phi).residual
+    induction(el, polars, rotor, inflow, phi).residual
 }

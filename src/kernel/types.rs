@@ -61,6 +61,16 @@ pub const AERO_UA_EQUILIBRIUM: u32 = 64;
 /// OpenFAST's glue calls AeroDyn once per step), about a quarter of the aerodynamic work.
 /// CPU backend only so far (the GPU stepper refuses it).
 pub const AERO_ONCE_PER_STEP: u32 = 128;
+/// `Params::aero_flags` bit: the axial induction takes the lift's share of the normal force
+/// alone, without the drag's (AeroDyn's `AIDrag` false; `[rotor] axial_induction_drag` of the
+/// turbine). The loads keep the drag either way.
+pub const AERO_NO_AXIAL_DRAG: u32 = 256;
+/// `Params::aero_flags` bit: the tangential induction takes the lift's share of the tangential
+/// force alone (AeroDyn's `TIDrag` false; `[rotor] tangential_induction_drag`).
+pub const AERO_NO_TANGENTIAL_DRAG: u32 = 512;
+/// The turbine's `AERO_*` bits (how its BEM treats drag), set from `turbine.toml` and kept by
+/// every evaluation that chooses the other bits.
+pub const AERO_INDUCTION_DRAG: u32 = AERO_NO_AXIAL_DRAG | AERO_NO_TANGENTIAL_DRAG;
 /// Every correction on: the defaults of a load calculation.
 pub const AERO_ALL: u32 = AERO_TOWER_SHADOW
     | AERO_TOWER_DRAG

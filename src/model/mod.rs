@@ -20,9 +20,10 @@ pub use initial::{
 pub use tower::StructureSettings;
 
 use crate::kernel::types::{
-    AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_STATES, AERO_TOWER_DRAG, AERO_TOWER_SHADOW,
-    CTRL_BASELINE, DRIVETRAIN_RIGID, DRIVETRAIN_TORSION, Element, Params, PolarRow, SHEAR_LOG,
-    SHEAR_NONE, SHEAR_POWER, TowerNode,
+    AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_INDUCTION_DRAG, AERO_NO_AXIAL_DRAG,
+    AERO_NO_TANGENTIAL_DRAG, AERO_STATES, AERO_TOWER_DRAG, AERO_TOWER_SHADOW, CTRL_BASELINE,
+    DRIVETRAIN_RIGID, DRIVETRAIN_TORSION, Element, Params, PolarRow, SHEAR_LOG, SHEAR_NONE,
+    SHEAR_POWER, TowerNode,
 };
 use crate::turbine::Turbine;
 
@@ -309,14 +310,21 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         .tower_top
         .as_ref()
         .map_or((0.0, [0.0; 3]), |t| (t.mass_kg, t.cm_offset_m));
-    let mut flags = s.aero.flags;
+    let aero_elements = turbine.aero_elements();
+    let mut flags = s.aero.flags & !AERO_INDUCTION_DRAG;
+    if !turbine.rotor.axial_induction_drag {
+        flags |= AERO_NO_AXIAL_DRAG;
+    }
+    if !turbine.rotor.tangential_induction_drag {
+        flags |= AERO_NO_TANGENTIAL_DRAG;
+    }
     if tower.is_empty() {
         flags &= !(AERO_TOWER_SHADOW | AERO_TOWER_DRAG);
     }
     let stride = if flags & (AERO_DYNAMIC_WAKE | AERO_DYNAMIC_STALL) != 0 {
         // Three parts of AERO_STATES per element, then one BEM hint per element
         // (`kernel::aero::hint_index`).
-        (3 * AERO_STATES as u32 + 1) * turbine.rotor.blades * turbine.elements.len() as u32
+        (3 * AERO_STATES as u32 + 1) * turbine.rotor.blades * aero_elements.len() as u32
     } else {
         0
     };
@@ -335,8 +343,7 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
     }
     let b = turbine.rotor.blades as f64;
     let r_hub = turbine.rotor.hub_radius_m;
-    let mut elements: Vec<Element> = turbine
-        .elements
+    let mut elements: Vec<Element> = aero_elements
         .iter()
         .map(|e| {
             let r = r_hub + e.span;
@@ -377,7 +384,7 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
             / (2.0 * c.vs_region2_gain_nm_s2)
     };
     let params = Params {
-        n_elements: turbine.elements.len() as u32,
+        n_elements: aero_elements.len() as u32,
         n_blades: turbine.rotor.blades,
         ctrl_every: ctrl_every as u32,
         decimation: s.decimation,

@@ -27,7 +27,8 @@ use serde::Deserialize;
 pub struct BladeElement {
     /// Node position, measured along the blade from the root (m).
     pub span: f64,
-    /// Trapezoidal integration weight along the blade (m).
+    /// Trapezoidal integration weight along the blade (m); a node on the root or the tip has
+    /// half the distance to its neighbour.
     pub dspan: f64,
     /// Aerodynamic twist, positive towards feather (rad).
     pub twist: f64,
@@ -102,6 +103,38 @@ pub struct RotorSpec {
     /// weight and inertia `RotThrust` carries along the shaft. Default 0.
     #[serde(default)]
     pub hub_mass_kg: f64,
+    /// Loads of blade-table nodes on the root (span 0) or the tip (span = tip radius − hub
+    /// radius), where Prandtl's hub or tip loss factor is zero. Default `"aerodyn"`.
+    #[serde(default)]
+    pub end_node_loads: EndNodeLoads,
+    /// Whether the BEM's axial induction takes the drag's share of the normal force (AeroDyn's
+    /// `AIDrag`); the loads have the drag either way. Default true (CCBlade's `usecd`).
+    #[serde(default = "yes")]
+    pub axial_induction_drag: bool,
+    /// Whether the tangential induction takes the drag's share of the tangential force
+    /// (AeroDyn's `TIDrag`). Default true.
+    #[serde(default = "yes")]
+    pub tangential_induction_drag: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// What a node on the blade's root or tip carries ([`RotorSpec::end_node_loads`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EndNodeLoads {
+    /// As AeroDyn 15 computes them: the node's loss factor is zero, so its induction is a = 1,
+    /// a' = 0, its inflow angle 0, and it carries the lift and drag of the angle of attack
+    /// −(twist + pitch) at the in-plane speed alone (`kernel::bem`); its integration weight is
+    /// half the distance to the next node. OpenFAST's rotor and blade loads include them: on the
+    /// NREL 5-MW at 16 m/s and 11.9° of pitch the tip nodes take 2.6 % off the thrust.
+    #[default]
+    Aerodyn,
+    /// Zero load at the root and tip, as CCBlade integrates: such nodes are dropped and the
+    /// trapezoid runs to a zero load there.
+    Zero,
 }
 
 /// Tower aerodynamic properties, section `[tower_aero]` (AeroDyn's tower table): the diameter
@@ -366,6 +399,19 @@ impl ControllerSpec {
 }
 
 impl Turbine {
+    /// The blade nodes the BEM evaluates: every node of [`Turbine::elements`], less those on
+    /// the root or the tip where `[rotor] end_node_loads` is [`EndNodeLoads::Zero`].
+    pub fn aero_elements(&self) -> Vec<BladeElement> {
+        let len = self.rotor.tip_radius_m - self.rotor.hub_radius_m;
+        let end =
+            |e: &BladeElement| e.span <= parse::END_NODE_M || e.span >= len - parse::END_NODE_M;
+        self.elements
+            .iter()
+            .filter(|e| self.rotor.end_node_loads == EndNodeLoads::Aerodyn || !end(e))
+            .cloned()
+            .collect()
+    }
+
     /// The built-in NREL 5-MW reference turbine (data embedded from
     /// `ensembles/turbines/nrel5mw/`).
     pub fn nrel5mw() -> Turbine {

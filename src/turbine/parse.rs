@@ -283,22 +283,22 @@ fn positive(src: &Source, field: &str, v: f64) -> Result<(), TurbineError> {
     }
 }
 
-/// Trapezoidal integration weights over the blade, with the load taken as zero at the root
-/// (span 0) and the tip (span `blade_len`), where Prandtl's hub and tip loss factors vanish.
-/// Nodes on the root or the tip are dropped: their load is zero. This is how AeroDyn and
-/// CCBlade integrate node loads into rotor loads.
+/// Distance from the root or the tip within which a blade-table node is on it (m).
+pub const END_NODE_M: f64 = 1e-4;
+
+/// Trapezoidal integration weights over the blade, every node kept: a node on the root or the
+/// tip (within [`END_NODE_M`]) has half the distance to its neighbour, as AeroDyn 15
+/// integrates. [`Turbine::aero_elements`](super::Turbine::aero_elements) drops those nodes
+/// for [`EndNodeLoads::Zero`](super::EndNodeLoads::Zero), which leaves the other nodes'
+/// weights as they are: with zero load at the root and tip the trapezoid gives them the same.
 fn node_weights(nodes: &[(f64, f64, f64, usize)], blade_len: f64) -> Vec<BladeElement> {
-    let inner: Vec<&(f64, f64, f64, usize)> = nodes
-        .iter()
-        .filter(|n| n.0 > 1e-9 && n.0 < blade_len - 1e-9)
-        .collect();
     let mut out = Vec::new();
-    for (i, n) in inner.iter().enumerate() {
-        let before = if i == 0 { 0.0 } else { inner[i - 1].0 };
-        let after = if i + 1 == inner.len() {
+    for (i, n) in nodes.iter().enumerate() {
+        let before = if i == 0 { 0.0 } else { nodes[i - 1].0 };
+        let after = if i + 1 == nodes.len() {
             blade_len
         } else {
-            inner[i + 1].0
+            nodes[i + 1].0
         };
         out.push(BladeElement {
             span: n.0,

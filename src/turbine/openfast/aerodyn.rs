@@ -30,11 +30,13 @@ pub(super) struct Aero {
     pub airfoil_sources: Vec<(String, String)>,
     /// The spec's `[aero]` keys that follow AeroDyn's switches, one per line.
     pub aero_keys: String,
+    /// The `[rotor]` keys of its BEM (drag in the induction), one per line.
+    pub rotor_keys: String,
 }
 
 /// A blade node closer than this to the tip is put on the tip (m): AeroDyn decks put their
-/// last node a hair inside it (the r-test 5-MW's 61.4999 m), where the tip loss makes the
-/// load vanish; gale drops nodes on the tip for the same reason.
+/// last node a hair inside it (the r-test 5-MW's 61.4999 m), and AeroDyn takes the last node's
+/// radius as the tip's, so its tip loss factor is zero there (an end node, `kernel::bem`).
 const TIP_SNAP_M: f64 = 1e-3;
 
 /// Largest prebend or sweep (m) and curve angle (deg) dropped without mention.
@@ -62,6 +64,20 @@ pub(super) fn read(
     };
     let (note, aero_keys) = switch_note(ad)?;
     notes.push(note);
+    // AeroDyn's drag switches (true where the file has none, as CCBlade's default).
+    let rotor_keys = format!(
+        "axial_induction_drag = {}   # AD AIDrag\ntangential_induction_drag = {}   # AD TIDrag\nend_node_loads = \"aerodyn\"   # the blade's root and tip nodes carry AeroDyn's loads\n",
+        ad.flag_or("AIDrag", true)?,
+        ad.flag_or("TIDrag", true)?
+    );
+    for key in ["TipLoss", "HubLoss", "TanInd"] {
+        if !ad.flag_or(key, true)? {
+            notes.push(format!(
+                "{}: {key} False: gale's BEM always has it (Prandtl tip and hub loss, tangential induction)",
+                ad.origin
+            ));
+        }
+    }
 
     let cols = [
         ad.integer("InCol_Alfa")?,
@@ -167,6 +183,7 @@ pub(super) fn read(
         airfoil_sources,
         airfoils,
         aero_keys,
+        rotor_keys,
     })
 }
 
@@ -226,7 +243,7 @@ fn switch_note(ad: &InputFile) -> Result<(String, String), TurbineError> {
     ];
     let aero_keys: String = keys.iter().map(|(k, v)| format!("{k} = {v}\n")).collect();
     let note = format!(
-        "{}: AeroDyn switches: {}. gale's BEM always has Prandtl tip and hub loss and tangential induction, without drag in the induction; spec.toml's [aero] follows the rest: {} (gale's dynamic stall is Øye's; AeroDyn's UA_Mod is its own)",
+        "{}: AeroDyn switches: {}. gale's BEM always has Prandtl tip and hub loss and tangential induction; turbine.toml's [rotor] follows AIDrag and TIDrag; spec.toml's [aero] follows the rest: {} (gale's dynamic stall is Øye's; AeroDyn's UA_Mod is its own)",
         ad.origin,
         list.join(", "),
         aero_keys.trim_end().replace('\n', ", ")

@@ -326,6 +326,7 @@ pub fn import(fst: &Path, opts: &ImportOptions) -> Result<Import, TurbineError> 
     );
     let _ = writeln!(toml, "overhang_m = {}   # −ED OverHang", num(-geo.overhang));
     let _ = writeln!(toml, "hub_mass_kg = {}   # ED HubMass", num(geo.hub_mass));
+    toml.push_str(&aero.rotor_keys);
     toml.push_str(&aero.tower_aero);
     let _ = writeln!(toml, "\n[drivetrain]");
     let _ = writeln!(
