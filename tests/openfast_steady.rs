@@ -93,15 +93,17 @@ const fn b(name: &'static str, from: f64, to: f64, rel: f64, abs: f64) -> Bound 
 
 /// Issue 18's operating-curve targets. Where gale misses them the bound is what it reaches,
 /// marked MISSED with the cause:
-/// - power at 10 and 11 m/s (+1.35 % and +1.71 %): OpenFAST's blade flap deflection (4.5 m
+/// - power at 10 and 11 m/s (+1.23 % and +1.61 %): OpenFAST's blade flap deflection (4.5 m
 ///   at the tip at 10 m/s) lowers its rotor's Cp by 2.1 % at 10 m/s (0.4697 with the blade
 ///   DOFs off, 0.4598 with them on; with the flap DOFs off and the edge DOF on, 0.4694). gale
 ///   turns each element's normal with the flap slope of its deflected blade (AeroDyn's
-///   `Curve`, 10° at the tip there), which brought its 10 m/s power from +2.03 % to +1.35 %;
-///   the rest is not explained (the blades' axial foreshortening, tried, moves it by 0.001 %).
-/// - aerodynamic thrust at 17–19 m/s (up to +2.5 %): the rigid rotor shows the same against
-///   AeroDyn's driver (+2.0 % at 16 m/s, pitch 11.9°, `tests/aerodyn_elements.rs`), so it is
-///   in the rotor's aerodynamics at high pitch, not in the structure.
+///   `Curve`, 10° at the tip there), which brought its 10 m/s power from +2.03 % to +1.35 %,
+///   and AeroDyn's end-node loads and drag-free induction to +1.23 %; the rest is not
+///   explained (the blades' axial foreshortening, tried, moves it by 0.001 %).
+///
+/// The aerodynamic thrust, up to +2.5 % at 17–19 m/s before gale's blade carried AeroDyn's
+/// tip-node load (`[rotor] end_node_loads`, `tests/aerodyn_elements.rs`), is within 1.32 % at
+/// every wind speed (+1.32 % at 11 m/s, −0.91 % at 12 m/s).
 ///
 /// Above rated the speed is the controller's set point.
 const OPERATING: &[Bound] = &[
@@ -111,18 +113,17 @@ const OPERATING: &[Bound] = &[
     b("RotSpeed", 12.0, 25.0, 0.01, 0.0),
     b("GenPwr", 12.0, 25.0, 0.01, 0.0),
     b("BldPitch1", 12.0, 25.0, 0.0, 0.3),
-    b("RtAeroFxh", 4.0, 16.0, 0.02, 0.0),
-    b("RtAeroFxh", 20.0, 25.0, 0.02, 0.0),
-    b("RtAeroFxh", 17.0, 19.0, 0.03, 0.0), // MISSED: target 2 %
+    b("RtAeroFxh", 4.0, 25.0, 0.02, 0.0),
 ];
 
 /// Every other OpenFAST-named channel of the table, at 6, 10, 14, 18 and 25 m/s. Each bound
 /// lies above the largest difference found, with its cause where it is more than 2 %:
 /// - GenTq, RtAeroMxh, LSShftTq, RootMxc1, RtAeroCp, YawBrMxp: the 10 m/s point, where gale's
 ///   rotor runs 0.67 % faster with 1.3 % more torque (the blade-flap effect above).
-/// - RtAeroCt, RootMyc1, RootMyb1: gale's aerodynamic thrust, +2.6 % at 18 m/s (above);
+/// - RtAeroCt, RootMyc1, RootMyb1: within 1.3 % since the blade carries AeroDyn's tip-node
+///   load (RootMyc1 was 2–4 % high above rated, +2.6 % thrust at 18 m/s, before);
 ///   RootMxb1 = RootMxc1 cos θ − RootMyc1 sin θ carries RootMyc1's difference times sin θ at
-///   high pitch, so its bound there is absolute (60 kN·m).
+///   high pitch (+25 % of a small moment at 25 m/s), so its bound there is absolute (60 kN·m).
 /// - IPDefl1/TipDyc1 (up to 6.6 % more in-plane deflection, 0.03 m) and TTDspFA (3.6 %): not
 ///   yet explained.
 /// - Compared only where they agree (the rest is an open finding of issue 18, in
@@ -139,13 +140,13 @@ const CHANNELS: &[Bound] = &[
     b("RotThrust", 4.0, 25.0, 0.015, 0.0),
     b("RtAeroMxh", 4.0, 25.0, 0.015, 0.0),
     b("RtAeroCp", 4.0, 25.0, 0.02, 0.0),
-    b("RtAeroCt", 4.0, 25.0, 0.03, 0.0),
+    b("RtAeroCt", 4.0, 25.0, 0.02, 0.0),
     b("RtTSR", 4.0, 25.0, 0.01, 0.0),
     b("LSShftTq", 4.0, 25.0, 0.015, 0.0),
     b("RootMxc1", 4.0, 25.0, 0.015, 5.0),
-    b("RootMyc1", 4.0, 25.0, 0.05, 0.0),
+    b("RootMyc1", 4.0, 25.0, 0.015, 0.0),
     b("RootMxb1", 4.0, 25.0, 0.05, 60.0),
-    b("RootMyb1", 4.0, 25.0, 0.05, 0.0),
+    b("RootMyb1", 4.0, 25.0, 0.015, 0.0),
     b("OoPDefl1", 4.0, 14.0, 0.04, 0.0),
     b("TipDxc1", 4.0, 14.0, 0.04, 0.0),
     b("IPDefl1", 4.0, 14.0, 0.08, 0.0),
