@@ -136,7 +136,8 @@ dynamic_stall = true
 /// zero-lift angle (−3.82°, where the model's line, from the file's α0 = −4.43°, gives way to
 /// the static polar: C_l 0.063 to 0.004), the twins cross it in different RK4 stages, and the
 /// run differs by 4.3e-4 of YawBrMyp's scale from 9.55 s on (1.4e-5 without the end nodes).
-/// That jump is a defect of the equilibrium, recorded in docs/validation.md; the end nodes'
+/// The jump is AeroDyn's own (UA_Mod 3's f = 1 where C_n / C_n,pot ≤ 0, docs/validation.md),
+/// so it is kept, and a discontinuity makes twins that round apart cross it apart; the end nodes'
 /// twins are compared in the other ensembles here (turbulent, many, start-up, shutdown,
 /// idling), which run the default turbine.
 fn steady_spec() -> String {

@@ -145,7 +145,9 @@ fn blend_cosine(x: f32, lo: f32, hi: f32) -> f32 {
 ///   M = w / a (at most [`UA_MACH_MAX`]), α - α0 taken within ±π.
 /// - Separation function f = min(1, (2 √r - 1)²), r = max(0, C_n / C_n,pot). In equilibrium
 ///   the model's normal force is f C_n,pot + (1 - f) C_n,fs with C_n,fs chosen to return C_n:
-///   the static C_n where f < 1, the line C_n,pot where f = 1 (r ≥ 1, or r = 0).
+///   the static C_n where f < 1, the line C_n,pot where f = 1 (r ≥ 1, or r = 0). Between the
+///   file's α0 and the polar's own zero lift (r < 0) that puts a jump into C_l, as in
+///   AeroDyn v5.0.0 (`Get_f_from_Lookup`, docs/validation.md).
 /// - Chordwise: C_c,pot = C_n,pot tan α, f_c = min(1.44, (C_c / C_c,pot + 0.2)²) (1.44
 ///   where C_c,pot = 0), and C_c = C_c,pot (√f_c - 0.2): the static C_c where
 ///   0 ≤ C_c / C_c,pot + 0.2 < 1.2, the line C_c,pot beyond.

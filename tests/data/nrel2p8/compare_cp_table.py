@@ -2,10 +2,11 @@
 
 Usage: python3 compare_cp_table.py TABLE.txt [TURBINE] [MIN_CP]
 Evaluates `gale aeromap --static-polars --zero-end-loads` (the debug binary, target/debug/gale, run from the
-repository root) at every table point with TSR 4-11, pitch -2..15 deg and reference Cp above
+repository root, or the binary in $GALE_BIN) at every table point with TSR 4-11, pitch -2..15 deg and reference Cp above
 MIN_CP (default 0.2), and prints the mean and largest relative differences. TURBINE defaults
 to nrel2p8. Made for tests/nrel2p8.rs; the table is ../shared/nrel2p8/NREL-2p8-127_Cp_Ct_Cq.txt.
 """
+import os
 import subprocess
 import sys
 
@@ -40,7 +41,7 @@ res = []
 for i, t in enumerate(tsr):
     for j, p in enumerate(pitch):
         if 4 <= t <= 11 and -2 <= p <= 15 and cp[i, j] > min_cp:
-            out = subprocess.run(["./target/debug/gale", "aeromap", "--turbine", turbine, "--static-polars", "--zero-end-loads",
+            out = subprocess.run([os.environ.get("GALE_BIN", "./target/debug/gale"), "aeromap", "--turbine", turbine, "--static-polars", "--zero-end-loads",
                                   "--tsr", f"{t}:{t}:1", f"--pitch={p}:{p}:1"],
                                  capture_output=True, text=True, check=True).stdout
             row = out.splitlines()[1].split(",")

@@ -1,8 +1,10 @@
 """gale against OpenFAST over one turbulent case: means, standard deviations and 1 Hz DELs.
 
 Usage: python3 compare_turbulent.py OPENFAST.out GALE.out [T0 T1] [--psd CHANNEL ...]
+       python3 compare_turbulent.py --stats STATS.csv WIND GALE.out
 Both files are OpenFAST text outputs (gale writes them with timeseries_format = ["out"]). The
-window is T0..T1 (default 60..660 s). DELs: rainflow counts (the `rainflow` package, ASTM E1049
+window is T0..T1 (default 60..660 s). With --stats, OpenFAST's side is the kept statistics
+(../openfast_5mw_turbulent_stats.csv, rows of wind speed WIND) over 60..660 s. DELs: rainflow counts (the `rainflow` package, ASTM E1049
 with half cycles for the residue), DEL = (sum n S^m / N_eq)^(1/m), N_eq = T1 - T0 (1 Hz);
 m = 10 for the blade roots and pitch, 4 otherwise. Needs openfast_io, numpy, rainflow.
 """
@@ -26,6 +28,29 @@ def load(path):
 def del_of(x, m, neq):
     return (sum(n * r ** m for r, _, n, _, _ in rainflow.extract_cycles(x)) / neq) ** (1.0 / m)
 
+
+def stats_rows(path, wind):
+    import csv
+    with open(path) as f:
+        rows = csv.DictReader(line for line in f if not line.startswith("#"))
+        return {r["channel"]: r for r in rows if float(r["wind_speed"]) == float(wind)}
+
+
+if sys.argv[1:2] == ["--stats"]:
+    ref, ga = stats_rows(sys.argv[2], sys.argv[3]), load(sys.argv[4])
+    ga = ga[(ga["Time"] > 60.0 - 1e-9) & (ga["Time"] <= 660.0 + 1e-9)]
+    print(f"window 60-660 s: OpenFAST statistics of {sys.argv[2]} at {sys.argv[3]} m/s, gale {len(ga)} samples")
+    print("| channel | m | mean OpenFAST | mean gale | Δ | std OpenFAST | std gale | Δ | DEL OpenFAST | DEL gale | Δ |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for name, m in CHANNELS:
+        if name not in ref or name not in ga:
+            continue
+        b = ga[name].to_numpy()
+        rel = lambda x, y: f"{100 * (y / x - 1):+.1f} %" if abs(x) > 1e-9 else "-"
+        ma, sa, da = (float(ref[name][k]) for k in ("mean", "std", "del"))
+        mb, sb, db = b.mean(), b.std(), del_of(b, m, 600.0)
+        print(f"| {name} | {m} | {ma:.4g} | {mb:.4g} | {rel(ma, mb)} | {sa:.4g} | {sb:.4g} | {rel(sa, sb)} | {da:.4g} | {db:.4g} | {rel(da, db)} |")
+    sys.exit(0)
 
 argv = sys.argv[1:sys.argv.index("--psd")] if "--psd" in sys.argv else sys.argv[1:]
 args = [a for a in argv if not a.startswith("--")]
