@@ -191,7 +191,9 @@ fn wake_deficit_has_the_powles_shape() {
 /// In a 0.2 power-law shear the out-of-plane root moment of blade 1 varies once per
 /// revolution, highest with the blade up. Expected values: the quasi-steady hand calculation
 /// of the same blade — at each azimuth, each element in the wind of its own height,
-/// V (z/z_hub)^0.2 with z = z_hub + r cos ψ, solved by the element BEM in isolation and summed
+/// V (z/z_hub)^0.2 with z = z_hub + r cos ψ − o sin ψ (o the in-plane offset of its
+/// aerodynamic centre from the pitch axis, `Element::ac_y` at zero pitch, along the direction
+/// of motion t = −sin ψ e_z − cos ψ e_y), solved by the element BEM in isolation and summed
 /// as (r − r_hub) f_n dr — with the rotor held at its 8 m/s speed and no tilt, cone, tower or
 /// unsteady correction, so that the kernel must reproduce it to f32 rounding over the whole
 /// revolution.
@@ -225,7 +227,9 @@ fn shear_gives_the_quasi_steady_once_per_revolution_root_moment() {
         let psi = omega * DT as f32 * k as f32;
         let mut moment = 0.0f64;
         for el in &m.elements {
-            let z = p.hub_height as f64 + el.r as f64 * (psi as f64).cos();
+            let ot = el.ac_x * s.pitch.sin() + el.ac_y * s.pitch.cos();
+            let z = p.hub_height as f64 + el.r as f64 * (psi as f64).cos()
+                - ot as f64 * (psi as f64).sin();
             let vz = v as f64 * (z / p.hub_height as f64).powf(0.2);
             let sol = solve_element(
                 el,

@@ -39,9 +39,13 @@
 //!    tip-speed ratio and pitch, for both UA settings. AeroDyn integrates its node loads by the
 //!    trapezoidal rule, the tip node's load included: at 16 m/s and 11.9° that node's lift is
 //!    negative (α = −12°) and takes 2.6 % off the thrust; at 0° pitch it adds about 1 %. Without
-//!    the end nodes gale's thrust was −1.3 … +2.6 % from AeroDyn's; with them it is within
-//!    0.24 %, and the power within 0.62 % (gale lower at every point). Bounds: 1 % in power,
+//!    the end nodes gale's thrust was −1.3 … +2.6 % from AeroDyn's; with them it was within
+//!    0.24 %, and the power within 0.62 % (gale lower at every point). With the elements at
+//!    their swept aerodynamic centres (the deck's `BlSwpAC`, which the driver's nodes carry too,
+//!    test 5) the power is within 0.23 % and the thrust within 0.36 %. Bounds: 1 % in power,
 //!    0.5 % in thrust.
+//! 5. The sweep's kinematics on the rigid rotor of OpenFAST itself (ElastoDyn and AeroDyn at a
+//!    fixed speed): each node's own velocity along its normal, AeroDyn's `STVx`.
 
 mod common;
 
@@ -259,4 +263,42 @@ fn rotor_matches_aerodyn_with_ua_mod_3() {
 fn rotor_matches_aerodyn_without_ua() {
     let f = check_rotor(false);
     assert!(f.is_empty(), "{}", f.join("\n"));
+}
+
+/// The deck's aerodynamic-centre sweep (`BlSwpAC`, 0.18–0.57 m towards the leading edge, the
+/// built-in's `sweep_ac_m`) as AeroDyn's nodes see it on the rigid rotor. Reference: OpenFAST
+/// v5.0.0 at 10 m/s and a fixed 11.204956 rpm, blade DOFs off, blade 1's node output `STVx`,
+/// the node's own velocity along its normal (`openfast_5mw_flex_nodes_10mps.csv`, case
+/// `rigid`). A node ahead of the pitch axis by o moves radially inward at Ω o, and the normal
+/// of the blade coned upwind by β sees −Ω o sin β of that: the kinematics of gale's elements
+/// at their offset centres (`kernel::aero`), with gale's element offsets `ac_x`, `ac_y`.
+/// They agree to the printed 1e-5 m/s on every node (the values reach 0.029 m/s); bound 2e-5.
+#[test]
+fn sweep_moves_the_rigid_nodes_as_aerodyn_does() {
+    let text = std::fs::read_to_string(format!("{DATA}openfast_5mw_flex_nodes_10mps.csv")).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let c = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let m = model(true);
+    let omega = 11.204956f64 * std::f64::consts::PI / 30.0;
+    let sb = (m.params.precone as f64).sin();
+    let mut checked = 0;
+    for l in lines {
+        let f: Vec<&str> = l.split(',').collect();
+        let node: usize = f[c("node")].parse().unwrap();
+        if f[c("case")] != "rigid" || node < 3 {
+            continue;
+        }
+        let stvx: f64 = f[c("STVx")].parse().unwrap();
+        let el = element(&m, node);
+        // At zero pitch the in-plane offset is ac_y, along the motion.
+        let expected = -omega * el.ac_y as f64 * sb;
+        eprintln!("node {node:2}: AeroDyn STVx {stvx:+.5} m/s, gale {expected:+.5} m/s");
+        assert!(
+            (stvx - expected).abs() < 2e-5,
+            "node {node}: {stvx} vs {expected}"
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 17);
 }

@@ -196,7 +196,6 @@ fn an_import_names_its_controller_library() {
             fst.to_str().unwrap(),
             "--out",
             out.to_str().unwrap(),
-            "--ignore-prebend",
         ])
         .arg("--controller-library")
         .arg(&lib)

@@ -402,11 +402,7 @@ fn load_turbine(root: PathBuf) -> Result<(), String> {
 
 fn import_fst(root: PathBuf) -> Result<(), String> {
     let fst = root.join("5MW_Land_DLL_WTurb/5MW_Land_DLL_WTurb.fst");
-    // The r-test blade is prebent; gale refuses that unless told to straighten it.
-    let opts = gale::turbine::openfast::ImportOptions {
-        ignore_prebend: true,
-        ..Default::default()
-    };
+    let opts = gale::turbine::openfast::ImportOptions::default();
     let imp = gale::turbine::openfast::import(&fst, &opts).map_err(|e| e.to_string())?;
     imp.turbine(&fst).map(|_| ()).map_err(|e| e.to_string())
 }

@@ -16,11 +16,10 @@ fn deck() -> PathBuf {
 }
 
 fn imported() -> Turbine {
-    let opts = ImportOptions {
-        ignore_prebend: true,
-        ..ImportOptions::default()
-    };
-    import(&deck(), &opts).unwrap().turbine(&deck()).unwrap()
+    import(&deck(), &ImportOptions::default())
+        .unwrap()
+        .turbine(&deck())
+        .unwrap()
 }
 
 fn close(a: f64, b: f64, rel: f64) -> bool {
@@ -29,10 +28,10 @@ fn close(a: f64, b: f64, rel: f64) -> bool {
 
 /// The rotor, the drivetrain, the air, the blade's elements and airfoils come out of the deck
 /// as the built-in has them. Differences: the deck's last blade node at 61.4999 m is put on the
-/// tip (61.5 m), as the built-in's blade table does; the blade's AC offsets (BlCrvAC up to
-/// 0.116 m, BlSwpAC up to 0.570 m), which the built-in leaves out too, are dropped by
-/// `ignore_prebend`; the rotor inertia is ElastoDyn's integral (38,677,040.61 kg·m², the
-/// built-in quotes ElastoDyn's summary, 38,677,040.6).
+/// tip (61.5 m), as the built-in's blade table does; the rotor inertia is ElastoDyn's integral
+/// (38,677,040.61 kg·m², the built-in quotes ElastoDyn's summary, 38,677,040.6). The blade's
+/// aerodynamic-centre offsets (BlCrvAC up to 0.116 m, BlSwpAC up to 0.570 m) come out as the
+/// built-in has them.
 #[test]
 fn rotor_and_aerodynamics_match_the_builtin() {
     let a = imported();
@@ -106,6 +105,11 @@ fn rotor_and_aerodynamics_match_the_builtin() {
         assert!(close(x.dspan, y.dspan, 1e-12), "element {i} dspan");
         assert!(close(x.twist, y.twist, 1e-12), "element {i} twist");
         assert!(close(x.chord, y.chord, 1e-12), "element {i} chord");
+        assert_eq!(
+            (x.curve_ac, x.sweep_ac),
+            (y.curve_ac, y.sweep_ac),
+            "element {i} AC offsets"
+        );
         assert_eq!(
             a.airfoils[x.airfoil].name, b.airfoils[y.airfoil].name,
             "element {i} airfoil"
@@ -298,17 +302,40 @@ fn unsupported_features_are_named() {
             "{key}: the message names no file: {msg}"
         );
     }
-    // The deck's own blade has AC offsets: without the option they are an error with their size.
-    let msg = error_of(&deck(), ImportOptions::default());
+    // A curve angle (the sections turned, which gale does not model) is an error with the
+    // sizes of all three columns, unless `ignore_prebend` drops them; the deck's own AC offsets
+    // (BlCrvAC, BlSwpAC, curve angle 0) import as they are.
+    let blade = "NRELOffshrBsline5MW_AeroDyn_blade.dat";
+    let curved = |t: &str| {
+        t.replacen(
+            "-5.4850833E-01 0.0000000E+00",
+            "-5.4850833E-01 1.2500000E+00",
+            1,
+        )
+    };
+    let (_dir, path) = edited(blade, curved);
+    let msg = error_of(&path, ImportOptions::default());
     assert!(
-        msg.contains("BlCrvAC") && msg.contains("0.1157 m") && msg.contains("--ignore-prebend"),
+        msg.contains("BlCrvAng")
+            && msg.contains("0.1157 m")
+            && msg.contains("1.250 deg")
+            && msg.contains("--ignore-prebend")
+            && msg.contains(blade),
         "{msg}"
     );
+    let straight = import(&path, &all).unwrap().turbine(&path).unwrap();
+    assert!(
+        straight
+            .elements
+            .iter()
+            .all(|e| e.curve_ac == 0.0 && e.sweep_ac == 0.0)
+    );
     // `turbine = "Model.fst"` reads with the default options, and says how to go on.
-    let msg = Turbine::load(deck().to_str().unwrap())
+    let msg = Turbine::load(path.to_str().unwrap())
         .unwrap_err()
         .to_string();
     assert!(msg.contains("gale import --ignore-prebend"), "{msg}");
+    assert!(Turbine::load(deck().to_str().unwrap()).is_ok());
 }
 
 /// `gale import` writes the files, `gale modes` reads them, and a second import refuses to
@@ -334,7 +361,6 @@ fn gale_import_writes_a_turbine_folder() {
         fst.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
-        "--ignore-prebend",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for f in [
@@ -384,7 +410,6 @@ fn gale_import_writes_a_turbine_folder() {
         fst.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
-        "--ignore-prebend",
     ]);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--force"));
     let o = run(&[

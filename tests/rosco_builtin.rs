@@ -498,7 +498,6 @@ fn nrel2p8_steady_matches_the_library_and_its_schedule() {
 fn an_import_can_fly_the_builtin_rosco() {
     let fst = data("tests/data/openfast/r-test-5mw/5MW_Land_DLL_WTurb/5MW_Land_DLL_WTurb.fst");
     let opts = gale::turbine::openfast::ImportOptions {
-        ignore_prebend: true,
         controller_input: Some(discon_5mw()),
         builtin_rosco: true,
         ..Default::default()

@@ -57,7 +57,20 @@ fn a_bad_blade_row_names_file_and_line() {
         .expect_err("must fail")
         .to_string();
     assert!(
-        err.contains("blade.csv") && err.contains("line 12") && err.contains("chord_m"),
+        err.contains("blade.csv") && err.contains("line 14") && err.contains("chord_m"),
+        "{err}"
+    );
+    // An aerodynamic centre further than a tenth of the blade (6.15 m) off the pitch axis.
+    std::fs::write(
+        &blade,
+        text.replace("-0.10909141,-0.46120149", "-0.10909141,-7.5"),
+    )
+    .expect("write");
+    let err = Turbine::load(dir.join("turbine.toml").to_str().unwrap())
+        .expect_err("must fail")
+        .to_string();
+    assert!(
+        err.contains("blade.csv") && err.contains("line 14") && err.contains("sweep_ac_m"),
         "{err}"
     );
 }

@@ -230,22 +230,26 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
         vn += inp.blade_qd[k] * pn[jm];
         vt += inp.blade_qd[k] * pt[jm];
     }
-    let pos = vec3<f32>(
-        hub.x + el.r * eb.x + dn * nrm.x + dtn * t.x,
-        hub.y + el.r * eb.y + dn * nrm.y + dtn * t.y,
-        hub.z + el.r * eb.z + dn * nrm.z + dtn * t.z,
+    // The aerodynamic centre from the rotor centre: deflection and the centre's offset from
+    // the pitch axis, both turned by the pitch (kernel::aero).
+    let an = el.ac_x * cpt - el.ac_y * spt;
+    let at = el.ac_x * spt + el.ac_y * cpt;
+    let arm = vec3<f32>(
+        el.r * eb.x + (dn + an) * nrm.x + (dtn + at) * t.x,
+        el.r * eb.y + (dn + an) * nrm.y + (dtn + at) * t.y,
+        el.r * eb.z + (dn + an) * nrm.z + (dtn + at) * t.z,
     );
-    let rp = el.r * cb;
+    let pos = vec3<f32>(hub.x + arm.x, hub.y + arm.y, hub.z + arm.z);
     var w = undisturbed_wind(p, wbase, pos, inp.x_t, inp.wind_speed);
     if (p.aero_flags & AERO_TOWER_SHADOW) != 0u {
         w = tower_shadow(p, pos, w);
     }
-    let arm = vec3<f32>(el.r * eb.x, el.r * eb.y, el.r * eb.z);
+    let rot = cross3(ex, arm);
     let spin = cross3(inp.hub_omega, arm);
     let rel = vec3<f32>(
-        w.x - inp.omega * rp * t.x - inp.hub_vel.x - spin.x,
-        w.y - inp.omega * rp * t.y - inp.hub_vel.y - spin.y,
-        w.z - inp.omega * rp * t.z - inp.hub_vel.z - spin.z,
+        w.x - inp.omega * rot.x - inp.hub_vel.x - spin.x,
+        w.y - inp.omega * rot.y - inp.hub_vel.y - spin.y,
+        w.z - inp.omega * rot.z - inp.hub_vel.z - spin.z,
     );
     let nl = deflected_normal(nrm, eb, sn);
     let nn = dot3(nrm, nl);
@@ -343,11 +347,12 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
     for (var jm = 0u; jm < MAX_BLADE_MODES; jm++) {
         bf[jm] = (f_n * nn * pn[jm] + f_t * pt[jm]) * el.dr;
     }
+    let mo = cross3(arm, fe);
     return ElementLoads(
         f_n * dot3(nl, ex) * el.dr,
-        f_t * rp * el.dr,
+        dot3(mo, ex),
         fe,
-        cross3(arm, fe),
+        mo,
         f_t * (el.r - p.r_hub) * el.dr,
         f_n * nn * (el.r - p.r_hub) * el.dr,
         bf,

@@ -198,6 +198,8 @@ struct Element {
     ua_cd0: f32,
     dphi_x: array<f32, 3>,
     dphi_y: array<f32, 3>,
+    ac_x: f32,
+    ac_y: f32,
 }
 
 // Rust twin: kernel::types::PolarRow

@@ -6,12 +6,15 @@
 //! centre is `overhang` upwind of the yaw axis at hub height, and blade b at azimuth
 //! ψ = azimuth + 2πb/B (0 = up, clockwise seen from upwind) points along
 //! e_b = cos β d(ψ) - sin β e_x, coned upwind by β, with d(ψ) = cos ψ e_up - sin ψ e_y in the
-//! rotor plane. An element at span `r` from the rotor centre sits at hub + r e_b and moves at
-//! Ω r cos β along t(ψ) = ∂d/∂ψ plus the rotor centre's own velocity (the tower top's, zero
-//! while the tower is rigid): the relative wind is the wind there less that velocity, and its
-//! components along the element normal n = cos β e_x + sin β d and against t are the BEM's
-//! axial and tangential speeds. Motion of the structure thus feeds back into the inflow
-//! (aerodynamic damping).
+//! rotor plane. An element at span `r` from the rotor centre sits at its aerodynamic centre,
+//! hub + r e_b moved by the blade's deflection and by the centre's offset from the pitch axis
+//! (`Element::ac_x`, `ac_y`, turned by the pitch), and moves with the rotor's spin Ω e_x and
+//! the nacelle's rotation at that arm (Ω r cos β along t(ψ) = ∂d/∂ψ for a centre on the
+//! undeflected axis), plus the rotor centre's own velocity (the tower top's) and the blade's
+//! modal velocity: the relative wind is the wind there less that velocity, and its components
+//! along the deflected blade's normal (n = cos β e_x + sin β d turned by the flap slope) and
+//! against t are the BEM's axial and tangential speeds. Motion of the structure thus feeds
+//! back into the inflow (aerodynamic damping). The element's load acts at its arm.
 //!
 //! Per element and RK4 stage: undisturbed wind (field or sheared steady profile, turned by the
 //! inflow angles) → tower shadow → quasi-steady BEM → skewed-wake correction → dynamic-wake
@@ -235,6 +238,13 @@ fn mode_shapes_nt(el: &Element, cpt: f32, spt: f32) -> [[f32; MAX_BLADE_MODES]; 
     [pn, pt]
 }
 
+/// The element's aerodynamic-centre offset from the pitch axis (`Element::ac_x`, `ac_y`)
+/// along the element normal n and along t at pitch with cosine `cpt` and sine `spt`:
+/// `[on, ot]` (m), turned by the pitch as the mode shapes are.
+fn ac_offset_nt(el: &Element, cpt: f32, spt: f32) -> [f32; 2] {
+    [el.ac_x * cpt - el.ac_y * spt, el.ac_x * spt + el.ac_y * cpt]
+}
+
 /// Slope along the span of blade `b`'s deflection along the element normal n at the element
 /// (m/m): Σ q_k dφ_k/ds along n, the mode slopes turned by the pitch as the shapes are.
 fn flap_slope(el: &Element, inp: &RotorInput, b: usize, cpt: f32, spt: f32) -> f32 {
@@ -306,8 +316,10 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     let spt = inp.pitch.sin();
     let mut wind_at = [[0.0f32; 3]; MAX_BLADES * MAX_ELEMENTS];
     let mut inflows = [ElementInflow::default(); MAX_BLADES * MAX_ELEMENTS];
-    // Each element's deflected normal, for the loads of the last pass.
+    // Each element's deflected normal and arm from the rotor centre, for the loads of the
+    // last pass.
     let mut normals = [[0.0f32; 3]; MAX_BLADES * MAX_ELEMENTS];
+    let mut arms = [[0.0f32; 3]; MAX_BLADES * MAX_ELEMENTS];
     // Each blade's directions, for every pass below.
     let frames: [BladeFrame; MAX_BLADES] = std::array::from_fn(|b| {
         blade_frame(p, inp.azimuth + 2.0 * PI * b as f32 / p.n_blades as f32)
@@ -332,22 +344,29 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
                 vn += inp.blade_qd[k] * pn[jm];
                 vt += inp.blade_qd[k] * pt[jm];
             }
-            let pos = [
-                hub[0] + el.r * eb[0] + dn * nrm[0] + dtn * t[0],
-                hub[1] + el.r * eb[1] + dn * nrm[1] + dtn * t[1],
-                hub[2] + el.r * eb[2] + dn * nrm[2] + dtn * t[2],
+            // The aerodynamic centre from the rotor centre: on the pitch axis at r, offset by
+            // the deflection and by the centre's own offset from the pitch axis (both turned
+            // by the pitch), as OpenFAST maps ElastoDyn's blade onto AeroDyn's nodes.
+            let [an, at] = ac_offset_nt(&el, cpt, spt);
+            let arm = [
+                el.r * eb[0] + (dn + an) * nrm[0] + (dtn + at) * t[0],
+                el.r * eb[1] + (dn + an) * nrm[1] + (dtn + at) * t[1],
+                el.r * eb[2] + (dn + an) * nrm[2] + (dtn + at) * t[2],
             ];
-            let rp = el.r * cb;
+            let pos = [hub[0] + arm[0], hub[1] + arm[1], hub[2] + arm[2]];
             let mut w = undisturbed_wind(p, wind, pos, inp.x_t, inp.wind_speed);
             if (p.aero_flags & AERO_TOWER_SHADOW) != 0 {
                 w = tower_shadow(p, m.tower, pos, w);
             }
-            let arm = [el.r * eb[0], el.r * eb[1], el.r * eb[2]];
+            // The centre moves with the rotor's spin and the nacelle's rotation about the
+            // rotor centre at its own arm: an in-plane offset moves it radially, which the
+            // deflected normal sees (AeroDyn's `STVx`).
+            let rot = cross(ex, arm);
             let spin = cross(inp.hub_omega, arm);
             let rel = [
-                w[0] - inp.omega * rp * t[0] - inp.hub_vel[0] - spin[0],
-                w[1] - inp.omega * rp * t[1] - inp.hub_vel[1] - spin[1],
-                w[2] - inp.omega * rp * t[2] - inp.hub_vel[2] - spin[2],
+                w[0] - inp.omega * rot[0] - inp.hub_vel[0] - spin[0],
+                w[1] - inp.omega * rot[1] - inp.hub_vel[1] - spin[1],
+                w[2] - inp.omega * rot[2] - inp.hub_vel[2] - spin[2],
             ];
             // The deflected blade's normal: n turned towards the root by the flap slope.
             let nl = deflected_normal(nrm, eb, flap_slope(&el, inp, b, cpt, spt));
@@ -357,6 +376,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             let j = b * p.n_elements as usize + e;
             wind_at[j] = w;
             normals[j] = nl;
+            arms[j] = arm;
             loads.disk_vx += dot(rel, ex) - vn * cb;
             // The previous solve's angle, unless this is the first (a cold start).
             let mut hint = NO_HINT;
@@ -476,9 +496,8 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
         for e in 0..p.n_elements as usize {
             let el = m.elements[e];
             let [pn, pt] = mode_shapes_nt(&el, cpt, spt);
-            let rp = el.r * cb;
-            let arm = [el.r * fr.eb[0], el.r * fr.eb[1], el.r * fr.eb[2]];
             let j = b * p.n_elements as usize + e;
+            let arm = arms[j];
             let nl = normals[j];
             let nn = dot(fr.nrm, nl);
             let sol = sols[j];
@@ -542,13 +561,15 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             let f_n = q * (cl * cphi + cd * sphi);
             let f_t = q * (cl * sphi - cd * cphi);
             loads.thrust += f_n * dot(nl, ex) * el.dr;
-            loads.torque += f_t * rp * el.dr;
             let fe = [
                 (f_n * nl[0] + f_t * t[0]) * el.dr,
                 (f_n * nl[1] + f_t * t[1]) * el.dr,
                 (f_n * nl[2] + f_t * t[2]) * el.dr,
             ];
+            // The load at the centre's arm: about the shaft, f_t r cos β for an undeflected
+            // blade without offsets.
             let mo = cross(arm, fe);
+            loads.torque += dot(mo, ex);
             for k in 0..3 {
                 loads.force[k] += fe[k];
                 loads.moment[k] += mo[k];

@@ -455,6 +455,12 @@ pub struct Element {
     pub dphi_x: [f32; MAX_BLADE_MODES],
     /// Slopes along the span of the mode shapes along the blade's y axis (m/m per modal unit).
     pub dphi_y: [f32; MAX_BLADE_MODES],
+    /// Offset of the aerodynamic centre from the pitch axis along the blade's x axis (m):
+    /// AeroDyn's `BlCrvAC` (prebend, positive downwind at zero pitch).
+    pub ac_x: f32,
+    /// Offset of the aerodynamic centre from the pitch axis along the blade's y axis (m):
+    /// −`BlSwpAC` (AeroDyn's sweep is positive towards the trailing edge).
+    pub ac_y: f32,
 }
 
 /// One row of a polar. WGSL twin: `PolarRow`.

@@ -54,16 +54,29 @@ pub fn idle_speed(m: &ModelData, wind: f32, pitch: f32) -> f32 {
     bisect(lo, hi, torque)
 }
 
-/// Aerodynamic torque (N·m) at a rotor speed (rad/s) and pitch (rad), azimuth 0.
+/// Aerodynamic torque (N·m) at a rotor speed (rad/s) and pitch (rad), azimuth 0, of the
+/// blades at their static deflection under the undeflected blades' loads (modal blades): the
+/// deflected centres change the torque by 1–2 % near rated (`kernel::aero`).
 fn aero_torque(m: &ModelData, wind: f32, omega: f32, pitch: f32) -> f32 {
     // The operating point of the mean wind: steady inflow whatever the run uses, and the
     // quasi-steady aerodynamics (which the unsteady states equal in steady flow).
-    let steady = quasi_steady(&m.params);
+    let p = &m.params;
+    let steady = quasi_steady(p);
     let buffers = Buffers {
         p: &steady,
         ..m.buffers()
     };
-    steady_loads(&buffers, wind, omega, pitch).torque
+    let mut bq = [0.0f32; N_BLADE_DOF];
+    let loads = steady_loads(&buffers, wind, omega, pitch, &bq);
+    let nbm = p.n_blade_modes as usize;
+    if nbm == 0 {
+        return loads.torque;
+    }
+    for b in 0..p.n_blades as usize {
+        bq[b * MAX_BLADE_MODES..b * MAX_BLADE_MODES + nbm]
+            .copy_from_slice(&blade_static(p, &loads, omega, 0.0, pitch, b));
+    }
+    steady_loads(&buffers, wind, omega, pitch, &bq).torque
 }
 
 /// The aerodynamic element states an instance starts from (`aero_stride` values): every
@@ -92,6 +105,7 @@ pub fn initial_aero(m: &ModelData, wind: f32, s: &InstanceState) -> Vec<f32> {
             azimuth: s.azimuth,
             pitch: s.pitch,
             stage: STAGE_INIT,
+            blade_q: s.bq,
             ..RotorInput::default()
         },
     );
@@ -187,7 +201,20 @@ pub fn initial_state(m: &ModelData, wind: f32, over: &InitialOverride) -> Instan
             p: &steady,
             ..m.buffers()
         };
-        let loads = steady_loads(&buffers, wind, s.omega, pitch);
+        // The blades' static deflection under the loads of the deflected blade: the
+        // elements sit at their deflected centres (`kernel::aero`), so the loads are
+        // evaluated again on the first deflection (two passes settle it to 0.1 %).
+        let mut loads = steady_loads(&buffers, wind, s.omega, pitch, &s.bq);
+        for _ in 0..2 {
+            for b in (0..p.n_blades as usize).filter(|_| nbm > 0) {
+                s.bq[b * MAX_BLADE_MODES..b * MAX_BLADE_MODES + nbm]
+                    .copy_from_slice(&blade_static(p, &loads, s.omega, s.azimuth, pitch, b));
+            }
+            if nbm == 0 {
+                break;
+            }
+            loads = steady_loads(&buffers, wind, s.omega, pitch, &s.bq);
+        }
         let mut drag = [0.0f32; MAX_TOWER_MODES];
         if (p.aero_flags & AERO_TOWER_DRAG) != 0 {
             tower_drag(&buffers, &[], 0.0, wind, &mut drag);
@@ -201,17 +228,20 @@ pub fn initial_state(m: &ModelData, wind: f32, over: &InitialOverride) -> Instan
                 s.q[i] = modal_load(p, &loads, *d, i) / p.tower_modes[i].w2;
             }
         }
-        for b in (0..p.n_blades as usize).filter(|_| nbm > 0) {
-            s.bq[b * MAX_BLADE_MODES..b * MAX_BLADE_MODES + nbm]
-                .copy_from_slice(&blade_static(p, &loads, s.omega, s.azimuth, pitch, b));
-        }
     }
     s
 }
 
 /// Quasi-steady aerodynamic loads of the rotor at azimuth 0 in the steady wind `wind` (m/s)
-/// at rotor speed `omega` (rad/s) and pitch (rad); `buffers` hold quasi-steady parameters.
-fn steady_loads(buffers: &Buffers, wind: f32, omega: f32, pitch: f32) -> RotorLoads {
+/// at rotor speed `omega` (rad/s) and pitch (rad) with the blades' modal coordinates `bq`;
+/// `buffers` hold quasi-steady parameters.
+fn steady_loads(
+    buffers: &Buffers,
+    wind: f32,
+    omega: f32,
+    pitch: f32,
+    bq: &[f32; N_BLADE_DOF],
+) -> RotorLoads {
     rotor_loads(
         buffers,
         &[],
@@ -221,6 +251,7 @@ fn steady_loads(buffers: &Buffers, wind: f32, omega: f32, pitch: f32) -> RotorLo
             omega,
             pitch,
             stage: STAGE_READ,
+            blade_q: *bq,
             ..RotorInput::default()
         },
     )
@@ -237,7 +268,7 @@ pub fn initial_fem(m: &ModelData, wind: f32, s: &InstanceState) -> Option<FemSta
         p: &steady,
         ..m.buffers()
     };
-    let loads = steady_loads(&buffers, wind, s.omega, s.pitch);
+    let loads = steady_loads(&buffers, wind, s.omega, s.pitch, &s.bq);
     let x = fem.static_deflection(&buffers, &loads, wind);
     Some(FemState {
         v: nalgebra::DVector::zeros(x.len()),

@@ -36,6 +36,12 @@ pub struct BladeElement {
     pub chord: f64,
     /// Index into [`Turbine::airfoils`].
     pub airfoil: usize,
+    /// Out-of-plane offset of the aerodynamic centre from the pitch axis at zero pitch,
+    /// positive downwind (m): AeroDyn's `BlCrvAC`.
+    pub curve_ac: f64,
+    /// In-plane offset of the aerodynamic centre from the pitch axis at zero pitch, positive
+    /// towards the trailing edge (m): AeroDyn's `BlSwpAC`.
+    pub sweep_ac: f64,
 }
 
 /// A static airfoil polar: lift, drag and moment coefficients over angle of attack.

@@ -158,29 +158,37 @@ fn parse_toml(src: &Source) -> Result<RawTurbine, TurbineError> {
 }
 
 /// Data rows of a `#`-commented CSV with a header: (1-based line number, fields).
-pub(super) fn rows(
-    src: &Source,
-    header: &[&str],
-) -> Result<Vec<(usize, Vec<String>)>, TurbineError> {
+pub(super) fn rows(src: &Source, header: &[&str]) -> Result<Rows, TurbineError> {
+    rows_of(src, &[header]).map(|(_, rows)| rows)
+}
+
+/// A table's rows: (line number, fields).
+pub(super) type Rows = Vec<(usize, Vec<String>)>;
+
+/// The rows of a table whose header is one of `headers`, with the index of that header.
+pub(super) fn rows_of(src: &Source, headers: &[&[&str]]) -> Result<(usize, Rows), TurbineError> {
     let mut out = Vec::new();
-    let mut seen_header = false;
+    let mut header: Option<&[&str]> = None;
+    let mut which = 0;
     for (i, line) in src.text.lines().enumerate() {
         let line = line.trim();
         if line.is_empty() || line.starts_with('#') {
             continue;
         }
         let fields: Vec<String> = line.split(',').map(|f| f.trim().to_string()).collect();
-        if !seen_header {
-            if fields != header {
+        let Some(header) = header else {
+            let Some(k) = headers.iter().position(|h| fields == *h) else {
+                let expected: Vec<String> = headers.iter().map(|h| h.join(",")).collect();
                 return Err(TurbineError::Table {
                     path: src.origin.clone(),
                     line: i + 1,
-                    message: format!("expected the header `{}`", header.join(",")),
+                    message: format!("expected the header `{}`", expected.join("` or `")),
                 });
-            }
-            seen_header = true;
+            };
+            header = Some(headers[k]);
+            which = k;
             continue;
-        }
+        };
         if fields.len() != header.len() {
             return Err(TurbineError::Table {
                 path: src.origin.clone(),
@@ -190,7 +198,7 @@ pub(super) fn rows(
         }
         out.push((i + 1, fields));
     }
-    Ok(out)
+    Ok((which, out))
 }
 
 pub(super) fn number(
@@ -210,11 +218,21 @@ pub(super) fn number(
 }
 
 const BLADE_HEADER: [&str; 4] = ["span_m", "twist_deg", "chord_m", "airfoil"];
+/// The blade table with the aerodynamic centres' offsets from the pitch axis, AeroDyn's
+/// `BlCrvAC` and `BlSwpAC`.
+const BLADE_HEADER_AC: [&str; 6] = [
+    "span_m",
+    "twist_deg",
+    "chord_m",
+    "airfoil",
+    "curve_ac_m",
+    "sweep_ac_m",
+];
 const AIRFOIL_HEADER: [&str; 4] = ["alpha_deg", "cl", "cd", "cm"];
 
 fn airfoil_names(blade: &Source) -> Result<Vec<String>, TurbineError> {
     let mut names: Vec<String> = Vec::new();
-    for (_, f) in rows(blade, &BLADE_HEADER)? {
+    for (_, f) in rows_of(blade, &[&BLADE_HEADER, &BLADE_HEADER_AC])?.1 {
         if !names.contains(&f[3]) {
             names.push(f[3].clone());
         }
@@ -291,7 +309,7 @@ pub const END_NODE_M: f64 = 1e-4;
 /// integrates. [`Turbine::aero_elements`](super::Turbine::aero_elements) drops those nodes
 /// for [`EndNodeLoads::Zero`](super::EndNodeLoads::Zero), which leaves the other nodes'
 /// weights as they are: with zero load at the root and tip the trapezoid gives them the same.
-fn node_weights(nodes: &[(f64, f64, f64, usize)], blade_len: f64) -> Vec<BladeElement> {
+fn node_weights(nodes: &[(f64, f64, f64, usize, [f64; 2])], blade_len: f64) -> Vec<BladeElement> {
     let mut out = Vec::new();
     for (i, n) in nodes.iter().enumerate() {
         let before = if i == 0 { 0.0 } else { nodes[i - 1].0 };
@@ -306,6 +324,8 @@ fn node_weights(nodes: &[(f64, f64, f64, usize)], blade_len: f64) -> Vec<BladeEl
             twist: n.1,
             chord: n.2,
             airfoil: n.3,
+            curve_ac: n.4[0],
+            sweep_ac: n.4[1],
         });
     }
     out
@@ -407,9 +427,9 @@ pub(super) fn assemble(
         raw.environment.speed_of_sound_m_s,
     )?;
     let blade_len = r.tip_radius_m - r.hub_radius_m;
-    // Nodes: (span, twist, chord, airfoil index).
-    let mut nodes: Vec<(f64, f64, f64, usize)> = Vec::new();
-    for (line, f) in rows(blade, &BLADE_HEADER)? {
+    // Nodes: (span, twist, chord, airfoil index, [curve_ac, sweep_ac]).
+    let mut nodes: Vec<(f64, f64, f64, usize, [f64; 2])> = Vec::new();
+    for (line, f) in rows_of(blade, &[&BLADE_HEADER, &BLADE_HEADER_AC])?.1 {
         let span = number(blade, line, "span_m", &f[0])?;
         let increasing = nodes.last().is_none_or(|n| span > n.0);
         if !(0.0..=blade_len + 1e-9).contains(&span) || !increasing {
@@ -430,7 +450,23 @@ pub(super) fn assemble(
         };
         let twist = number(blade, line, "twist_deg", &f[1])?.to_radians();
         let chord = number(blade, line, "chord_m", &f[2])?;
-        nodes.push((span, twist, chord, airfoil));
+        let mut ac = [0.0; 2];
+        if f.len() == BLADE_HEADER_AC.len() {
+            for (k, v) in ac.iter_mut().enumerate() {
+                let column = BLADE_HEADER_AC[4 + k];
+                *v = number(blade, line, column, &f[4 + k])?;
+                if v.abs() > 0.1 * blade_len {
+                    return Err(TurbineError::Table {
+                        path: blade.origin.clone(),
+                        line,
+                        message: format!(
+                            "{column} {v} m: an aerodynamic centre more than a tenth of the blade's length ({blade_len} m) off the pitch axis"
+                        ),
+                    });
+                }
+            }
+        }
+        nodes.push((span, twist, chord, airfoil, ac));
     }
     let elements = node_weights(&nodes, blade_len);
     if elements.is_empty() || elements.len() > crate::kernel::types::MAX_ELEMENTS {

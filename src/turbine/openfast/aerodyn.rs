@@ -345,10 +345,26 @@ fn blade_table(
     let rows = blade.table_after("NumBlNds", 2, n as usize, 7)?;
     let length = geo.tip_radius - geo.hub_radius;
     let (mut crv, mut swp, mut ang) = (0.0f64, 0.0f64, 0.0f64);
-    let mut csv = format!(
-        "# Blade of the AeroDyn blade file {} (gale import): BlSpn, BlTwist, BlChord, BlAFID\nspan_m,twist_deg,chord_m,airfoil\n",
-        blade.origin
-    );
+    for (_, r) in &rows {
+        crv = crv.max(r[1].abs());
+        swp = swp.max(r[2].abs());
+        ang = ang.max(r[3].abs());
+    }
+    // The aerodynamic centres' offsets are modelled (element positions, velocities and load
+    // arms, as OpenFAST maps ElastoDyn's straight blade onto AeroDyn's nodes); the curve angle,
+    // which turns the sections, is not.
+    let offsets = !opts.ignore_prebend && (crv > PREBEND_TOL_M || swp > PREBEND_TOL_M);
+    let mut csv = if offsets {
+        format!(
+            "# Blade of the AeroDyn blade file {} (gale import): BlSpn, BlTwist, BlChord, BlAFID, BlCrvAC, BlSwpAC\nspan_m,twist_deg,chord_m,airfoil,curve_ac_m,sweep_ac_m\n",
+            blade.origin
+        )
+    } else {
+        format!(
+            "# Blade of the AeroDyn blade file {} (gale import): BlSpn, BlTwist, BlChord, BlAFID\nspan_m,twist_deg,chord_m,airfoil\n",
+            blade.origin
+        )
+    };
     let mut last = f64::NEG_INFINITY;
     for (line, r) in &rows {
         let mut span = r[0];
@@ -366,9 +382,6 @@ fn blade_table(
             ));
         }
         last = span;
-        crv = crv.max(r[1].abs());
-        swp = swp.max(r[2].abs());
-        ang = ang.max(r[3].abs());
         let id = r[6];
         if id.fract() != 0.0 || id < 1.0 || id as usize > names.len() {
             return Err(blade.line_err(
@@ -379,7 +392,7 @@ fn blade_table(
                 ),
             ));
         }
-        let _ = writeln!(
+        let _ = write!(
             csv,
             "{},{},{},{}",
             num(span),
@@ -387,15 +400,20 @@ fn blade_table(
             num(r[5]),
             names[id as usize - 1]
         );
+        if offsets {
+            let _ = write!(csv, ",{},{}", num(r[1]), num(r[2]));
+        }
+        csv.push('\n');
     }
-    if crv > PREBEND_TOL_M || swp > PREBEND_TOL_M || ang > PREBEND_TOL_M {
+    if ang > PREBEND_TOL_M || (opts.ignore_prebend && (crv > PREBEND_TOL_M || swp > PREBEND_TOL_M))
+    {
         let size = format!(
             "prebend up to {crv:.4} m (BlCrvAC), sweep up to {swp:.4} m (BlSwpAC), curve angle up to {ang:.3} deg (BlCrvAng)"
         );
         if !opts.ignore_prebend {
             return Err(blade.err(
-                "BlCrvAC",
-                format!("{size}: gale does not model prebend or sweep; `gale import --ignore-prebend MODEL.fst --out DIR` drops them (the blade becomes straight), and `DIR/turbine.toml` is then the turbine"),
+                "BlCrvAng",
+                format!("{size}: gale models the aerodynamic centres' offsets (BlCrvAC, BlSwpAC) but not the sections' curve angle; `gale import --ignore-prebend MODEL.fst --out DIR` drops all three (the blade becomes straight), and `DIR/turbine.toml` is then the turbine"),
             ));
         }
         notes.push(format!(
