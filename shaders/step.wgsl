@@ -40,8 +40,8 @@ fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 34>, 
     out[3] = s.gen_tq * 0.001;
     out[4] = s.pitch * (180.0 / PI);
     out[5] = shaft_thrust(p, ev) * 0.001;
-    let flex_torque = dot3(ev.flex_moment, shaft_axis(p));
-    out[6] = (ev.loads.torque + flex_torque - p.inertia_rotor * ev.dy[1]) * 0.001;
+    // ElastoDyn's RotTorq is the low-speed shaft's torque, LSShftTq.
+    out[6] = ev.shaft_torque * 0.001;
     var root = array<vec2<f32>, 3>();
     for (var b = 0u; b < p.n_blades; b++) {
         root[b] = blade_root_moments(p, ev, y, b);

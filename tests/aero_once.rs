@@ -17,15 +17,15 @@ fn spec(extra: &str) -> String {
     )
 }
 
-/// Every case's DEL of every load channel within 1 % of the every-stage evaluation's (RotTorq
-/// within 3 %), and the mean power and rotor speed within 0.1 %, the mean pitch within 0.01°.
-/// Measured when written: RotTorq +1.0 to +2.1 % (8 to 20 m/s); RtAeroMxh up to +0.77 %,
-/// YawBrMxp +0.77 %, LSShftTq +0.75 %, TwrBsMxt +0.59 % (12–20 m/s); the blade roots and
-/// the tower's fore-aft moment within 0.4 %; means within 0.02 %. RotTorq, the rotor torque
-/// with its inertial part, carries the drivetrain's fast in-plane swing, whose aerodynamic
-/// damping within a step the held loads leave out (my reading, not checked further). The
-/// bounds, set from these figures, say what a user of the option gives up on these cases;
-/// a case with faster loads, or a longer step, can differ more.
+/// Every case's DEL of every load channel within 1 % of the every-stage evaluation's, and the
+/// mean power and rotor speed within 0.1 %, the mean pitch within 0.01°. Measured when
+/// written: RtAeroMxh up to +0.77 %, YawBrMxp +0.77 %, LSShftTq +0.75 %, TwrBsMxt +0.59 %
+/// (12–20 m/s); the blade roots and the tower's fore-aft moment within 0.4 %; means within
+/// 0.02 %; again on 2026-12-24 the largest 0.786 % (YawBrMxp at 12 m/s). RotTorq had a 3 %
+/// bound (+1.0 to +2.1 %) while it was the aerodynamic torque less the rotor's inertia times
+/// its acceleration; it is now ElastoDyn's, the shaft torque LSShftTq. The bounds, set from
+/// these figures, say what a user of the option gives up on these cases; a case with faster
+/// loads, or a longer step, can differ more.
 #[test]
 fn once_per_step_stays_within_a_percent_of_every_stage() {
     let every = common::run_cpu(&common::prepared(&spec("")), false);
@@ -46,9 +46,8 @@ fn once_per_step_stays_within_a_percent_of_every_stage() {
                 if d > worst.0 {
                     worst = (d, format!("{} {}", a.case.id, info.name));
                 }
-                let bound = if info.name == "RotTorq" { 0.03 } else { 0.01 };
                 assert!(
-                    d < bound,
+                    d < 0.01,
                     "{} {}: DEL {db} against {da}",
                     a.case.id,
                     info.name

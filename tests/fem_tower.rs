@@ -164,12 +164,7 @@ fn modal_free_decay(axis: usize, channel: &str) -> f64 {
 /// the step is not what differs). Every channel stays within 1 % of its largest value: the
 /// modal truncation error the paper reports from six modes on (Table 1). Measured: at most
 /// 0.66 % (TTDspSS, whose static side-side deflection under the rotor torque the six modes
-/// carry 0.6 % short) and 0.56 % (YawBrMyp). RotTorq, the rotor torque with its inertial part,
-/// differs by 1.25 % over the whole 2 s and 0.80 % after the first 0.5 s: since the elements sit
-/// at their deflected centres (`kernel::aero`), the blades' in-plane deflection is an arm of
-/// the aerodynamic torque, so the edgewise ringing of the start reaches RotTorq, and the two
-/// towers carry that ringing differently in its first 0.5 s (0.50 % over the whole 2 s
-/// before). RotTorq is compared from 0.5 s.
+/// carry 0.6 % short) and 0.56 % (YawBrMyp).
 ///
 /// The tower's damping is taken as 1 % of each coupled mode (`damping_basis =
 /// "coupled_mode"`, the paper's setting), on a copy of the built-in turbine: with ElastoDyn's
@@ -207,20 +202,16 @@ fn whole_turbine_on_the_fem_tower_follows_six_tower_modes() {
     assert_eq!(a.len(), b.len());
     assert_eq!(a.len(), 160 * N_CHANNELS);
     for (c, ch) in gale::model::channels::CHANNELS.iter().enumerate() {
-        // 40 samples = 0.5 s at 0.0125 s.
-        let from = if ch.name == "RotTorq" { 40 } else { 0 };
         let xa: Vec<f64> = a
             .iter()
             .skip(c)
             .step_by(N_CHANNELS)
-            .skip(from)
             .map(|v| *v as f64)
             .collect();
         let xb: Vec<f64> = b
             .iter()
             .skip(c)
             .step_by(N_CHANNELS)
-            .skip(from)
             .map(|v| *v as f64)
             .collect();
         let scale = xa.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-9);

@@ -494,7 +494,9 @@ fn gpu_matches_cpu_with_the_builtin_rosco() {
 /// The ROSCO start-up ensemble's tolerance (of each channel's scale). Loading the generator
 /// in ROSCO's stages excites the drivetrain's torsion: at 12 m/s, 20 s in, RotTorq swings by
 /// 1,270 kN·m within 0.18 s (1,898.7 to 3,169.4 kN·m, samples 812–819), and the phase of
-/// that lightly damped swing carries the twins' f32 rounding. Measured on lavapipe when written: the controller's channels within 1.0e-5
+/// that lightly damped swing carries the twins' f32 rounding (RotTorq's figures are of its
+/// earlier definition, the aerodynamic torque less the rotor's inertia times its
+/// acceleration; it is now the shaft torque LSShftTq). Measured on lavapipe when written: the controller's channels within 1.0e-5
 /// of their scale (GenTq 1.0e-5, BldPitch1 5.8e-6, RotSpeed 2.3e-6 over 1 s windows), RotTorq
 /// 7.5e-5 at that swing (2,987.07 against 2,987.36 kN·m) and 2.1e-6 over the first 200
 /// samples; the controllers alone, open loop, agree within 1.1e-6 of VS_RtTq

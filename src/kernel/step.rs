@@ -12,12 +12,11 @@
     reason = "kept comparable to the shader"
 )]
 
-use super::aero::dot;
 use super::aero::{Buffers, RotorLoads, STAGE_EULER};
 use super::controller::supervised_update;
 use super::dynamics::{
-    Evaluation, N_STATE, blade_root_moments, evaluate, pack, shaft_axis, shaft_thrust,
-    tip_deflection, tower_base_moments, unpack, yaw_bearing_moments,
+    Evaluation, N_STATE, blade_root_moments, evaluate, pack, shaft_thrust, tip_deflection,
+    tower_base_moments, unpack, yaw_bearing_moments,
 };
 use super::types::{
     AERO_ONCE_PER_STEP, CTRL_BASELINE, CaseInput, Dispatch, InstanceState, MAX_BLADES, N_CHANNELS,
@@ -45,8 +44,8 @@ pub fn write_sample(
     out[base + 3] = s.gen_tq * 0.001;
     out[base + 4] = s.pitch * (180.0 / PI);
     out[base + 5] = shaft_thrust(p, ev) * 0.001;
-    let flex_torque = dot(ev.flex_moment, shaft_axis(p));
-    out[base + 6] = (ev.loads.torque + flex_torque - p.inertia_rotor * ev.dy[1]) * 0.001;
+    // ElastoDyn's RotTorq is the low-speed shaft's torque, LSShftTq.
+    out[base + 6] = ev.shaft_torque * 0.001;
     let mut root = [[0.0f32; 2]; MAX_BLADES];
     for (b, r) in root.iter_mut().enumerate().take(p.n_blades as usize) {
         *r = blade_root_moments(p, ev, y, b);

@@ -76,7 +76,7 @@ pub const CHANNELS: [Channel; N_CHANNELS] = [
     Channel {
         name: "RotTorq",
         units: "kN-m",
-        description: "low-speed-shaft torque: aerodynamic torque less rotor inertia times acceleration",
+        description: "rotor torque, ElastoDyn's: the low-speed shaft's torque, equal to LSShftTq",
         family: Family::Steel,
     },
     Channel {
