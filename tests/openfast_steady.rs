@@ -92,8 +92,8 @@ const fn b(name: &'static str, from: f64, to: f64, rel: f64, abs: f64) -> Bound 
 }
 
 /// Issue 18's operating-curve targets, all met: power and rotor speed within 1 % below rated
-/// (largest: power −0.78 % at 4 m/s, +0.86 % at 11 m/s), pitch within 0.3° above rated (+0.16°
-/// at 12 m/s), aerodynamic thrust within 2 % (+0.73 % at 11 m/s).
+/// (largest: power −0.48 % at 4 m/s, +0.93 % at 11 m/s), pitch within 0.3° above rated (+0.17°
+/// at 12 m/s), aerodynamic thrust within 2 % (+0.72 % at 11 m/s).
 ///
 /// What closed the power gap at 10–11 m/s (+1.23 % and +1.60 % before): OpenFAST's blade flap
 /// deflection (4.5 m at the tip at 10 m/s) lowers its rotor's power by 2.4 % at 10 m/s and
@@ -120,8 +120,8 @@ const OPERATING: &[Bound] = &[
 /// Every other OpenFAST-named channel of the table, at 6, 10, 14, 18 and 25 m/s. Each bound
 /// lies above the largest difference found, with its cause where it is more than 2 %:
 /// - GenTq, RtAeroMxh, LSShftTq, RootMxc1, RtAeroCp, YawBrMxp: the 10 m/s point, where gale's
-///   rotor runs 0.21 % faster with 0.42 % more torque (0.67 % and 1.3 % before the elements sat
-///   at their deflected and offset aerodynamic centres).
+///   rotor runs 0.24 % faster with about 0.5 % more torque (0.67 % and 1.3 % before the
+///   elements sat at their deflected and offset aerodynamic centres).
 /// - RtAeroCt, RootMyc1, RootMyb1: within 1.3 % since the blade carries AeroDyn's tip-node
 ///   load (RootMyc1 was 2–4 % high above rated, +2.6 % thrust at 18 m/s, before);
 ///   RootMxb1 = RootMxc1 cos θ − RootMyc1 sin θ carries RootMyc1's difference times sin θ at
@@ -132,13 +132,24 @@ const OPERATING: &[Bound] = &[
 ///   `docs/validation.md`): OoPDefl1/TipDxc1 up to 14 m/s (at 18 and 25 m/s, pitch 14.5° and
 ///   23°, gale's tip deflects 13 % and 25 % more out of plane, with only 2–4 % more flapwise
 ///   root moment); TTDspSS and TwrBsMxt up to 10 m/s (the tower-base roll moment shows a
-///   lateral force at the tower top of 1.7 kN in gale against 7.3 kN in OpenFAST at 25 m/s);
-///   YawBrMyp at 6 m/s only (gale's yaw-bearing pitch moment is 170 kN·m more negative at
-///   10 m/s and 150–280 kN·m above rated). Its response to the blades' deflection differs:
-///   at 10 m/s and 11.205 rpm with a rigid tower, OpenFAST's YawBrMyp is −407.8 kN·m with the
-///   blade DOFs off and −319.9 with them on (+88), gale's −212.4 and −470.5 (−258); gale's
-///   force summation leaves out the weight of the blades' deflected mass. At 6 m/s it is 5.5 %
-///   off (2.8 % before the aerodynamic loads moved to their deflected arms), bound 6 %.
+///   lateral force at the tower top of 1.7 kN in gale against 7.3 kN in OpenFAST at 25 m/s).
+///   TTDspSS is 4.7 % and 4.9 % small at 6 and 10 m/s (0.8 % and 2.3 % while the skew
+///   redistribution went through the dynamic-wake filter, an error that partly cancelled
+///   another): the lateral force at the tower top is 0.57 kN below OpenFAST's with the rigid
+///   rotor and tower at 10 m/s and 11.205 rpm (−0.55 against +0.02 kN, from TwrBsMxt − YawBrMxp),
+///   1.24 kN below with the flexible blades (−2.44 against −1.20), while the skew model moves it
+///   by −1.74 kN in gale and −1.73 kN in OpenFAST and the tower's potential flow by −0.48 and
+///   −0.43 kN; a kilonewton at the top moves TTDspSS by about 2 %. Bound 6 %.
+///   YawBrMyp with an absolute bound, 270 kN·m (gale's yaw-bearing pitch moment is 51–256 kN·m
+///   more negative: 155 at 10 m/s, 256 at 25 m/s). Two causes were found and put right on
+///   2026-12-24: gale's skewed-wake redistribution went through the dynamic-wake filter, which
+///   smoothed its once-per-revolution variation away (AeroDyn applies its skew correction after
+///   DBEMT; with the rigid rotor and tower at 10 m/s and 11.205 rpm the skew model moves
+///   OpenFAST's aerodynamic pitch moment by −278 kN·m and now gale's by −284, against −13
+///   before), and the force summation at the yaw bearing left out the weight of the blades'
+///   deflected mass (+280 kN·m at 10 m/s). The rest is not yet explained: rigid, gale is
+///   79 kN·m more negative than OpenFAST (−486.7 against −407.8 kN·m), and its blades'
+///   deflection raises YawBrMyp by 31 kN·m against OpenFAST's 88.
 const CHANNELS: &[Bound] = &[
     b("Wind1VelX", 4.0, 25.0, 1e-6, 0.0),
     b("GenSpeed", 4.0, 25.0, 0.01, 0.0),
@@ -158,9 +169,9 @@ const CHANNELS: &[Bound] = &[
     b("IPDefl1", 4.0, 14.0, 0.08, 0.0),
     b("TipDyc1", 4.0, 14.0, 0.08, 0.0),
     b("TTDspFA", 4.0, 25.0, 0.04, 0.0),
-    b("TTDspSS", 4.0, 10.0, 0.03, 0.0),
+    b("TTDspSS", 4.0, 10.0, 0.06, 0.0),
     b("YawBrMxp", 4.0, 25.0, 0.025, 0.0),
-    b("YawBrMyp", 4.0, 6.0, 0.06, 0.0),
+    b("YawBrMyp", 4.0, 25.0, 0.0, 270.0),
     b("TwrBsMxt", 4.0, 10.0, 0.1, 0.0),
     b("TwrBsMyt", 4.0, 25.0, 0.02, 0.0),
 ];

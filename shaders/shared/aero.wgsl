@@ -265,14 +265,11 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
     let inflow = ElementInflow(vx, vy, theta, hint);
     let sol = solve_element(el, su.bem, inflow);
     let rr = el.r / p.r_tip;
-    var a = sol.ind.a;
     // An end node keeps a = 1 and its quasi-steady induction (kernel::aero): no skew, no
-    // dynamic wake, so its axial inflow is 0.
+    // dynamic wake, so its axial inflow is 0. The dynamic wake filters the unskewed wake's
+    // induction; the skew redistribution applies after it (kernel::aero).
     let end = is_end_node(el.r, p.r_tip, p.r_hub);
-    if (p.aero_flags & AERO_SKEW) != 0u && !end {
-        a *= skew_factor(p, sol.ind.a, w, ex, d, rr);
-    }
-    let wqs = vec2<f32>(a * vx, sol.ind.ap * vy);
+    let wqs = vec2<f32>(sol.ind.a * vx, sol.ind.ap * vy);
     var y = array<f32, 5>(0.0, 0.0, 0.0, 0.0, 0.0);
     if p.aero_stride > 0u {
         for (var k = 0u; k < AERO_STATES; k++) {
@@ -282,6 +279,9 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
     var ind = wqs;
     if dw && stage != STAGE_INIT && !end {
         ind = vec2<f32>(y[2], y[3]);
+    }
+    if (p.aero_flags & AERO_SKEW) != 0u && !end {
+        ind.x *= skew_factor(p, sol.ind.a, w, ex, d, rr);
     }
     let u = vx - ind.x;
     let v = vy + ind.y;

@@ -459,11 +459,14 @@ fn finish(p: Params, y: array<f32, 34>, fo: Forces, sol: Solved, pitch: f32) -> 
         let ax = blade_axes(fr, cp, sp);
         for (var j = 0u; j < nbm; j++) {
             let a = blade_acc[b * MAX_BLADE_MODES + j];
+            let q = y[BQ + b * MAX_BLADE_MODES + j];
             let v = mode_vectors(p, ax, j);
             let mo = cross3(fr.eb, v[1]);
+            // The weight of the deflected mass at its arm (kernel::dynamics::finish).
+            let mw = cross3(v[0], vec3<f32>(0.0, 0.0, -p.gravity));
             for (var k = 0u; k < 3u; k++) {
                 flex_force[k] -= a * v[0][k];
-                flex_moment[k] -= a * mo[k];
+                flex_moment[k] += q * mw[k] - a * mo[k];
             }
         }
     }

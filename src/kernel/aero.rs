@@ -446,14 +446,14 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     for j in 0..n_el {
         let ElementInflow { vx, vy, .. } = inflows[j];
         let sol = sols[j];
-        let mut a = sol.ind.a;
         // An end node keeps a = 1 and its quasi-steady induction, so that its axial inflow is
         // 0 (AeroDyn's, where the loss factor is 0): no skew and no dynamic wake.
         let end = is_end_node(m.elements[j % ne].r, p.r_tip, p.r_hub);
-        if (p.aero_flags & AERO_SKEW) != 0 && !end {
-            a *= skew[j];
-        }
-        let wqs = [a * vx, sol.ind.ap * vy];
+        // The dynamic wake filters the induction of the unskewed wake; the skewed wake's
+        // redistribution, fixed in space, then applies at once as the blade passes (AeroDyn
+        // applies its skew correction after DBEMT in the same way), so that the filter does
+        // not smooth its once-per-revolution variation away.
+        let wqs = [sol.ind.a * vx, sol.ind.ap * vy];
         let mut ind = wqs;
         if dw && stage != STAGE_INIT && !end {
             ind = [0.0, 0.0];
@@ -463,6 +463,9 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
                     aero[state_index(p, part, j, 3)],
                 ];
             }
+        }
+        if (p.aero_flags & AERO_SKEW) != 0 && !end {
+            ind[0] *= skew[j];
         }
         wqs_of[j] = wqs;
         uv[j] = [vx - ind[0], vy + ind[1]];

@@ -112,7 +112,8 @@ pub struct Evaluation {
     pub blade_acc: [f32; N_BLADE_DOF],
     /// Inertial force of the blades' elastic motion on the rotor centre (N), ground frame.
     pub flex_force: [f32; 3],
-    /// Inertial moment of the blades' elastic motion about the rotor centre (N·m).
+    /// Inertial moment of the blades' elastic motion about the rotor centre, and the moment of
+    /// the weight of their deflected mass (N·m).
     pub flex_moment: [f32; 3],
     /// Collective pitch of the evaluation (rad).
     pub pitch: f32,
@@ -637,7 +638,9 @@ pub fn finish(
             nacelle_acc[k] += acc[i] * r[k];
         }
     }
-    // Inertial loads of the blades' elastic motion on the rotor centre.
+    // Inertial loads of the blades' elastic motion on the rotor centre, and the moment of the
+    // weight of the deflected mass (Σ q Σ L) × (−g e_z), which moves with the deflection (the
+    // rigid rotor's weight is the tower-top body's).
     let mut flex_force = [0.0f32; 3];
     let mut flex_moment = [0.0f32; 3];
     for b in 0..p.n_blades as usize {
@@ -646,11 +649,13 @@ pub fn finish(
         let ax = blade_axes(&fr, cp, sp);
         for j in 0..nbm {
             let a = blade_acc[b * MAX_BLADE_MODES + j];
+            let q = y[BQ + b * MAX_BLADE_MODES + j];
             let v = mode_vectors(p, &ax, j);
             let mo = cross(fr.eb, v[1]);
+            let mw = cross(v[0], [0.0, 0.0, -p.gravity]);
             for k in 0..3 {
                 flex_force[k] -= a * v[0][k];
-                flex_moment[k] -= a * mo[k];
+                flex_moment[k] += q * mw[k] - a * mo[k];
             }
         }
     }

@@ -27,6 +27,8 @@ bts = "$TURB/ts_${w}mps.bts"
 [aero]
 dynamic_wake = $dw
 SPEC
+    # A fresh run: gale run resumes an existing output folder, which would keep old results.
+    rm -rf "$n"
     "$GALE" run $n.toml --backend cpu --out $n > $n.log 2>&1 || { echo "$n failed, see $n.log"; exit 1; }
     echo "== $n"
     python3 "$HERE/compare_turbulent.py" --stats "$HERE/../openfast_5mw_turbulent_stats.csv" $w $n/timeseries/ws$w.00_s0.out
