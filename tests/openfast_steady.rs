@@ -105,7 +105,7 @@ const fn b(name: &'static str, from: f64, to: f64, rel: f64, abs: f64) -> Bound 
 /// (`BlSwpAC`, 0.18–0.57 m towards the leading edge), seen through the tilted normal. gale's
 /// elements now sit at their deflected and offset aerodynamic centres for their inflow, their
 /// velocity and their load arms (`kernel::aero`), and agree with AeroDyn's `Vx` within
-/// 0.005 m/s on every loaded node, rigid or flexible.
+/// 0.0063 m/s on nodes 3–19, rigid or flexible (rigid tower, gale at its own steady speed).
 ///
 /// Above rated the speed is the controller's set point.
 const OPERATING: &[Bound] = &[

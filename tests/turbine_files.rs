@@ -48,27 +48,20 @@ fn a_bad_blade_row_names_file_and_line() {
     let dir = copy_nrel5mw("bad-row");
     let blade = dir.join("blade.csv");
     let text = std::fs::read_to_string(&blade).expect("read");
-    std::fs::write(
-        &blade,
-        text.replace("10.2500,13.308,4.557", "10.2500,13.308,x4.557"),
-    )
-    .expect("write");
-    let err = Turbine::load(dir.join("turbine.toml").to_str().unwrap())
-        .expect_err("must fail")
-        .to_string();
+    // The load's error with `from` replaced by `to` in the blade table.
+    let error_with = |from: &str, to: &str| {
+        std::fs::write(&blade, text.replace(from, to)).expect("write");
+        Turbine::load(dir.join("turbine.toml").to_str().unwrap())
+            .expect_err("must fail")
+            .to_string()
+    };
+    let err = error_with("10.2500,13.308,4.557", "10.2500,13.308,x4.557");
     assert!(
         err.contains("blade.csv") && err.contains("line 14") && err.contains("chord_m"),
         "{err}"
     );
     // An aerodynamic centre further than a tenth of the blade (6.15 m) off the pitch axis.
-    std::fs::write(
-        &blade,
-        text.replace("-0.10909141,-0.46120149", "-0.10909141,-7.5"),
-    )
-    .expect("write");
-    let err = Turbine::load(dir.join("turbine.toml").to_str().unwrap())
-        .expect_err("must fail")
-        .to_string();
+    let err = error_with("-0.10909141,-0.46120149", "-0.10909141,-7.5");
     assert!(
         err.contains("blade.csv") && err.contains("line 14") && err.contains("sweep_ac_m"),
         "{err}"

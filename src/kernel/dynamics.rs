@@ -751,7 +751,8 @@ pub fn tip_deflection(p: &Params, ev: &Evaluation, y: &[f32; N_STATE], b: usize)
 }
 
 /// Force (N) and moment about the rotor centre (N·m) of the rotor on the nacelle besides the
-/// rigid rotor's weight and inertia: aerodynamic loads plus the blades' elastic inertia.
+/// rigid rotor's weight and inertia: aerodynamic loads plus the blades' elastic inertia and
+/// the moment of their deflected mass's weight (`Evaluation::flex_moment`).
 pub fn hub_loads(ev: &Evaluation) -> ([f32; 3], [f32; 3]) {
     let mut f = [0.0f32; 3];
     let mut m = [0.0f32; 3];

@@ -56,7 +56,7 @@ pub fn idle_speed(m: &ModelData, wind: f32, pitch: f32) -> f32 {
 
 /// Aerodynamic torque (N·m) at a rotor speed (rad/s) and pitch (rad), azimuth 0, of the
 /// blades at their static deflection under the undeflected blades' loads (modal blades): the
-/// deflected centres change the torque by 1–2 % near rated (`kernel::aero`).
+/// elements sit at their deflected centres (`kernel::aero`), which changes the torque.
 fn aero_torque(m: &ModelData, wind: f32, omega: f32, pitch: f32) -> f32 {
     // The operating point of the mean wind: steady inflow whatever the run uses, and the
     // quasi-steady aerodynamics (which the unsteady states equal in steady flow).
@@ -66,16 +66,11 @@ fn aero_torque(m: &ModelData, wind: f32, omega: f32, pitch: f32) -> f32 {
         p: &steady,
         ..m.buffers()
     };
-    let mut bq = [0.0f32; N_BLADE_DOF];
-    let loads = steady_loads(&buffers, wind, omega, pitch, &bq);
-    let nbm = p.n_blade_modes as usize;
-    if nbm == 0 {
+    let loads = steady_loads(&buffers, wind, omega, pitch, &[0.0; N_BLADE_DOF]);
+    if p.n_blade_modes == 0 {
         return loads.torque;
     }
-    for b in 0..p.n_blades as usize {
-        bq[b * MAX_BLADE_MODES..b * MAX_BLADE_MODES + nbm]
-            .copy_from_slice(&blade_static(p, &loads, omega, 0.0, pitch, b));
-    }
+    let bq = blades_static(p, &loads, omega, 0.0, pitch);
     steady_loads(&buffers, wind, omega, pitch, &bq).torque
 }
 
@@ -203,16 +198,10 @@ pub fn initial_state(m: &ModelData, wind: f32, over: &InitialOverride) -> Instan
         };
         // The blades' static deflection under the loads of the deflected blade: the
         // elements sit at their deflected centres (`kernel::aero`), so the loads are
-        // evaluated again on the first deflection (two passes settle it to 0.1 %).
+        // evaluated again on the deflection, twice.
         let mut loads = steady_loads(&buffers, wind, s.omega, pitch, &s.bq);
-        for _ in 0..2 {
-            for b in (0..p.n_blades as usize).filter(|_| nbm > 0) {
-                s.bq[b * MAX_BLADE_MODES..b * MAX_BLADE_MODES + nbm]
-                    .copy_from_slice(&blade_static(p, &loads, s.omega, s.azimuth, pitch, b));
-            }
-            if nbm == 0 {
-                break;
-            }
+        for _ in 0..if nbm > 0 { 2 } else { 0 } {
+            s.bq = blades_static(p, &loads, s.omega, s.azimuth, pitch);
             loads = steady_loads(&buffers, wind, s.omega, pitch, &s.bq);
         }
         let mut drag = [0.0f32; MAX_TOWER_MODES];
@@ -274,6 +263,24 @@ pub fn initial_fem(m: &ModelData, wind: f32, s: &InstanceState) -> Option<FemSta
         v: nalgebra::DVector::zeros(x.len()),
         x,
     })
+}
+
+/// Every blade's static deflection under `loads` (modal coordinates, blade-major; see
+/// [`blade_static`]).
+fn blades_static(
+    p: &Params,
+    loads: &RotorLoads,
+    omega: f32,
+    azimuth: f32,
+    pitch: f32,
+) -> [f32; N_BLADE_DOF] {
+    let nbm = p.n_blade_modes as usize;
+    let mut bq = [0.0f32; N_BLADE_DOF];
+    for b in 0..p.n_blades as usize {
+        bq[b * MAX_BLADE_MODES..b * MAX_BLADE_MODES + nbm]
+            .copy_from_slice(&blade_static(p, loads, omega, azimuth, pitch, b));
+    }
+    bq
 }
 
 /// Static deflection of blade `b` (modal units, `n_blade_modes` values) under the aerodynamic

@@ -36,20 +36,27 @@ def stats_rows(path, wind):
         return {r["channel"]: r for r in rows if float(r["wind_speed"]) == float(wind)}
 
 
+def print_table(title, rows):
+    """rows: (channel, m, (mean, std, DEL) of OpenFAST, the same of gale)."""
+    rel = lambda x, y: f"{100 * (y / x - 1):+.1f} %" if abs(x) > 1e-9 else "-"
+    print(title)
+    print("| channel | m | mean OpenFAST | mean gale | Δ | std OpenFAST | std gale | Δ | DEL OpenFAST | DEL gale | Δ |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for name, m, (ma, sa, da), (mb, sb, db) in rows:
+        print(f"| {name} | {m} | {ma:.4g} | {mb:.4g} | {rel(ma, mb)} | {sa:.4g} | {sb:.4g} | {rel(sa, sb)} | {da:.4g} | {db:.4g} | {rel(da, db)} |")
+
+
+def stats_of(x, m, seconds):
+    return x.mean(), x.std(), del_of(x, m, seconds)
+
+
 if sys.argv[1:2] == ["--stats"]:
     ref, ga = stats_rows(sys.argv[2], sys.argv[3]), load(sys.argv[4])
     ga = ga[(ga["Time"] > 60.0 - 1e-9) & (ga["Time"] <= 660.0 + 1e-9)]
-    print(f"window 60-660 s: OpenFAST statistics of {sys.argv[2]} at {sys.argv[3]} m/s, gale {len(ga)} samples")
-    print("| channel | m | mean OpenFAST | mean gale | Δ | std OpenFAST | std gale | Δ | DEL OpenFAST | DEL gale | Δ |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
-    for name, m in CHANNELS:
-        if name not in ref or name not in ga:
-            continue
-        b = ga[name].to_numpy()
-        rel = lambda x, y: f"{100 * (y / x - 1):+.1f} %" if abs(x) > 1e-9 else "-"
-        ma, sa, da = (float(ref[name][k]) for k in ("mean", "std", "del"))
-        mb, sb, db = b.mean(), b.std(), del_of(b, m, 600.0)
-        print(f"| {name} | {m} | {ma:.4g} | {mb:.4g} | {rel(ma, mb)} | {sa:.4g} | {sb:.4g} | {rel(sa, sb)} | {da:.4g} | {db:.4g} | {rel(da, db)} |")
+    rows = [(name, m, tuple(float(ref[name][k]) for k in ("mean", "std", "del")),
+             stats_of(ga[name].to_numpy(), m, 600.0))
+            for name, m in CHANNELS if name in ref and name in ga]
+    print_table(f"window 60-660 s: OpenFAST statistics of {sys.argv[2]} at {sys.argv[3]} m/s, gale {len(ga)} samples", rows)
     sys.exit(0)
 
 argv = sys.argv[1:sys.argv.index("--psd")] if "--psd" in sys.argv else sys.argv[1:]
@@ -58,17 +65,9 @@ of, ga = load(args[0]), load(args[1])
 t0, t1 = (float(args[2]), float(args[3])) if len(args) > 3 else (60.0, 660.0)
 sel = lambda df: df[(df["Time"] > t0 - 1e-9) & (df["Time"] <= t1 + 1e-9)]
 of, ga = sel(of), sel(ga)
-print(f"window {t0:g}-{t1:g} s: OpenFAST {len(of)} samples, gale {len(ga)} samples")
-print("| channel | m | mean OpenFAST | mean gale | Δ | std OpenFAST | std gale | Δ | DEL OpenFAST | DEL gale | Δ |")
-print("|---|---|---|---|---|---|---|---|---|---|---|")
-for name, m in CHANNELS:
-    if name not in of or name not in ga:
-        continue
-    a, b = of[name].to_numpy(), ga[name].to_numpy()
-    rel = lambda x, y: f"{100 * (y / x - 1):+.1f} %" if abs(x) > 1e-9 else "-"
-    ma, mb, sa, sb = a.mean(), b.mean(), a.std(), b.std()
-    da, db = del_of(a, m, t1 - t0), del_of(b, m, t1 - t0)
-    print(f"| {name} | {m} | {ma:.4g} | {mb:.4g} | {rel(ma, mb)} | {sa:.4g} | {sb:.4g} | {rel(sa, sb)} | {da:.4g} | {db:.4g} | {rel(da, db)} |")
+rows = [(name, m, stats_of(of[name].to_numpy(), m, t1 - t0), stats_of(ga[name].to_numpy(), m, t1 - t0))
+        for name, m in CHANNELS if name in of and name in ga]
+print_table(f"window {t0:g}-{t1:g} s: OpenFAST {len(of)} samples, gale {len(ga)} samples", rows)
 if "--psd" in sys.argv:
     from scipy.signal import welch
     for name in sys.argv[sys.argv.index("--psd") + 1:]:
