@@ -564,6 +564,7 @@ fn tower_drag_by_hand() {
         &[],
         0.0,
         v as f32,
+        &[0.0; gale::kernel::types::MAX_TOWER_MODES],
         &mut [0.0; gale::kernel::types::MAX_TOWER_MODES],
     );
     let got = [d[0], d[3]];
@@ -585,4 +586,56 @@ fn tower_drag_by_hand() {
     assert!((got[1] as f64 - mo).abs() < 1e-5 * mo, "{} vs {mo}", got[1]);
     // And the tower shadow is on by default for this turbine.
     assert_ne!(m.params.aero_flags & AERO_TOWER_SHADOW, 0);
+    // A moving tower: each strip sees the wind relative to its own velocity (AeroDyn's tower
+    // loads), here the first tower mode's rate times its shape at the node, along x and y.
+    let mut qd = [0.0f32; gale::kernel::types::MAX_TOWER_MODES];
+    let flexible = build(
+        &Turbine::nrel5mw(),
+        &StepSettings {
+            dt: DT,
+            controller_dt: DT,
+            decimation: 1,
+            chunk_samples: 1,
+            wind: None,
+            aero: AeroSettings::default(),
+            structure: gale::model::StructureSettings::default(),
+        },
+    )
+    .expect("model");
+    let m = &flexible;
+    // Each of the first two modes (fore-aft and side-side) moving the top at 2 m/s.
+    for (q, md) in qd.iter_mut().zip(&m.params.tower_modes).take(2) {
+        *q = 2.0 / md.ux.abs().max(md.uy.abs());
+    }
+    let b = m.buffers();
+    let moving = tower_drag(&b, &[], 0.0, v as f32, &qd, &mut [0.0; 6]);
+    let (mut fx, mut fy) = (0.0f64, 0.0f64);
+    for node in b.tower.iter().take(m.params.n_tower as usize) {
+        let vz = v * (node.z as f64).max(0.01).powf(0.2) / 90f64.powf(0.2);
+        let (vx, vy) = (0..2).fold((0.0, 0.0), |(x, y), k| {
+            (
+                x + (qd[k] * node.phi_x[k]) as f64,
+                y + (qd[k] * node.phi_y[k]) as f64,
+            )
+        });
+        let (ux, uy) = (vz - vx, -vy);
+        let c = 0.5 * 1.225 * (node.cd * node.d * node.dz) as f64 * (ux * ux + uy * uy).sqrt();
+        fx += c * ux;
+        fy += c * uy;
+    }
+    eprintln!(
+        "moving tower: {:.1} N, {:.1} N (at rest {:.1} N)",
+        moving[0], moving[1], got[0]
+    );
+    assert!(
+        (moving[0] as f64 - fx).abs() < 1e-4 * f,
+        "{} vs {fx}",
+        moving[0]
+    );
+    assert!(
+        (moving[1] as f64 - fy).abs() < 1e-4 * f,
+        "{} vs {fy}",
+        moving[1]
+    );
+    assert!(moving[0] < got[0], "a tower moving downwind sees less drag");
 }

@@ -45,7 +45,13 @@
 //! (+3.25e-6, −1.27e-6 …), with RtAeroCp and RtAeroFxh at the same sample, a one-step event
 //! the twins take in different stages as the UA equilibrium's jump is (below); every other
 //! early difference of every case stayed within 3.4e-6 (measured on lavapipe). The early
-//! bound is now 8e-6.
+//! bound is now 8e-6. With the tower's drag in the wind relative to the moving tower
+//! (2026-12-24) the steady ensemble's largest became 3.06e-5 (BldPitch1 in the 12 m/s case
+//! again, sample 325: zero difference over the first 200 samples while the pitch sits at its
+//! limit, then 8e-6 to 3.1e-5 once the PI loop acts), while the channels the drag feeds
+//! directly stayed at f32 rounding (TwrAeroFxt, TwrAeroMyt within 8e-7, TTDspSS within 3.2e-6
+//! over the whole run) and every early difference within 6.8e-6: the whole-run bound is now
+//! 3.5e-5 (measured on lavapipe).
 
 #![allow(
     clippy::needless_range_loop,
@@ -83,7 +89,7 @@ inflow_vertical_deg = 2.0
 "#;
 
 /// Relative tolerance on the scale of each channel over the whole run (see the module comment).
-const REL_TOL: f64 = 2.5e-5;
+const REL_TOL: f64 = 3.5e-5;
 /// Relative tolerance over the first [`EARLY_SAMPLES`] samples of every case, before the
 /// closed loop has amplified the rounding (see the module comment).
 const EARLY_TOL: f64 = 8e-6;
@@ -305,7 +311,7 @@ fn gpu_matches_cpu_idling_and_parked() {
 /// torques of both signs along the feathered blade, so the f32 rounding of the sum, which
 /// scales with the elements' torques, is large against the remainder: the largest
 /// difference, on lavapipe, was 2.9e-4 of RtAeroMxh's scale (-2659.40 against -2658.63 N·m);
-/// the parked ensemble stays within the production ensembles' 2.5e-5 (5.0e-6).
+/// the parked ensemble stays within the production ensembles' bound (5.0e-6).
 const IDLING_TOL: f64 = 5e-4;
 
 /// The turbulent ensemble in chunks of at most 4 instances of GPU buffers (two chunks, the

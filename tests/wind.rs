@@ -303,6 +303,14 @@ fn bts_round_trip_and_hand_written_file() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("short.bts") && e.contains("bytes"), "{e}");
+    // The format ID says whether the field repeats: OpenFAST's InflowWind reads ID 8 as
+    // periodic and 7 (TurbSim's usual output) as not (InflowWind_IO.f90, `FileID == 8`).
+    assert!(gale::ensemble::inflow::WindPlan::from_bts(&b).periodic);
+    let once = Bts { id: 7, ..b };
+    assert!(!gale::ensemble::inflow::WindPlan::from_bts(&once).periodic);
+    // gale's generated fields are periodic and say so.
+    let f = generate(&spec(4, 16), &[3]).unwrap();
+    assert_eq!(Bts::from_field(&f[0], "gale").id, 8);
 }
 
 /// Gust histories at chosen instants against the formulas of IEC 61400-1 ed. 3, 6.3.2,
@@ -371,7 +379,7 @@ fn wind_command() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let b = Bts::read(&out).unwrap();
-    assert_eq!((b.nz, b.ny, b.nt, b.id), (5, 5, 200, 7));
+    assert_eq!((b.nz, b.ny, b.nt, b.id), (5, 5, 200, 8), "a periodic field: ID 8");
     assert!((b.dt - 0.1).abs() < 1e-7 && (b.u_hub - 10.0).abs() < 1e-6);
     let o = run(&[
         "wind",

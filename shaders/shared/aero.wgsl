@@ -403,18 +403,27 @@ struct TowerDrag {
     modal: array<f32, 6>,
 }
 
-fn node_drag(p: Params, wbase: u32, node: TowerNode, x_t: f32, v0: f32) -> vec2<f32> {
+// Keep in sync with `node_drag` in src/kernel/aero.rs: drag in the wind relative to the strip
+// moving at `vel` (m/s, x and y).
+fn node_drag(p: Params, wbase: u32, node: TowerNode, x_t: f32, v0: f32, vel: vec2<f32>) -> vec2<f32> {
     let w = undisturbed_wind(p, wbase, vec3<f32>(0.0, 0.0, node.z), x_t, v0);
-    let uh = sqrt(w.x * w.x + w.y * w.y);
+    let ux = w.x - vel.x;
+    let uy = w.y - vel.y;
+    let uh = sqrt(ux * ux + uy * uy);
     let c = 0.5 * p.rho * node.cd * node.d * uh * node.dz;
-    return vec2<f32>(c * w.x, c * w.y);
+    return vec2<f32>(c * ux, c * uy);
 }
 
-fn tower_drag(p: Params, wbase: u32, x_t: f32, v0: f32) -> TowerDrag {
+// Keep in sync with `tower_drag` in src/kernel/aero.rs: `qd` the tower modes' rates.
+fn tower_drag(p: Params, wbase: u32, x_t: f32, v0: f32, qd: array<f32, 6>) -> TowerDrag {
     var out = TowerDrag(vec4<f32>(0.0, 0.0, 0.0, 0.0), array<f32, 6>());
     for (var i = 0u; i < p.n_tower; i++) {
         let node = tower[i];
-        let fd = node_drag(p, wbase, node, x_t, v0);
+        var vel = vec2<f32>(0.0, 0.0);
+        for (var k = 0u; k < p.n_tower_modes; k++) {
+            vel += qd[k] * vec2<f32>(node.phi_x[k], node.phi_y[k]);
+        }
+        let fd = node_drag(p, wbase, node, x_t, v0, vel);
         let fx = fd.x;
         let fy = fd.y;
         out.loads.x += fx;

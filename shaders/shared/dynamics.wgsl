@@ -331,7 +331,11 @@ fn forces(p: Params, wind_speed: f32, wbase: u32, inst: u32, y: array<f32, 34>, 
     let loads = rotor_loads(p, wbase, inst, inp);
     var td = TowerDrag(vec4<f32>(0.0, 0.0, 0.0, 0.0), array<f32, 6>());
     if (p.aero_flags & AERO_TOWER_DRAG) != 0u {
-        td = tower_drag(p, wbase, x_t, wind_speed);
+        var qd = array<f32, 6>();
+        for (var k = 0u; k < MAX_TOWER_MODES; k++) {
+            qd[k] = y[4u + MAX_TOWER_MODES + k];
+        }
+        td = tower_drag(p, wbase, x_t, wind_speed, qd);
     }
     let torsion = p.drivetrain == DRIVETRAIN_TORSION;
     let q_aero = dot3(loads.moment, e);

@@ -57,7 +57,7 @@ pub struct WindPlan {
     pub layout: WindLayout,
     /// Field time steps (-).
     pub nt: usize,
-    /// Whether the field repeats after `nt` steps (generated fields and `.bts` ID 7 do; other
+    /// Whether the field repeats after `nt` steps (generated fields and `.bts` ID 8 do; other
     /// files hold their last slice).
     pub periodic: bool,
     /// The fields' origin.
@@ -152,7 +152,7 @@ impl WindPlan {
                 dt: b.dt as f64,
             },
             nt: b.nt,
-            periodic: b.id == 7,
+            periodic: b.id == 8,
             source: WindSource::File(Arc::new(data)),
         }
     }

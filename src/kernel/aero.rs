@@ -617,31 +617,48 @@ pub fn stage_update(p: &Params, aero: &mut [f32], j: usize, stage: u32, dt: f32,
     }
 }
 
-/// Drag `[fx, fy]` (N) on the tower strip of `node` in the undisturbed wind at field time
-/// `x_t` (steady wind of `v0` m/s in steady mode): ½ ρ C_d d |u| u dz.
-pub fn node_drag(p: &Params, wind: &[f32], node: &TowerNode, x_t: f32, v0: f32) -> [f32; 2] {
+/// Drag `[fx, fy]` (N) on the tower strip of `node` moving at `vel` (m/s, along x and y) in
+/// the undisturbed wind at field time `x_t` (steady wind of `v0` m/s in steady mode):
+/// ½ ρ C_d d |u_r| u_r dz with u_r the horizontal wind relative to the strip, as AeroDyn's
+/// tower loads take it (the strip's own velocity damps the tower's motion).
+pub fn node_drag(
+    p: &Params,
+    wind: &[f32],
+    node: &TowerNode,
+    x_t: f32,
+    v0: f32,
+    vel: [f32; 2],
+) -> [f32; 2] {
     let w = undisturbed_wind(p, wind, [0.0, 0.0, node.z], x_t, v0);
-    let uh = (w[0] * w[0] + w[1] * w[1]).sqrt();
+    let (ux, uy) = (w[0] - vel[0], w[1] - vel[1]);
+    let uh = (ux * ux + uy * uy).sqrt();
     let c = 0.5 * p.rho * node.cd * node.d * uh * node.dz;
-    [c * w[0], c * w[1]]
+    [c * ux, c * uy]
 }
 
-/// Drag of the tower in the undisturbed wind, from ½ ρ C_d D |u_h| u per unit height (u_h the
-/// horizontal wind) at the tower nodes with their trapezoidal weights: force along x and y
-/// (N) and moment about the tower base about x and y (N·m), `[fx, fy, mx, my]`. The
-/// generalized force of each tower mode is added to `modal` (N·m per modal unit).
+/// Drag of the tower in the undisturbed wind, from ½ ρ C_d D |u_r| u_r per unit height (u_r
+/// the horizontal wind relative to the tower, whose velocity is that of the tower modes'
+/// rates `qd` (modal units per s)) at the tower nodes with their trapezoidal weights: force
+/// along x and y (N) and moment about the tower base about x and y (N·m), `[fx, fy, mx,
+/// my]`. The generalized force of each tower mode is added to `modal` (N·m per modal unit).
 pub fn tower_drag(
     m: &Buffers,
     wind: &[f32],
     x_t: f32,
     v0: f32,
+    qd: &[f32; MAX_TOWER_MODES],
     modal: &mut [f32; MAX_TOWER_MODES],
 ) -> [f32; 4] {
     let p = m.p;
     let mut out = [0.0f32; 4];
     for i in 0..p.n_tower as usize {
         let node = m.tower[i];
-        let [fx, fy] = node_drag(p, wind, &node, x_t, v0);
+        let mut vel = [0.0f32; 2];
+        for k in 0..p.n_tower_modes as usize {
+            vel[0] += qd[k] * node.phi_x[k];
+            vel[1] += qd[k] * node.phi_y[k];
+        }
+        let [fx, fy] = node_drag(p, wind, &node, x_t, v0, vel);
         out[0] += fx;
         out[1] += fy;
         out[2] -= fy * node.z;

@@ -498,7 +498,9 @@ pub fn forces(
     let mut modal_drag = [0.0f32; MAX_TOWER_MODES];
     let mut drag = [0.0f32; 4];
     if (p.aero_flags & AERO_TOWER_DRAG) != 0 {
-        drag = tower_drag(m, wind, x_t, wind_speed, &mut modal_drag);
+        let mut qd = [0.0f32; MAX_TOWER_MODES];
+        qd.copy_from_slice(&y[4 + MAX_TOWER_MODES..4 + 2 * MAX_TOWER_MODES]);
+        drag = tower_drag(m, wind, x_t, wind_speed, &qd, &mut modal_drag);
     }
     let torsion = p.drivetrain == DRIVETRAIN_TORSION;
     let q_aero = dot(loads.moment, e);

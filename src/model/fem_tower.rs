@@ -260,13 +260,31 @@ impl FemTower {
     }
 
     /// Adds the tower drag at field time `x_t` to the forces `r` on the free DOFs, each
-    /// aerodynamic node's force shared between the FEM nodes below and above it.
-    fn add_drag(&self, m: &Buffers, wind: &[f32], x_t: f32, v0: f32, r: &mut DVector<f64>) {
+    /// aerodynamic node's force shared between the FEM nodes below and above it; the node
+    /// moves with the FEM velocities `v` interpolated the same way (at rest where `None`).
+    fn add_drag(
+        &self,
+        m: &Buffers,
+        wind: &[f32],
+        x_t: f32,
+        v0: f32,
+        v: Option<&DVector<f64>>,
+        r: &mut DVector<f64>,
+    ) {
         if m.p.aero_flags & AERO_TOWER_DRAG == 0 {
             return;
         }
         for (node, map) in m.tower.iter().zip(&self.drag_map) {
-            let [fx, fy] = node_drag(m.p, wind, node, x_t, v0);
+            let mut vel = [0.0f32; 2];
+            if let Some(v) = v {
+                for &(i, wgt) in map {
+                    if i != usize::MAX {
+                        vel[0] += (wgt * v[i]) as f32;
+                        vel[1] += (wgt * v[i + 1]) as f32;
+                    }
+                }
+            }
+            let [fx, fy] = node_drag(m.p, wind, node, x_t, v0, vel);
             for &(i, wgt) in map {
                 if i != usize::MAX {
                     r[i] += wgt * fx as f64;
@@ -280,7 +298,7 @@ impl FemTower {
     /// centre, the tower-top body's weight and the tower drag of the steady wind `v0` (m/s).
     pub fn static_deflection(&self, m: &Buffers, loads: &RotorLoads, v0: f32) -> DVector<f64> {
         let mut r = DVector::zeros(self.n);
-        self.add_drag(m, &[], 0.0, v0, &mut r);
+        self.add_drag(m, &[], 0.0, v0, None, &mut r);
         for i in 0..MAX_TOWER_MODES {
             r[self.top[i]] += modal_load(m.p, loads, 0.0, i) as f64;
         }
@@ -315,7 +333,7 @@ impl FemTower {
         let mut r = DVector::zeros(total);
         let internal = -(&self.k * &st.x) - &self.c * &st.v;
         r.rows_mut(0, self.n).copy_from(&internal);
-        self.add_drag(m, wind, x_t, wind_speed, &mut r);
+        self.add_drag(m, wind, x_t, wind_speed, Some(&st.v), &mut r);
         let b = |row: usize, k: usize| fo.c.b[row][k] as f64;
         for row in 0..nd {
             let mut g = fo.f[row] as f64;

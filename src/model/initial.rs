@@ -206,7 +206,7 @@ pub fn initial_state(m: &ModelData, wind: f32, over: &InitialOverride) -> Instan
         }
         let mut drag = [0.0f32; MAX_TOWER_MODES];
         if (p.aero_flags & AERO_TOWER_DRAG) != 0 {
-            tower_drag(&buffers, &[], 0.0, wind, &mut drag);
+            tower_drag(&buffers, &[], 0.0, wind, &[0.0; MAX_TOWER_MODES], &mut drag);
         }
         if let (Some(fem), Some(st)) = (&m.fem_tower, initial_fem(m, wind, &s)) {
             for (q, &i) in s.q.iter_mut().zip(&fem.top) {

@@ -2,7 +2,8 @@
 //! reads them (little-endian):
 //!
 //! ```text
-//! i16  ID: 7 periodic, 8 not periodic
+//! i16  ID: 7 not periodic, 8 periodic (InflowWind reads 8 as periodic; TurbSim writes 8 for
+//!      a periodic field, `UsableTime = "ALL"`)
 //! i32  nz, ny, n_tower, nt
 //! f32  dz, dy, dt (m, m, s), mean hub-height speed (m/s), hub height (m), grid bottom z (m)
 //! f32  slope_u, offset_u, slope_v, offset_v, slope_w, offset_w
@@ -43,7 +44,7 @@ pub enum BtsError {
 /// The content of a `.bts` file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bts {
-    /// 7 (periodic) or 8 (not periodic).
+    /// 7 (not periodic) or 8 (periodic).
     pub id: i16,
     /// Grid points up.
     pub nz: usize,
@@ -281,7 +282,7 @@ impl Bts {
 
     /// Quantises a field as TurbSim does: per component, the range of the values over the
     /// whole field maps onto the int16 range (slope = 65535 / (max − min), offset = −32768 −
-    /// slope · min); periodic (ID 7), as an FFT-generated field is.
+    /// slope · min); periodic (ID 8), as an FFT-generated field is.
     pub fn from_field(field: &TurbulentField, description: &str) -> Bts {
         let s = &field.spec;
         let mut slope = [1f32; 3];
@@ -309,7 +310,7 @@ impl Bts {
             })
             .collect();
         Bts {
-            id: 7,
+            id: 8,
             nz: s.nz,
             ny: s.ny,
             n_tower: 0,

@@ -349,3 +349,31 @@ pub fn assert_rosco_targets(out: &RunOutput) {
     assert!((mean(high, "RotSpeed") / rated_rpm - 1.0).abs() < 1e-3);
     assert!((mean(high, "GenTq") / 43.0935 - 1.0).abs() < 5e-3);
 }
+
+/// Damping ratio (-) and frequency (Hz) of a free decay sampled at times `t` (s): each maximum
+/// less the mean of the minima either side (so a static offset drops out), a least-squares
+/// line through the logarithm of those amplitudes, the decay rate over the damped angular
+/// frequency from the mean period between the first and last maxima.
+pub fn decay(t: &[f64], x: &[f64]) -> (f64, f64) {
+    let peak =
+        |i: usize, sign: f64| sign * x[i] > sign * x[i - 1] && sign * x[i] >= sign * x[i + 1];
+    let maxima: Vec<usize> = (1..x.len() - 1).filter(|&i| peak(i, 1.0)).collect();
+    let minima: Vec<usize> = (1..x.len() - 1).filter(|&i| peak(i, -1.0)).collect();
+    let mut pts = Vec::new();
+    for &i in &maxima {
+        let before = minima.iter().rev().find(|&&j| j < i);
+        let after = minima.iter().find(|&&j| j > i);
+        if let (Some(&a), Some(&b)) = (before, after) {
+            pts.push((t[i], (x[i] - 0.5 * (x[a] + x[b])).ln()));
+        }
+    }
+    assert!(pts.len() > 20, "only {} cycles", pts.len());
+    let n = pts.len() as f64;
+    let (st, sy) = pts.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1));
+    let (mt, my) = (st / n, sy / n);
+    let num: f64 = pts.iter().map(|p| (p.0 - mt) * (p.1 - my)).sum();
+    let den: f64 = pts.iter().map(|p| (p.0 - mt).powi(2)).sum();
+    let rate = -num / den;
+    let period = (pts[pts.len() - 1].0 - pts[0].0) / (n - 1.0);
+    (rate * period / (2.0 * std::f64::consts::PI), 1.0 / period)
+}

@@ -1,0 +1,142 @@
+//! The side-side tower mode of the operating turbine against OpenFAST: its free decay in
+//! steady wind at 12, 18 and 24 m/s. The side-side mode is the most lightly damped of the
+//! turbine (about 0.5 % of critical, of which 0.35 % is the tower's structural damping), so
+//! its turbulent response is set by the little damping the rotor and the tower's drag add.
+//!
+//! Reference: `tests/data/openfast/openfast_5mw_ss_decay_operating.csv`, OpenFAST v5.0.0 with
+//! the baseline DISCON, started from gale's steady operating point with TTDspSS = 0.3 m
+//! (`tests/data/openfast/scripts/make_ss_decay.sh`, provenance in the folder's README), three
+//! runs per wind speed: the deck as it is, TwrAero False, UA_Mod 0.
+mod common;
+use common::{csv_table, decay};
+use gale::kernel::types::N_CHANNELS;
+use gale::model::channels::index_of;
+
+const WINDS: [f64; 3] = [12.0, 18.0, 24.0];
+
+/// gale's side-side decays at `WINDS`: the default model in steady uniform wind without
+/// shear, `extra` added to its `[aero]` table, from its initial state (the steady operating
+/// point) with the first side-side tower mode displaced by 0.3 m at the top; the damping
+/// ratio (-) and frequency (Hz) of TTDspSS over 5–100 s, per wind speed.
+fn gale_decays(extra: &str) -> Vec<(f64, f64)> {
+    let list: Vec<String> = WINDS.iter().map(|w| format!("{w:.1}")).collect();
+    let mut prep = common::prepared(&format!(
+        r#"
+name = "side-side decay"
+wind_speeds = [{}]
+duration_s = 120.0
+transient_s = 0.0
+dt_s = 0.0125
+decimation = 4
+[aero]
+shear = "none"
+{extra}
+"#,
+        list.join(", ")
+    ));
+    let p = &prep.model.params;
+    let mode = (0..p.n_tower_modes as usize)
+        .find(|&i| p.tower_modes[i].uy.abs() > p.tower_modes[i].ux.abs())
+        .expect("a side-side mode");
+    let uy = p.tower_modes[mode].uy;
+    for s in prep.initial.iter_mut() {
+        s.q[mode] += 0.3 / uy;
+    }
+    let out = common::run_cpu(&prep, true);
+    let c = index_of("TTDspSS").unwrap();
+    out.timeseries
+        .unwrap()
+        .iter()
+        .map(|x| {
+            let n = x.len() / N_CHANNELS;
+            let (t, y): (Vec<f64>, Vec<f64>) = (0..n)
+                .map(|i| ((i + 1) as f64 * 0.05, x[i * N_CHANNELS + c] as f64))
+                .filter(|(t, _)| (5.0..=100.0).contains(t))
+                .unzip();
+            decay(&t, &y)
+        })
+        .collect()
+}
+
+/// OpenFAST's decays of case `case` (`deck`, `no_twraero`, `ua0`) at `WINDS`, fitted as gale's.
+fn openfast_decays(case: &str) -> Vec<(f64, f64)> {
+    let (header, rows) = csv_table(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/openfast/openfast_5mw_ss_decay_operating.csv"
+    ));
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let window: Vec<&Vec<f64>> = rows
+        .iter()
+        .filter(|r| (5.0..=100.0).contains(&r[col("Time")]))
+        .collect();
+    let t: Vec<f64> = window.iter().map(|r| r[col("Time")]).collect();
+    WINDS
+        .iter()
+        .map(|w| {
+            let c = col(&format!("SS_{w:.0}_{case}"));
+            decay(&t, &window.iter().map(|r| r[c]).collect::<Vec<_>>())
+        })
+        .collect()
+}
+
+/// The tower's aerodynamic damping of the side-side mode: the damping ratio with the tower's
+/// drag less that without, gale against OpenFAST (TwrAero True less False). OpenFAST v5.0.0:
+/// 0.031, 0.047, 0.066 % of critical at 12, 18, 24 m/s; gale 0.032, 0.049, 0.065 % when this
+/// test was written. Before 2026-12-24 gale's tower drag took the wind without the tower's
+/// own velocity, which damps nothing (0.000 % at every wind speed). Bound: 15 % of
+/// OpenFAST's increment (each is the difference of two fits, each good to about 0.002 %).
+#[test]
+fn tower_drag_damps_the_side_side_mode_as_in_openfast() {
+    let (of_on, of_off) = (openfast_decays("deck"), openfast_decays("no_twraero"));
+    let (g_on, g_off) = (gale_decays(""), gale_decays("tower_drag = false"));
+    let mut failures = Vec::new();
+    for (k, w) in WINDS.iter().enumerate() {
+        let of = 100.0 * (of_on[k].0 - of_off[k].0);
+        let g = 100.0 * (g_on[k].0 - g_off[k].0);
+        eprintln!("{w} m/s: tower aerodynamic damping OpenFAST {of:.4} %, gale {g:.4} %");
+        if (g / of - 1.0).abs() > 0.15 {
+            failures.push(format!("{w} m/s: {g} % vs OpenFAST {of} %"));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// The whole side-side damping and frequency of the operating turbine, gale's quasi-steady
+/// airfoils (`dynamic_stall = false`) against OpenFAST's (UA_Mod 0), both with the tower's
+/// drag. OpenFAST v5.0.0: 0.510, 0.646, 0.860 % at 0.3215, 0.3211, 0.3215 Hz at 12, 18,
+/// 24 m/s; gale 0.468, 0.656, 0.916 % at 0.3241, 0.3239, 0.3239 Hz when this test was
+/// written. Bounds: 10 % on the damping ratio, 1.5 % on the frequency (the parked tower's
+/// bound in `openfast_decay.rs`). Not compared: the deck's Beddoes–Leishman unsteady
+/// aerodynamics (UA_Mod 3), which gale does not model; it lowers OpenFAST's side-side
+/// damping to 0.458, 0.565, 0.805 % (gale with Øye's dynamic stall: 0.472, 0.669, 0.953 %),
+/// printed here and in `docs/validation.md`.
+#[test]
+fn side_side_mode_of_the_operating_turbine_decays_as_in_openfast() {
+    let (of, of_ua) = (openfast_decays("ua0"), openfast_decays("deck"));
+    let (g, g_ds) = (gale_decays("dynamic_stall = false"), gale_decays(""));
+    let mut failures = Vec::new();
+    for (k, w) in WINDS.iter().enumerate() {
+        eprintln!(
+            "{w} m/s: side-side damping OpenFAST UA_Mod 0 {:.3} % at {:.4} Hz, gale quasi-steady {:.3} % at {:.4} Hz; OpenFAST UA_Mod 3 {:.3} %, gale Øye {:.3} %",
+            100.0 * of[k].0,
+            of[k].1,
+            100.0 * g[k].0,
+            g[k].1,
+            100.0 * of_ua[k].0,
+            100.0 * g_ds[k].0
+        );
+        if (g[k].0 / of[k].0 - 1.0).abs() > 0.10 {
+            failures.push(format!(
+                "{w} m/s: damping {} vs OpenFAST {}",
+                g[k].0, of[k].0
+            ));
+        }
+        if (g[k].1 / of[k].1 - 1.0).abs() > 0.015 {
+            failures.push(format!(
+                "{w} m/s: frequency {} vs OpenFAST {}",
+                g[k].1, of[k].1
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
