@@ -109,7 +109,7 @@ fn rk4_stage(dt: f32, stage: u32) -> vec3<f32> {
 }
 
 fn field_time(p: Params, d: Dispatch, step: u32, frac: f32) -> f32 {
-    return (f32(step) * p.dt + frac * p.dt) / p.wind_dt - f32(d.wind_slice0);
+    return (f32(step) * p.dt + frac * p.dt) / p.wind_dt + p.wind_shift - f32(d.wind_slice0);
 }
 
 // One RK4 step of the instance from state s_in at global step gstep (the controller first,

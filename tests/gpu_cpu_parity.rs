@@ -121,6 +121,14 @@ fn dump(name: &str, data: &[Vec<f32>]) -> String {
 /// A turbulent ensemble: class B fields on a 9 × 9 grid, every element sampling the field in
 /// the kernels (trilinear, per RK4 stage), three seeds at two wind speeds; every aerodynamic
 /// correction on (the defaults).
+/// The turbulent ensemble: static polars (`ua_equilibrium = false`). With the
+/// Beddoes–Leishman equilibrium (the default) the 16 m/s case of seed 2 takes an element across
+/// the equilibrium's jump at the static zero-lift angle (the discontinuity described at
+/// [`steady_spec`]) at 7.5 s, the twins cross it in different RK4 stages, and YawBrMyp differs
+/// by 2.8e-4 of its scale ringing down from there (measured on lavapipe after the field time
+/// became InflowWind's, 2026-12-24, which moved every trajectory); without it the largest
+/// difference is 1.03e-5. The equilibrium's twins are compared in the steady, many, start-up,
+/// shutdown and idling ensembles.
 const TURBULENT: &str = r#"
 name = "parity-turbulent"
 wind_speeds = [9.0, 16.0]
@@ -140,6 +148,7 @@ tower_drag = true
 skew = true
 dynamic_wake = true
 dynamic_stall = true
+ua_equilibrium = false
 "#;
 
 /// The steady ensemble's turbine: the built-in NREL 5-MW with `[rotor] end_node_loads =

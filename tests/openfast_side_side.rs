@@ -81,8 +81,8 @@ fn openfast_decays(case: &str) -> Vec<(f64, f64)> {
 
 /// The tower's aerodynamic damping of the side-side mode: the damping ratio with the tower's
 /// drag less that without, gale against OpenFAST (TwrAero True less False). OpenFAST v5.0.0:
-/// 0.031, 0.047, 0.066 % of critical at 12, 18, 24 m/s; gale 0.032, 0.049, 0.065 % when this
-/// test was written. Before 2026-12-24 gale's tower drag took the wind without the tower's
+/// 0.0316, 0.0478, 0.0651 % of critical at 12, 18, 24 m/s; gale 0.0318, 0.0481, 0.0651 % when
+/// this test was written. Before 2026-12-24 gale's tower drag took the wind without the tower's
 /// own velocity, which damps nothing (0.000 % at every wind speed). Bound: 15 % of
 /// OpenFAST's increment (each is the difference of two fits, each good to about 0.002 %).
 #[test]
@@ -108,7 +108,7 @@ fn tower_drag_damps_the_side_side_mode_as_in_openfast() {
 /// written. Bounds: 10 % on the damping ratio, 1.5 % on the frequency (the parked tower's
 /// bound in `openfast_decay.rs`). Not compared: the deck's Beddoes–Leishman unsteady
 /// aerodynamics (UA_Mod 3), which gale does not model; it lowers OpenFAST's side-side
-/// damping to 0.458, 0.565, 0.805 % (gale with Øye's dynamic stall: 0.472, 0.669, 0.953 %),
+/// damping to 0.458, 0.565, 0.804 % (gale with Øye's dynamic stall: 0.472, 0.669, 0.953 %),
 /// printed here and in `docs/validation.md`.
 #[test]
 fn side_side_mode_of_the_operating_turbine_decays_as_in_openfast() {

@@ -379,7 +379,11 @@ fn wind_command() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let b = Bts::read(&out).unwrap();
-    assert_eq!((b.nz, b.ny, b.nt, b.id), (5, 5, 200, 8), "a periodic field: ID 8");
+    assert_eq!(
+        (b.nz, b.ny, b.nt, b.id),
+        (5, 5, 200, 8),
+        "a periodic field: ID 8"
+    );
     assert!((b.dt - 0.1).abs() < 1e-7 && (b.u_hub - 10.0).abs() < 1e-6);
     let o = run(&[
         "wind",

@@ -387,7 +387,7 @@ fn rotor_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput) -> RotorLoads 
     if (p.aero_flags & AERO_NONE) != 0u {
         return loads;
     }
-    loads.hub_wind_x = undisturbed_wind(p, wbase, vec3<f32>(0.0, 0.0, p.hub_height), inp.x_t, inp.wind_speed).x;
+    loads.hub_wind_x = undisturbed_wind(p, wbase, vec3<f32>(0.0, 0.0, p.hub_height), inp.x_t - wind_lag(p, inp.wind_speed), inp.wind_speed).x;
     let su = rotor_setup(p, inp);
     for (var b = 0u; b < p.n_blades; b++) {
         let fr = blade_frame_of(p, inp, b);

@@ -28,7 +28,7 @@ fn rotor_loads_wg(p: Params, wbase: u32, inst: u32, inp: RotorInput) -> RotorLoa
     }
     workgroupBarrier();
     if on {
-        loads.hub_wind_x = undisturbed_wind(p, wbase, vec3<f32>(0.0, 0.0, p.hub_height), inp.x_t, inp.wind_speed).x;
+        loads.hub_wind_x = undisturbed_wind(p, wbase, vec3<f32>(0.0, 0.0, p.hub_height), inp.x_t - wind_lag(p, inp.wind_speed), inp.wind_speed).x;
         for (var b = 0u; b < p.n_blades; b++) {
             for (var e = 0u; e < p.n_elements; e++) {
                 loads = add_element(loads, b, wg_elements[b * p.n_elements + e]);

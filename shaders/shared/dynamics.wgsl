@@ -314,9 +314,10 @@ fn forces(p: Params, wind_speed: f32, wbase: u32, inst: u32, y: array<f32, 34>, 
         bq[k] = y[BQ + k];
         bqd[k] = y[BQD + k];
     }
+    // `x_t` is the field time of the tower's axis; the rotor, upwind, sees the field ahead.
     let inp = RotorInput(
         wind_speed,
-        x_t,
+        x_t + wind_lag(p, wind_speed),
         y[1],
         y[0],
         pitch,

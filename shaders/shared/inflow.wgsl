@@ -20,6 +20,18 @@ fn wind_at(base: u32, s: u32, j: u32, i: u32, k: u32, ny: u32, nz: u32) -> f32 {
     return wind[base + ((s * nz + j) * ny + i) * 3u + k];
 }
 
+// Keep in sync with `wind_lag` in src/kernel/inflow.rs.
+fn wind_lag(p: Params, wind_speed: f32) -> f32 {
+    var u = wind_speed;
+    if p.wind_convection > 0.0 {
+        u = p.wind_convection;
+    }
+    if p.wind_convection < 0.0 || u <= 0.0 {
+        return 0.0;
+    }
+    return max(-p.hub_dx / (u * p.wind_dt), 0.0);
+}
+
 fn field_wind(p: Params, base: u32, y: f32, z: f32, x_t: f32) -> vec3<f32> {
     let cy = cell((y - p.wind_y0) / p.wind_dy, p.wind_ny);
     let cz = cell((z - p.wind_z0) / p.wind_dz, p.wind_nz);

@@ -47,6 +47,9 @@ fn grid_layout(y: &[f64], z: &[f64], dt: f64) -> WindLayout {
         dy: y[1] - y[0],
         dz: z[1] - z[0],
         dt,
+        t_ahead: 0.0,
+        convection: 0.0,
+        slowest: 0.0,
     }
 }
 
@@ -124,7 +127,11 @@ impl WindPlan {
             .collect();
         let nt = (duration / dt).ceil() as usize + 2;
         WindPlan {
-            layout: grid_layout(&y, &z, dt),
+            // A gust is given at the rotor: every point sees it at its time, without convection.
+            layout: WindLayout {
+                convection: -1.0,
+                ..grid_layout(&y, &z, dt)
+            },
             nt,
             periodic: false,
             source: WindSource::Gust { params, y, z },
@@ -150,6 +157,16 @@ impl WindPlan {
                 dy: b.dy as f64,
                 dz: b.dz as f64,
                 dt: b.dt as f64,
+                // InflowWind (`InflowWind_IO.f90`): a field that is not periodic starts with
+                // the whole grid upwind of the tower, half its width ahead; every point at x
+                // sees field time t - x / U with U the file's mean hub-height speed.
+                t_ahead: if b.id == 8 {
+                    0.0
+                } else {
+                    0.5 * (b.ny - 1) as f64 * b.dy as f64 / b.u_hub as f64
+                },
+                convection: b.u_hub as f64,
+                slowest: b.u_hub as f64,
             },
             nt: b.nt,
             periodic: b.id == 8,

@@ -104,7 +104,9 @@ fn chunk_samples(spec: &Spec, wind: Option<&super::inflow::WindPlan>, n: usize) 
         let out = (samples as usize * N_CHANNELS * 4) as u64;
         let wind = wind.map_or(0, |w| {
             let steps = samples as u64 * spec.decimation as u64;
-            w.layout.slices(steps, spec.dt_s) as u64 * (w.layout.ny * w.layout.nz) as u64 * 12
+            // The lag of the tower's axis behind a rotor up to 10 m upwind (an estimate).
+            let slices = w.layout.slices(steps, spec.dt_s, -10.0);
+            slices as u64 * (w.layout.ny * w.layout.nz) as u64 * 12
         });
         (out.max(wind), (out + wind) * n as u64)
     };
@@ -219,7 +221,17 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
             },
         });
     }
-    let wind = wind_plan(spec, origin, &turbine)?;
+    let mut wind = wind_plan(spec, origin, &turbine)?;
+    if let Some(w) = wind.as_mut() {
+        // The slowest case sets the longest lag of the tower's axis behind the rotor.
+        w.layout.slowest = cases
+            .iter()
+            .map(|c| c.wind_speed)
+            .fold(f64::INFINITY, f64::min);
+        if w.layout.convection > 0.0 {
+            w.layout.slowest = w.layout.convection;
+        }
+    }
     let chunk_samples = chunk_samples(spec, wind.as_ref(), cases.len());
     let settings = StepSettings {
         dt: spec.dt_s,
@@ -791,7 +803,9 @@ pub fn run_observed(
                 ..Dispatch::default()
             };
             if let Some(w) = &prep.wind {
-                let slice0 = (submitted as f64 * prep.spec.dt_s / w.layout.dt).floor() as usize;
+                // The field time of the tower's axis, the earliest any point samples.
+                let first = submitted as f64 * prep.spec.dt_s / w.layout.dt + p.wind_shift as f64;
+                let slice0 = first.floor().max(0.0) as usize;
                 d.wind_slice0 = slice0 as u32;
                 w.fill_chunk(&fields, slice0, p.wind_slices as usize, &mut wind_buf)
                     .map_err(|e| RunError::Incomplete(format!("turbulence: {e}")))?;

@@ -28,7 +28,7 @@ use super::bem::{
     BemRotor, ElementInflow, ElementLanes, ElementSolution, LANES, is_end_node, polar_rows_v,
     solve_batch,
 };
-use super::inflow::field_wind;
+use super::inflow::{field_wind, wind_lag};
 use super::lanes::V;
 use super::mathf::atan2_v;
 use super::polar_index::PolarIndex;
@@ -310,8 +310,13 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     if (p.aero_flags & AERO_NONE) != 0 {
         return loads;
     }
-    loads.hub_wind_x =
-        undisturbed_wind(p, wind, [0.0, 0.0, p.hub_height], inp.x_t, inp.wind_speed)[0];
+    loads.hub_wind_x = undisturbed_wind(
+        p,
+        wind,
+        [0.0, 0.0, p.hub_height],
+        inp.x_t - wind_lag(p, inp.wind_speed),
+        inp.wind_speed,
+    )[0];
     let cpt = inp.pitch.cos();
     let spt = inp.pitch.sin();
     let mut wind_at = [[0.0f32; 3]; MAX_BLADES * MAX_ELEMENTS];

@@ -39,6 +39,7 @@ use super::aero::{
     BladeFrame, Buffers, RotorInput, RotorLoads, blade_axes, blade_frame, cross, dot, rotor_loads,
     tower_drag,
 };
+use super::inflow::wind_lag;
 use super::types::{
     AERO_TOWER_DRAG, DRIVETRAIN_TORSION, InstanceState, MAX_BLADE_MODES, MAX_DOF, MAX_TOWER_MODES,
     N_BLADE_DOF, Params,
@@ -474,9 +475,10 @@ pub fn forces(
     }
     let tr = cross(th, rh);
     let trd = cross(thd, rh);
+    // `x_t` is the field time of the tower's axis; the rotor, upwind, sees the field ahead.
     let mut inp = RotorInput {
         wind_speed,
-        x_t,
+        x_t: x_t + wind_lag(p, wind_speed),
         omega: y[1],
         azimuth: y[0],
         pitch,

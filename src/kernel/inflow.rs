@@ -20,6 +20,22 @@ fn cell(x: f32, n: u32) -> (u32, f32) {
     (i, c - i as f32)
 }
 
+/// Field slices by which the rotor's field time leads that of the tower's axis (x = 0) for a
+/// case of hub-height wind speed `wind_speed` (m/s): the rotor centre's distance upwind
+/// (`-hub_dx`) over the speed at which the field passes (`wind_convection`, or the case's
+/// wind speed where that is 0; none where it is negative), as InflowWind's full fields.
+pub fn wind_lag(p: &Params, wind_speed: f32) -> f32 {
+    let u = if p.wind_convection > 0.0 {
+        p.wind_convection
+    } else {
+        wind_speed
+    };
+    if p.wind_convection < 0.0 || u <= 0.0 {
+        return 0.0;
+    }
+    (-p.hub_dx / (u * p.wind_dt)).max(0.0)
+}
+
 /// Wind (u, v, w) (m/s) at lateral position `y` (m), height `z` (m) and field time `x_t`
 /// counted in slices from the buffer's first slice; `wind` is this instance's part of the
 /// buffer.

@@ -103,10 +103,10 @@ pub fn write_sample(
 /// AeroDyn does.
 pub const ROTOR_V_MIN: f32 = 0.04;
 
-/// Field time (in slices from the chunk's first slice) at simulation time
+/// The rotor's field time (in slices from the chunk's first slice) at simulation time
 /// `step · dt + frac · dt` (s).
 pub fn field_time(p: &Params, d: &Dispatch, step: u32, frac: f32) -> f32 {
-    (step as f32 * p.dt + frac * p.dt) / p.wind_dt - d.wind_slice0 as f32
+    (step as f32 * p.dt + frac * p.dt) / p.wind_dt + p.wind_shift - d.wind_slice0 as f32
 }
 
 /// Stage `stage` (0..4) of a classical RK4 step of `dt` (s), as `[frac, h, weight]`: the

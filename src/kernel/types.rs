@@ -314,10 +314,12 @@ pub struct Params {
     pub sup_engage_speed: f32,
     /// Pitch a shutdown ramps to (rad).
     pub sup_feather: f32,
-    /// Unused.
-    pub sup_pad0: u32,
-    /// Unused.
-    pub sup_pad1: u32,
+    /// Field time of the tower's axis at simulation time 0 (field slices): InflowWind's
+    /// convention for TurbSim files (`model::WindLayout::shift`), 0 for gale's own fields.
+    pub wind_shift: f32,
+    /// Speed at which the field passes along x (m/s, `model::WindLayout::convection`): above
+    /// 0 that speed, 0 each case's wind speed, below 0 none.
+    pub wind_convection: f32,
     /// The tower modes.
     pub tower_modes: [TowerMode; MAX_TOWER_MODES],
     /// The modes of one blade (every blade the same).

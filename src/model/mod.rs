@@ -125,13 +125,50 @@ pub struct WindLayout {
     pub dz: f64,
     /// Field time step (s).
     pub dt: f64,
+    /// Field time at simulation time 0 at x = 0 (s): InflowWind's half grid width over the
+    /// mean speed for a TurbSim file that is not periodic (the whole grid starts upwind of
+    /// the tower), 0 otherwise.
+    pub t_ahead: f64,
+    /// Speed at which the frozen field passes along x (m/s): a point at x (downwind) sees
+    /// field time t − x / speed, as InflowWind's full fields do. Above 0: that speed for
+    /// every case (a TurbSim file's mean hub-height speed); 0: each case's hub-height wind
+    /// speed (gale's generated turbulence); below 0: none, every point sees field time t
+    /// (gusts, which are given at the rotor).
+    pub convection: f64,
+    /// The lowest convection speed among the ensemble's cases (m/s), which sets the longest
+    /// lag the wind buffer must hold; unused without convection.
+    pub slowest: f64,
 }
 
 impl WindLayout {
+    /// Field time by which points on the tower's axis (x = 0: the tower, `Wind1VelX`) lag
+    /// the rotor, whose centre is `hub_dx` (m, negative upwind) along x, in field slices,
+    /// for a case of hub-height wind speed `speed` (m/s).
+    pub fn lag(&self, hub_dx: f64, speed: f64) -> f64 {
+        let u = if self.convection > 0.0 {
+            self.convection
+        } else {
+            speed
+        };
+        if self.convection < 0.0 || u <= 0.0 {
+            0.0
+        } else {
+            (-hub_dx / u / self.dt).max(0.0)
+        }
+    }
+
+    /// Field time of the tower's axis at simulation time 0, in field slices.
+    pub fn shift(&self) -> f64 {
+        self.t_ahead / self.dt
+    }
+
     /// Field slices a chunk of `steps` integrator steps of `dt` (s) needs: every slice its
-    /// stage times fall between, wherever the chunk starts.
-    pub fn slices(&self, steps: u64, dt: f64) -> u32 {
-        ((steps as f64 * dt) / self.dt).ceil() as u32 + 2
+    /// stage times fall between, wherever the chunk starts, from the tower's axis to the
+    /// rotor `lag` slices ahead of it at the slowest case, whose centre is `hub_dx` (m).
+    pub fn slices(&self, steps: u64, dt: f64, hub_dx: f64) -> u32 {
+        let lag = self.lag(hub_dx, self.slowest);
+        let ahead = if lag > 0.0 { lag.ceil() as u32 + 1 } else { 0 };
+        ((steps as f64 * dt) / self.dt).ceil() as u32 + 2 + ahead
     }
 }
 
@@ -264,6 +301,8 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         });
     }
     let tilt = turbine.rotor.shaft_tilt_deg.to_radians();
+    // The rotor centre along x (m, negative upwind of the tower axis).
+    let hub_dx = -turbine.rotor.overhang_m * tilt.cos();
     let shaft = [tilt.cos(), 0.0, -tilt.sin()];
     let roll: Vec<f64> = tdata.modes[..n_tower_modes]
         .iter()
@@ -431,7 +470,7 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         wind_ny: s.wind.map_or(0, |w| w.ny),
         wind_nz: s.wind.map_or(0, |w| w.nz),
         wind_slices: s.wind.map_or(0, |w| {
-            w.slices(s.chunk_samples as u64 * s.decimation as u64, s.dt)
+            w.slices(s.chunk_samples as u64 * s.decimation as u64, s.dt, hub_dx)
         }),
         wind_y0: s.wind.map_or(0.0, |w| w.y0) as f32,
         wind_z0: s.wind.map_or(0.0, |w| w.z0) as f32,
@@ -474,7 +513,7 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         rna_mass: rna_mass as f32,
         rna_cm_x: rna_cm[0] as f32,
         rna_cm_z: rna_cm[2] as f32,
-        hub_dx: (-turbine.rotor.overhang_m * tilt.cos()) as f32,
+        hub_dx: hub_dx as f32,
         hub_dz: (turbine.rotor.hub_height_m - top_height) as f32,
         top_height: top_height as f32,
         blade_mass: blade.0 as f32,
@@ -489,8 +528,8 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         sup_torque_rate: 0.0,
         sup_engage_speed: 0.0,
         sup_feather: 0.0,
-        sup_pad0: 0,
-        sup_pad1: 0,
+        wind_shift: s.wind.map_or(0.0, |w| w.shift()) as f32,
+        wind_convection: s.wind.map_or(-1.0, |w| w.convection) as f32,
         tower_modes: tdata.modes,
         blade_modes: bdata.modes,
         mass0,

@@ -2,6 +2,12 @@
 
 Usage: python3 compare_turbulent.py OPENFAST.out GALE.out [T0 T1] [--psd CHANNEL ...]
        python3 compare_turbulent.py --stats STATS.csv WIND GALE.out
+       python3 compare_turbulent.py --rows WIND SEED OPENFAST.out    (CSV rows of its statistics)
+       python3 compare_turbulent.py --seeds STATS.csv WIND GALE_1.out GALE_2.out ...
+With --seeds, STATS.csv holds OpenFAST's statistics per seed (column seed, 1..n, in the order
+of the gale files); over the seeds it prints the mean of the means, the mean of the standard
+deviations and the DEL of all seeds together, (sum DEL_i^m / n)^(1/m) (each seed an equally
+likely ten minutes), and the smallest and largest of the per-seed differences of the DELs.
 Both files are OpenFAST text outputs (gale writes them with timeseries_format = ["out"]). The
 window is T0..T1 (default 60..660 s). With --stats, OpenFAST's side is the kept statistics
 (../openfast_5mw_turbulent_stats.csv, rows of wind speed WIND) over 60..660 s. DELs: rainflow counts (the `rainflow` package, ASTM E1049
@@ -49,6 +55,40 @@ def print_table(title, rows):
 def stats_of(x, m, seconds):
     return x.mean(), x.std(), del_of(x, m, seconds)
 
+
+if sys.argv[1:2] == ["--rows"]:
+    wind, seed, of = sys.argv[2], sys.argv[3], load(sys.argv[4])
+    of = of[(of["Time"] > 60.0 - 1e-9) & (of["Time"] <= 660.0 + 1e-9)]
+    for name, m in CHANNELS:
+        if name in of:
+            mean, std, d = stats_of(of[name].to_numpy(), m, 600.0)
+            print(f"{wind},{seed},{name},{m},{mean:.7g},{std:.7g},{d:.7g}")
+    sys.exit(0)
+
+if sys.argv[1:2] == ["--seeds"]:
+    import csv
+    wind, files = sys.argv[3], sys.argv[4:]
+    with open(sys.argv[2]) as f:
+        ref = [r for r in csv.DictReader(line for line in f if not line.startswith("#"))
+               if float(r["wind_speed"]) == float(wind)]
+    gale = [load(p) for p in files]
+    gale = [g[(g["Time"] > 60.0 - 1e-9) & (g["Time"] <= 660.0 + 1e-9)] for g in gale]
+    rows, spread = [], {}
+    for name, m in CHANNELS:
+        of_seeds = {int(r["seed"]): r for r in ref if r["channel"] == name}
+        if len(of_seeds) < len(files) or name not in gale[0]:
+            continue
+        a = [tuple(float(of_seeds[i + 1][k]) for k in ("mean", "std", "del")) for i in range(len(files))]
+        b = [stats_of(g[name].to_numpy(), m, 600.0) for g in gale]
+        agg = lambda v: (np.mean([x[0] for x in v]), np.mean([x[1] for x in v]),
+                         np.mean([x[2] ** m for x in v]) ** (1.0 / m))
+        rows.append((name, m, agg(a), agg(b)))
+        spread[name] = [100 * (y[2] / x[2] - 1) for x, y in zip(a, b)]
+    print_table(f"{len(files)} seeds at {wind} m/s, window 60-660 s of each", rows)
+    print("\nper-seed DEL differences (gale against OpenFAST), smallest and largest:")
+    for name, d in spread.items():
+        print(f"  {name}: {min(d):+.1f} % .. {max(d):+.1f} %")
+    sys.exit(0)
 
 if sys.argv[1:2] == ["--stats"]:
     ref, ga = stats_rows(sys.argv[2], sys.argv[3]), load(sys.argv[4])

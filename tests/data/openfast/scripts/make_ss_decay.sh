@@ -37,7 +37,11 @@ for c in ("deck", "no_twraero", "ua0"):
         t = df["Time"].to_numpy()[::16]
         cols.append(df["TTDspSS"].to_numpy()[::16]); names.append(f"SS_{w}_{c}")
 with open("openfast_5mw_ss_decay_operating.csv", "w") as f:
-    f.write("# OpenFAST v5.0.0 ... (see tests/data/openfast/README.md). Every 16th step (0.1 s). Units: s, m.\n")
+    f.write("# OpenFAST v5.0.0 (2895884d2), NREL 5-MW land deck as edited in deck_v5/, baseline DISCON, steady uniform wind "
+            "without shear at 12, 18 and 24 m/s, started at gale's steady operating point (RotSpeed, BlPitch, TTDspFA, OoPDefl, "
+            "IPDefl from `gale steady`) with TTDspSS = 0.3 m: the side-side free decay of the operating turbine "
+            "(scripts/make_ss_decay.sh). Columns SS_<wind>_<case>: TTDspSS (m); case deck = the deck as it is (UA_Mod 3, "
+            "TwrAero True), no_twraero = TwrAero False, ua0 = UA_Mod 0. Every 16th step (0.1 s). Units: s, m.\n")
     f.write("Time," + ",".join(names) + "\n")
     for i in range(min(len(c) for c in cols)):
         f.write("%.2f," % t[i] + ",".join("%.6e" % c[i] for c in cols) + "\n")

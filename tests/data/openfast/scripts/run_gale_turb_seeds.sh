@@ -1,0 +1,36 @@
+#!/bin/bash
+# gale on the six seeds of run_turb_seeds.sh (seed 1: ts_<W>mps.bts, seeds 2..6: ts<W>_s<S>.bts in
+# TURB), as run_gale_turb.sh runs seed 1 (dt 0.0125 s, 60 s transient, 600 s analysed), without
+# dynamic wake (as the OpenFAST deck, DBEMT_Mod 0); prints the comparison with OpenFAST's kept
+# statistics per seed (../openfast_5mw_turbulent_seeds.csv). GALE: the gale binary.
+GALE=${GALE:-gale}
+TURB=${TURB:-.}
+HERE=$(cd "$(dirname "$0")" && pwd)
+for w in 12 18; do
+  outs=()
+  for s in 1 2 3 4 5 6; do
+    n=s${w}_$s
+    bts="$TURB/ts${w}_s$s.bts"; [ $s = 1 ] && bts="$TURB/ts_${w}mps.bts"
+    cat > $n.toml <<SPEC
+name = "$n"
+turbine = "nrel5mw"
+wind_speeds = [$w.0]
+seeds = 1
+duration_s = 600.0
+transient_s = 60.0
+dt_s = 0.0125
+controller_dt_s = 0.0125
+decimation = 4
+timeseries = ["ws$w.00_s0"]
+timeseries_format = ["out"]
+[turbulence]
+bts = "$bts"
+[aero]
+dynamic_wake = false
+SPEC
+    rm -rf "$n"
+    "$GALE" run $n.toml --backend cpu --out $n > $n.log 2>&1 || { echo "$n failed, see $n.log"; exit 1; }
+    outs+=("$n/timeseries/ws$w.00_s0.out")
+  done
+  python3 "$HERE/compare_turbulent.py" --seeds "$HERE/../openfast_5mw_turbulent_seeds.csv" $w "${outs[@]}"
+done

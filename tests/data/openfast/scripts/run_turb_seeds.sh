@@ -1,0 +1,30 @@
+#!/bin/bash
+# Six seeds of the ten-minute turbulent cases at 12 and 18 m/s (OpenFAST v5.0.0, baseline DISCON,
+# TurbSim of the same build). Seed 1 is run_turb.sh's (deck_v5/ts_<W>mps.inp, RandSeed1 1012 and
+# 1018); seeds 2..6 take RandSeed1 = 1012 + 1000 s + W, all else of the same input. Run in the
+# folder of the edited v5 deck after run_turb.sh (which wrote t<W>_ED.dat, t<W>_IW.dat, t<W>.fst).
+# OPENFAST, TURBSIM: the binaries; TURB: where the fields go; HERE: this folder.
+OPENFAST=${OPENFAST:-openfast}
+TURBSIM=${TURBSIM:-turbsim}
+TURB=${TURB:-.}
+HERE=$(cd "$(dirname "$0")" && pwd)
+for s in 2 3 4 5 6; do
+  for w in 12 18; do
+    seed=$((1012 + 1000 * s + w))
+    sed -e "s/^ *[0-9]* *RandSeed1/      $seed   RandSeed1/" "$HERE/../deck_v5/ts_${w}mps.inp" > "$TURB/ts${w}_s$s.inp"
+    "$TURBSIM" "$TURB/ts${w}_s$s.inp" > "$TURB/ts${w}_s$s.log" 2>&1 || { echo "TurbSim failed: $w m/s seed $s"; exit 1; }
+    sed -e "s#^\"[^\"]*\" *FileName_BTS#\"$TURB/ts${w}_s$s.bts\"    FileName_BTS#" t${w}_IW.dat > k${w}_s${s}_IW.dat
+    sed -e "s#\"t${w}_IW.dat\"#\"k${w}_s${s}_IW.dat\"#" t${w}.fst > k${w}_s$s.fst
+    "$OPENFAST" k${w}_s$s.fst > k${w}_s$s.log 2>&1
+    echo "$w m/s seed $s rc=$?"
+  done
+done
+# OpenFAST's statistics per seed, as ../openfast_5mw_turbulent_seeds.csv holds them.
+{
+  head -1 "$HERE/../openfast_5mw_turbulent_seeds.csv"
+  echo "wind_speed,seed,channel,m,mean,std,del"
+  for w in 12 18; do
+    python3 "$HERE/compare_turbulent.py" --rows $w 1 t$w.out
+    for s in 2 3 4 5 6; do python3 "$HERE/compare_turbulent.py" --rows $w $s k${w}_s$s.out; done
+  done
+} > openfast_5mw_turbulent_seeds.csv
