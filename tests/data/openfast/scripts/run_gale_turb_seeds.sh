@@ -2,14 +2,21 @@
 # gale on the six seeds of run_turb_seeds.sh (seed 1: ts_<W>mps.bts, seeds 2..6: ts<W>_s<S>.bts in
 # TURB), as run_gale_turb.sh runs seed 1 (dt 0.0125 s, 60 s transient, 600 s analysed), without
 # dynamic wake (as the OpenFAST deck, DBEMT_Mod 0); prints the comparison with OpenFAST's kept
-# statistics per seed (../openfast_5mw_turbulent_seeds.csv). GALE: the gale binary.
+# statistics per seed (../openfast_5mw_turbulent_seeds.csv). GALE: the gale binary. With QS=1,
+# gale's quasi-steady static polars (no dynamic stall, no Beddoes-Leishman equilibrium) against
+# OpenFAST's UA_Mod 0 runs (../openfast_5mw_turbulent_seeds_ua0.csv, run_turb_seeds.sh UA0=1).
 GALE=${GALE:-gale}
+STATS=openfast_5mw_turbulent_seeds.csv; EXTRA=""; TAG=s
+if [ "${QS:-0}" = 1 ]; then
+  STATS=openfast_5mw_turbulent_seeds_ua0.csv; TAG=q
+  EXTRA=$'dynamic_stall = false\nua_equilibrium = false'
+fi
 TURB=${TURB:-.}
 HERE=$(cd "$(dirname "$0")" && pwd)
 for w in 12 18; do
   outs=()
   for s in 1 2 3 4 5 6; do
-    n=s${w}_$s
+    n=${TAG}${w}_$s
     bts="$TURB/ts${w}_s$s.bts"; [ $s = 1 ] && bts="$TURB/ts_${w}mps.bts"
     cat > $n.toml <<SPEC
 name = "$n"
@@ -27,10 +34,11 @@ timeseries_format = ["out"]
 bts = "$bts"
 [aero]
 dynamic_wake = false
+$EXTRA
 SPEC
     rm -rf "$n"
     "$GALE" run $n.toml --backend cpu --out $n > $n.log 2>&1 || { echo "$n failed, see $n.log"; exit 1; }
     outs+=("$n/timeseries/ws$w.00_s0.out")
   done
-  python3 "$HERE/compare_turbulent.py" --seeds "$HERE/../openfast_5mw_turbulent_seeds.csv" $w "${outs[@]}"
+  python3 "$HERE/compare_turbulent.py" --seeds "$HERE/../$STATS" $w "${outs[@]}"
 done
