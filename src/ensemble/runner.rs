@@ -99,13 +99,17 @@ pub const MAX_HOST_CHUNK_BYTES: u64 = 1 << 30;
 /// instance's outputs or wind would exceed [`MAX_OUTPUT_BYTES`] or all instances' together
 /// [`MAX_HOST_CHUNK_BYTES`]. The device's binding limit is met by chunks of instances, not
 /// by shorter chunks of steps.
-fn chunk_samples(spec: &Spec, wind: Option<&super::inflow::WindPlan>, n: usize) -> u32 {
+fn chunk_samples(
+    spec: &Spec,
+    wind: Option<&super::inflow::WindPlan>,
+    n: usize,
+    hub_dx: f64,
+) -> u32 {
     let bytes = |samples: u32| {
         let out = (samples as usize * N_CHANNELS * 4) as u64;
         let wind = wind.map_or(0, |w| {
             let steps = samples as u64 * spec.decimation as u64;
-            // The lag of the tower's axis behind a rotor up to 10 m upwind (an estimate).
-            let slices = w.layout.slices(steps, spec.dt_s, -10.0);
+            let slices = w.layout.slices(steps, spec.dt_s, hub_dx);
             slices as u64 * (w.layout.ny * w.layout.nz) as u64 * 12
         });
         (out.max(wind), (out + wind) * n as u64)
@@ -222,17 +226,20 @@ pub fn prepare(spec: &Spec, origin: &str) -> Result<Prepared, RunError> {
         });
     }
     let mut wind = wind_plan(spec, origin, &turbine)?;
-    if let Some(w) = wind.as_mut() {
-        // The slowest case sets the longest lag of the tower's axis behind the rotor.
+    if let Some(w) = wind.as_mut().filter(|w| w.layout.convection == 0.0) {
+        // Convected at each case's speed: the slowest case sets the longest lag of the
+        // tower's axis behind the rotor.
         w.layout.slowest = cases
             .iter()
             .map(|c| c.wind_speed)
             .fold(f64::INFINITY, f64::min);
-        if w.layout.convection > 0.0 {
-            w.layout.slowest = w.layout.convection;
-        }
     }
-    let chunk_samples = chunk_samples(spec, wind.as_ref(), cases.len());
+    let chunk_samples = chunk_samples(
+        spec,
+        wind.as_ref(),
+        cases.len(),
+        crate::model::rotor_centre_x(&turbine),
+    );
     let settings = StepSettings {
         dt: spec.dt_s,
         controller_dt: spec.controller_dt(),

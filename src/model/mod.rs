@@ -143,7 +143,8 @@ pub struct WindLayout {
 impl WindLayout {
     /// Field time by which points on the tower's axis (x = 0: the tower, `Wind1VelX`) lag
     /// the rotor, whose centre is `hub_dx` (m, negative upwind) along x, in field slices,
-    /// for a case of hub-height wind speed `speed` (m/s).
+    /// for a case of hub-height wind speed `speed` (m/s): the host's side of the kernels'
+    /// `kernel::inflow::wind_lag` (keep in sync), for the size of the wind buffer.
     pub fn lag(&self, hub_dx: f64, speed: f64) -> f64 {
         let u = if self.convection > 0.0 {
             self.convection
@@ -234,6 +235,12 @@ impl ModelData {
 /// it is stopped and flagged as diverged (1.5 × 12.1 rpm = 18.2 rpm for the NREL 5-MW).
 pub const OVERSPEED_FACTOR: f64 = 1.5;
 
+/// The rotor centre's distance along x from the tower's axis (m, negative upwind): OverHang
+/// along the tilted shaft.
+pub fn rotor_centre_x(turbine: &Turbine) -> f64 {
+    -turbine.rotor.overhang_m * turbine.rotor.shaft_tilt_deg.to_radians().cos()
+}
+
 /// Builds the kernel data of a turbine for the given integrator settings.
 pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelError> {
     if !(s.dt > 0.0 && s.dt <= 0.1) {
@@ -301,8 +308,7 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
         });
     }
     let tilt = turbine.rotor.shaft_tilt_deg.to_radians();
-    // The rotor centre along x (m, negative upwind of the tower axis).
-    let hub_dx = -turbine.rotor.overhang_m * tilt.cos();
+    let hub_dx = rotor_centre_x(turbine);
     let shaft = [tilt.cos(), 0.0, -tilt.sin()];
     let roll: Vec<f64> = tdata.modes[..n_tower_modes]
         .iter()
