@@ -195,6 +195,8 @@ fn gpu_matches_cpu_on_every_channel() {
 /// More instances than one workgroup of 64 holds (132: three workgroups, the last part
 /// empty), so that the instance-to-invocation mapping and the per-instance buffer offsets are
 /// exercised beyond the first workgroup.
+/// Øye's dynamic stall (`stall_model = "oye"`) here; the other ensembles run the default,
+/// Beddoes–Leishman's lags (`kernel::hgm`).
 const MANY: &str = r#"
 name = "parity-many"
 wind_speeds = "3:24.5:0.5"
@@ -206,6 +208,8 @@ decimation = 2
 [initial]
 rotor_speed_rpm = 10.0
 pitch_deg = 3.0
+[aero]
+stall_model = "oye"
 "#;
 
 #[test]

@@ -386,6 +386,9 @@ fn gale_import_writes_a_turbine_folder() {
     assert_eq!(spec.initial.rotor_speed_rpm, Some(12.1));
     assert_eq!(spec.initial.pitch_deg, Some(0.0));
     assert!(!spec.aero.dynamic_wake && spec.aero.dynamic_stall && spec.aero.tower_shadow);
+    // UA_Mod 3: gale's Beddoes-Leishman lags on the model's equilibrium.
+    assert_eq!(spec.aero.stall_model, "hgm");
+    assert!(spec.aero.ua_equilibrium);
     assert_eq!(spec.aero.shear_exponent, 0.2);
     let bts = spec
         .turbulence

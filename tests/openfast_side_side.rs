@@ -5,8 +5,8 @@
 //!
 //! Reference: `tests/data/openfast/openfast_5mw_ss_decay_operating.csv`, OpenFAST v5.0.0 with
 //! the baseline DISCON, started from gale's steady operating point with TTDspSS = 0.3 m
-//! (`tests/data/openfast/scripts/make_ss_decay.sh`, provenance in the folder's README), three
-//! runs per wind speed: the deck as it is, TwrAero False, UA_Mod 0.
+//! (`tests/data/openfast/scripts/make_ss_decay.sh`, provenance in the folder's README), four
+//! runs per wind speed: the deck as it is (UA_Mod 3), TwrAero False, UA_Mod 0, UA_Mod 4.
 mod common;
 use common::{csv_table, decay};
 use gale::kernel::types::N_CHANNELS;
@@ -58,7 +58,8 @@ shear = "none"
         .collect()
 }
 
-/// OpenFAST's decays of case `case` (`deck`, `no_twraero`, `ua0`) at `WINDS`, fitted as gale's.
+/// OpenFAST's decays of case `case` (`deck`, `no_twraero`, `ua0`, `ua4`) at `WINDS`, fitted as
+/// gale's.
 fn openfast_decays(case: &str) -> Vec<(f64, f64)> {
     let (header, rows) = csv_table(concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -106,24 +107,19 @@ fn tower_drag_damps_the_side_side_mode_as_in_openfast() {
 /// drag. OpenFAST v5.0.0: 0.510, 0.646, 0.860 % at 0.3215, 0.3211, 0.3215 Hz at 12, 18,
 /// 24 m/s; gale 0.468, 0.656, 0.916 % at 0.3241, 0.3239, 0.3239 Hz when this test was
 /// written. Bounds: 10 % on the damping ratio, 1.5 % on the frequency (the parked tower's
-/// bound in `openfast_decay.rs`). Not compared: the deck's Beddoes–Leishman unsteady
-/// aerodynamics (UA_Mod 3), which gale does not model; it lowers OpenFAST's side-side
-/// damping to 0.458, 0.565, 0.804 % (gale with Øye's dynamic stall: 0.472, 0.669, 0.953 %),
-/// printed here and in `docs/validation.md`.
+/// bound in `openfast_decay.rs`).
 #[test]
 fn side_side_mode_of_the_operating_turbine_decays_as_in_openfast() {
-    let (of, of_ua) = (openfast_decays("ua0"), openfast_decays("deck"));
-    let (g, g_ds) = (gale_decays("dynamic_stall = false"), gale_decays(""));
+    let of = openfast_decays("ua0");
+    let g = gale_decays("dynamic_stall = false");
     let mut failures = Vec::new();
     for (k, w) in WINDS.iter().enumerate() {
         eprintln!(
-            "{w} m/s: side-side damping OpenFAST UA_Mod 0 {:.3} % at {:.4} Hz, gale quasi-steady {:.3} % at {:.4} Hz; OpenFAST UA_Mod 3 {:.3} %, gale Øye {:.3} %",
+            "{w} m/s: side-side damping OpenFAST UA_Mod 0 {:.3} % at {:.4} Hz, gale quasi-steady {:.3} % at {:.4} Hz",
             100.0 * of[k].0,
             of[k].1,
             100.0 * g[k].0,
             g[k].1,
-            100.0 * of_ua[k].0,
-            100.0 * g_ds[k].0
         );
         if (g[k].0 / of[k].0 - 1.0).abs() > 0.10 {
             failures.push(format!(
@@ -140,3 +136,42 @@ fn side_side_mode_of_the_operating_turbine_decays_as_in_openfast() {
     }
     assert!(failures.is_empty(), "{failures:#?}");
 }
+
+/// The side-side damping with unsteady airfoil aerodynamics. Beddoes–Leishman's lag of the
+/// attached flow's lift takes damping off the side-side mode: in OpenFAST UA_Mod 4 (the same
+/// model as gale's `stall_model = "hgm"`, on the static polars) against gale's lags with
+/// `ua_equilibrium = false`; and the deck's UA_Mod 3 against gale's default (the lags on
+/// UA_Mod 3's equilibrium). Øye's model, which lags only the separation point, is printed:
+/// it leaves the damping near the quasi-steady one. Figures when this test was written: see
+/// the bounds' comments below and `docs/validation.md`.
+#[test]
+fn beddoes_leishman_lags_damp_the_side_side_mode_as_in_openfast() {
+    let (of4, of3) = (openfast_decays("ua4"), openfast_decays("deck"));
+    let (g4, g3) = (gale_decays("ua_equilibrium = false"), gale_decays(""));
+    let oye = gale_decays("stall_model = \"oye\"");
+    let mut failures = Vec::new();
+    for (k, w) in WINDS.iter().enumerate() {
+        eprintln!(
+            "{w} m/s: side-side damping OpenFAST UA_Mod 4 {:.3} %, gale HGM lags {:.3} %; OpenFAST UA_Mod 3 {:.3} %, gale default {:.3} %; gale Øye {:.3} %",
+            100.0 * of4[k].0,
+            100.0 * g4[k].0,
+            100.0 * of3[k].0,
+            100.0 * g3[k].0,
+            100.0 * oye[k].0,
+        );
+        for (name, of, g, bound) in [
+            ("UA_Mod 4", of4[k].0, g4[k].0, HGM_BOUND),
+            ("UA_Mod 3", of3[k].0, g3[k].0, DECK_BOUND),
+        ] {
+            if (g / of - 1.0).abs() > bound {
+                failures.push(format!("{w} m/s: {g} vs OpenFAST {name} {of}"));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Bound on gale's HGM lags against OpenFAST's UA_Mod 4 (-).
+const HGM_BOUND: f64 = 0.15;
+/// Bound on gale's default against the deck's UA_Mod 3 (-).
+const DECK_BOUND: f64 = 0.15;

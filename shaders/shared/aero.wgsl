@@ -115,7 +115,7 @@ fn hint_index(p: Params, inst: u32, j: u32) -> u32 {
     return own_index(inst, 3u * p.n_blades * p.n_elements * AERO_STATES + j, p.aero_stride);
 }
 
-fn stage_update(p: Params, inst: u32, j: u32, stage: u32, dt: f32, k: array<f32, 5>) {
+fn stage_update(p: Params, inst: u32, j: u32, stage: u32, dt: f32, k: array<f32, 8>) {
     for (var i = 0u; i < AERO_STATES; i++) {
         let y0 = aero[state_index(p, inst, 0u, j, i)];
         let acc = state_index(p, inst, 2u, j, i);
@@ -270,7 +270,7 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
     // induction; the skew redistribution applies after it (kernel::aero).
     let end = is_end_node(el.r, p.r_tip, p.r_hub);
     let wqs = vec2<f32>(sol.ind.a * vx, sol.ind.ap * vy);
-    var y = array<f32, 5>(0.0, 0.0, 0.0, 0.0, 0.0);
+    var y = array<f32, 8>(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     if p.aero_stride > 0u {
         for (var k = 0u; k < AERO_STATES; k++) {
             y[k] = aero[state_index(p, inst, part, j, k)];
@@ -296,7 +296,21 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
         cd = c.y;
     }
     var f = row.f_st;
-    if ds {
+    let hgm = (p.aero_flags & AERO_HGM) != 0u;
+    var k_hgm = vec4<f32>(0.0, 0.0, 0.0, 0.0);
+    if ds && hgm {
+        // Beddoes–Leishman's lags (kernel::aero).
+        if stage != STAGE_INIT {
+            let wr = sqrt(w2);
+            let alpha_e = hgm_alpha_e(row.alpha, y);
+            let row_e = polar_row(el.polar_start, el.polar_len, alpha_e);
+            let row_f = polar_row(el.polar_start, el.polar_len, y[HGM_AF]);
+            let dc = hgm_change(el, row, row_e, alpha_e, y[HGM_F], wr);
+            cl += dc.x;
+            cd += dc.y;
+            k_hgm = hgm_derivative(row.alpha, alpha_e, y, row_f.f_st, hgm_tu(el.chord, wr));
+        }
+    } else if ds {
         if stage != STAGE_INIT {
             f = y[4];
         }
@@ -304,7 +318,7 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
     }
     if p.aero_stride > 0u && stage != STAGE_READ {
         aero[hint_index(p, inst, j)] = sol.phi;
-        var k = array<f32, 5>(0.0, 0.0, 0.0, 0.0, 0.0);
+        var k = array<f32, 8>(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
         if dw {
             let tau = wake_time_constants(p, sol.ind.a, rr, inp.wind_speed);
             let kw = wake_derivative(p, y, wqs, tau);
@@ -313,16 +327,25 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
             k[2] = kw.z;
             k[3] = kw.w;
         }
-        if ds {
+        if ds && hgm {
+            k[HGM_F] = k_hgm.x;
+            k[HGM_X1] = k_hgm.y;
+            k[HGM_X2] = k_hgm.z;
+            k[HGM_AF] = k_hgm.w;
+        } else if ds {
             k[4] = stall_derivative(p, f, row.f_st, el.chord, sqrt(w2));
         }
         if stage == STAGE_INIT {
-            let eq = array<f32, 5>(
+            let he = hgm_equilibrium(row.alpha, row.f_st);
+            let eq = array<f32, 8>(
                 (1.0 - p.dw_k) * wqs.x,
                 (1.0 - p.dw_k) * wqs.y,
                 wqs.x,
                 wqs.y,
                 row.f_st,
+                he.y,
+                he.z,
+                he.w,
             );
             for (var kk = 0u; kk < AERO_STATES; kk++) {
                 aero[state_index(p, inst, 0u, j, kk)] = eq[kk];

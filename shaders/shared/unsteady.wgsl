@@ -22,7 +22,7 @@ fn wake_time_constants(p: Params, a: f32, rr: f32, v0: f32) -> vec2<f32> {
     return vec2<f32>(tau1, (0.39 - 0.26 * rr * rr) * tau1);
 }
 
-fn wake_derivative(p: Params, y: array<f32, 5>, wqs: vec2<f32>, tau: vec2<f32>) -> vec4<f32> {
+fn wake_derivative(p: Params, y: array<f32, 8>, wqs: vec2<f32>, tau: vec2<f32>) -> vec4<f32> {
     let k = p.dw_k;
     return vec4<f32>(
         ((1.0 - k) * wqs.x - y[0]) / tau.x,
@@ -53,10 +53,14 @@ fn blend_cosine(x: f32, lo: f32, hi: f32) -> f32 {
     return 0.5 * (1.0 - sincos_k((x - lo) / (hi - lo) * PI).y);
 }
 
+fn ua_weight(alpha: f32, w: f32) -> f32 {
+    return (1.0 - blend_cosine(abs(alpha), UA_BLEND_FROM, UA_CUTOUT))
+        * blend_cosine(abs(w), UA_U_MIN, UA_U_FULL);
+}
+
 fn ua_equilibrium(p: Params, el: Element, row: PolarRow, w: f32) -> vec2<f32> {
     let alpha = row.alpha;
-    let weight = (1.0 - blend_cosine(abs(alpha), UA_BLEND_FROM, UA_CUTOUT))
-        * blend_cosine(abs(w), UA_U_MIN, UA_U_FULL);
+    let weight = ua_weight(alpha, w);
     if el.ua_cn_alpha == 0.0 || weight == 0.0 {
         return vec2<f32>(row.cl, row.cd);
     }

@@ -36,6 +36,10 @@ pub struct Args {
     /// Blade model: `modal` (three modes per blade, the default) or `rigid`.
     #[arg(long, default_value = "modal")]
     pub blades: String,
+    /// Dynamic-stall model (`[aero] stall_model`): `oye` or `hgm`; the spec's default where
+    /// not given.
+    #[arg(long)]
+    pub stall_model: Option<String>,
     /// Also count the kernel's floating-point operations and bytes per instance-step: the
     /// same ensemble runs `--count-steps` steps through the instrumented WGSL kernel
     /// (`gpu::count`) on the GPU adapter (lavapipe will do; its first compile of the
@@ -114,6 +118,9 @@ fn bench_spec(args: &Args, steps: u64, dt: f64) -> Result<Spec> {
         text += "turbulence_class = \"B\"\n";
     }
     text += &format!("[model]\nblades = \"{}\"\n", args.blades);
+    if let Some(m) = &args.stall_model {
+        text += &format!("[aero]\nstall_model = {m:?}\n");
+    }
     Ok(Spec::parse(&text, "<gale bench>")?)
 }
 

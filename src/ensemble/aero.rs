@@ -4,8 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::kernel::types::{
-    AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_ONCE_PER_STEP, AERO_SKEW, AERO_TOWER_DRAG,
-    AERO_TOWER_SHADOW, AERO_UA_EQUILIBRIUM,
+    AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_HGM, AERO_ONCE_PER_STEP, AERO_SKEW,
+    AERO_TOWER_DRAG, AERO_TOWER_SHADOW, AERO_UA_EQUILIBRIUM,
 };
 use crate::model::{AeroSettings, Shear};
 
@@ -25,9 +25,16 @@ pub struct AeroSpec {
     /// Øye dynamic wake.
     #[serde(default = "on")]
     pub dynamic_wake: bool,
-    /// Øye dynamic stall.
+    /// Dynamic stall (the model: `stall_model`).
     #[serde(default = "on")]
     pub dynamic_stall: bool,
+    /// The dynamic-stall model where `dynamic_stall` is on: `"hgm"`, the default
+    /// (Beddoes–Leishman in Hansen, Gaunaa and Madsen's four-state form, AeroDyn's
+    /// `UA_Mod 4`: the shed wake's lag of the attached flow's lift, the leading-edge pressure's
+    /// and the separation point's; `kernel::hgm`), or `"oye"` (Øye's separation-point lag
+    /// alone, gale's model before).
+    #[serde(default = "hgm", skip_serializing_if = "is_hgm")]
+    pub stall_model: String,
     /// The Beddoes–Leishman equilibrium lift and drag (AeroDyn's UA_Mod 3 in steady flow) on
     /// the loads, for the airfoils with `[airfoil_ua.<name>]` coefficients in `turbine.toml`;
     /// off, the loads take the static polars. The dynamics are Øye's either way.
@@ -66,6 +73,12 @@ fn is_on(v: &bool) -> bool {
 fn is_off(v: &bool) -> bool {
     !*v
 }
+fn hgm() -> String {
+    "hgm".into()
+}
+fn is_hgm(v: &String) -> bool {
+    v == "hgm"
+}
 fn power() -> String {
     "power".into()
 }
@@ -84,6 +97,7 @@ impl Default for AeroSpec {
             skew: true,
             dynamic_wake: true,
             dynamic_stall: true,
+            stall_model: hgm(),
             ua_equilibrium: true,
             shear: power(),
             shear_exponent: exponent(),
@@ -98,6 +112,15 @@ impl Default for AeroSpec {
 impl AeroSpec {
     /// Checks the values; the error is (key, what was expected).
     pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        if !["oye", "hgm"].contains(&self.stall_model.as_str()) {
+            return Err((
+                "aero.stall_model",
+                format!(
+                    "expected \"oye\" or \"hgm\", found \"{}\"",
+                    self.stall_model
+                ),
+            ));
+        }
         if !["power", "log", "none"].contains(&self.shear.as_str()) {
             return Err((
                 "aero.shear",
@@ -139,6 +162,7 @@ impl AeroSpec {
             (self.skew, AERO_SKEW),
             (self.dynamic_wake, AERO_DYNAMIC_WAKE),
             (self.dynamic_stall, AERO_DYNAMIC_STALL),
+            (self.stall_model == "hgm", AERO_HGM),
             (self.ua_equilibrium, AERO_UA_EQUILIBRIUM),
             (self.once_per_step, AERO_ONCE_PER_STEP),
         ] {

@@ -43,6 +43,11 @@ pub const UNSTEADY: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/shaders/shared/unsteady.wgsl"
 ));
+/// `shaders/shared/hgm.wgsl`: twin of `kernel::hgm`.
+pub const HGM: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/shaders/shared/hgm.wgsl"
+));
 /// `shaders/shared/aero.wgsl`: twin of `kernel::aero`.
 pub const AERO: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -105,7 +110,8 @@ pub fn step_source_with(layout: Layout, rosco: bool) -> String {
         ROSCO_OFF.to_string()
     };
     [
-        TYPES, MATHF, &lay, BEM, CONTROLLER, INFLOW, TOWER, UNSTEADY, AERO, DYNAMICS, &rosco, STEP,
+        TYPES, MATHF, &lay, BEM, CONTROLLER, INFLOW, TOWER, UNSTEADY, HGM, AERO, DYNAMICS, &rosco,
+        STEP,
     ]
     .join("\n")
 }
@@ -140,8 +146,8 @@ pub fn step_wg_source(layout: Layout) -> String {
     let step = format!("{}{}", &STEP[..a], &STEP[b + ENTRY_END.len()..]);
     let lay = layout_source(layout);
     [
-        TYPES, MATHF, &lay, BEM, CONTROLLER, INFLOW, TOWER, UNSTEADY, AERO, AERO_WG, &dynamics,
-        ROSCO_OFF, &step, STEP_WG,
+        TYPES, MATHF, &lay, BEM, CONTROLLER, INFLOW, TOWER, UNSTEADY, HGM, AERO, AERO_WG,
+        &dynamics, ROSCO_OFF, &step, STEP_WG,
     ]
     .join("\n")
 }

@@ -25,8 +25,11 @@
     reason = "index loops kept comparable to the shader"
 )]
 use super::bem::{
-    BemRotor, ElementInflow, ElementLanes, ElementSolution, LANES, is_end_node, polar_rows_v,
-    solve_batch,
+    BemRotor, ElementInflow, ElementLanes, ElementSolution, LANES, is_end_node, polar_row_in,
+    polar_rows_v, solve_batch,
+};
+use super::hgm::{
+    HGM_AF, HGM_F, HGM_X1, HGM_X2, hgm_alpha_e, hgm_change, hgm_derivative, hgm_equilibrium, hgm_tu,
 };
 use super::inflow::{field_wind, wind_lag};
 use super::lanes::V;
@@ -34,9 +37,9 @@ use super::mathf::atan2_v;
 use super::polar_index::PolarIndex;
 use super::tower::tower_shadow;
 use super::types::{
-    AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_NONE, AERO_SKEW, AERO_STATES, AERO_TOWER_SHADOW,
-    AERO_UA_EQUILIBRIUM, Element, MAX_BLADE_MODES, MAX_BLADES, MAX_ELEMENTS, MAX_TOWER_MODES,
-    N_BLADE_DOF, NO_HINT, Params, PolarRow, SHEAR_LOG, SHEAR_POWER, TowerNode,
+    AERO_DYNAMIC_STALL, AERO_DYNAMIC_WAKE, AERO_HGM, AERO_NONE, AERO_SKEW, AERO_STATES,
+    AERO_TOWER_SHADOW, AERO_UA_EQUILIBRIUM, Element, MAX_BLADE_MODES, MAX_BLADES, MAX_ELEMENTS,
+    MAX_TOWER_MODES, N_BLADE_DOF, NO_HINT, Params, PolarRow, SHEAR_LOG, SHEAR_POWER, TowerNode,
 };
 use super::unsteady::{
     skew_factor_v, stall_derivative, stall_lift, ua_equilibrium, wake_derivative,
@@ -301,6 +304,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
     let dw = (p.aero_flags & AERO_DYNAMIC_WAKE) != 0;
     let ds = (p.aero_flags & AERO_DYNAMIC_STALL) != 0;
     let ua = (p.aero_flags & AERO_UA_EQUILIBRIUM) != 0;
+    let hgm = (p.aero_flags & AERO_HGM) != 0;
     let stage = inp.stage;
     let mut part = 1usize;
     if stage == 0 || stage >= STAGE_READ {
@@ -526,7 +530,32 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
                 [cl, cd] = ua_equilibrium(p, &el, &row, w2.sqrt());
             }
             let mut f = row.f_st;
-            if ds {
+            let mut k_hgm = [0.0f32; 4];
+            if ds && hgm {
+                // Beddoes–Leishman's lags (kernel::hgm): the loads at the effective angle,
+                // the separation lagging at the pressure's angle. The first evaluation is
+                // the steady state, the static polar.
+                if stage != STAGE_INIT {
+                    let w = w2.sqrt();
+                    let alpha_e = hgm_alpha_e(row.alpha, &y);
+                    let at = |a: f32| {
+                        polar_row_in(
+                            m.polars,
+                            Some(m.polar_index),
+                            el.polar_start,
+                            el.polar_len,
+                            a,
+                        )
+                    };
+                    let row_e = at(alpha_e);
+                    let row_f = at(y[HGM_AF]);
+                    let [dl, dd] = hgm_change(&el, &row, &row_e, alpha_e, y[HGM_F], w);
+                    cl += dl;
+                    cd += dd;
+                    let tu = hgm_tu(el.chord, w);
+                    k_hgm = hgm_derivative(row.alpha, alpha_e, &y, row_f.f_st, tu);
+                }
+            } else if ds {
                 if stage != STAGE_INIT {
                     f = y[4];
                 }
@@ -543,16 +572,25 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
                     k[2] = kw[2];
                     k[3] = kw[3];
                 }
-                if ds {
+                if ds && hgm {
+                    k[HGM_F] = k_hgm[0];
+                    k[HGM_X1] = k_hgm[1];
+                    k[HGM_X2] = k_hgm[2];
+                    k[HGM_AF] = k_hgm[3];
+                } else if ds {
                     k[4] = stall_derivative(p, f, row.f_st, el.chord, w2.sqrt());
                 }
                 if stage == STAGE_INIT {
+                    let [_, x1, x2, af] = hgm_equilibrium(row.alpha, row.f_st);
                     let eq = [
                         (1.0 - p.dw_k) * wqs[0],
                         (1.0 - p.dw_k) * wqs[1],
                         wqs[0],
                         wqs[1],
                         row.f_st,
+                        x1,
+                        x2,
+                        af,
                     ];
                     for kk in 0..AERO_STATES {
                         aero[state_index(p, 0, j, kk)] = eq[kk];
@@ -596,7 +634,14 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
 /// One RK4 stage of element `j`'s states with derivative `k`: the sum of derivatives grows by
 /// the stage's weight, the next stage's value is set, and after the last stage the value at
 /// the step's start becomes the new value; [`STAGE_EULER`] takes the whole step with `k`.
-pub fn stage_update(p: &Params, aero: &mut [f32], j: usize, stage: u32, dt: f32, k: &[f32; 5]) {
+pub fn stage_update(
+    p: &Params,
+    aero: &mut [f32],
+    j: usize,
+    stage: u32,
+    dt: f32,
+    k: &[f32; AERO_STATES],
+) {
     for i in 0..AERO_STATES {
         let y0 = aero[state_index(p, 0, j, i)];
         let acc = state_index(p, 2, j, i);

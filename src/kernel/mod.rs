@@ -3,7 +3,7 @@
 //! Each file here mirrors a file of `shaders/` of the same name: `types` ↔
 //! `shared/types.wgsl`, `bem` ↔ `shared/bem.wgsl`, `controller` ↔ `shared/controller.wgsl`,
 //! `inflow` ↔ `shared/inflow.wgsl`, `mathf` ↔ `shared/mathf.wgsl`, `tower` ↔ `shared/tower.wgsl`, `unsteady` ↔
-//! `shared/unsteady.wgsl`, `aero` ↔ `shared/aero.wgsl`, `dynamics` ↔
+//! `shared/unsteady.wgsl`, `hgm` ↔ `shared/hgm.wgsl`, `aero` ↔ `shared/aero.wgsl`, `dynamics` ↔
 //! `shared/dynamics.wgsl`, `step` ↔ `step.wgsl`. Plain loops, f32, fixed-size work, no allocation: the two sides are
 //! meant to be read side by side and to compute the same function. `lanes` and
 //! `polar_index` are the CPU's alone: lanes of the BEM solve, and a faster polar search that
@@ -13,6 +13,7 @@ pub mod aero;
 pub mod bem;
 pub mod controller;
 pub mod dynamics;
+pub mod hgm;
 pub mod inflow;
 pub mod lanes;
 pub mod mathf;

@@ -37,8 +37,10 @@ pub const N_CHANNELS: usize = 35;
 /// Most tower nodes of the tower aerodynamics (shadow diameter and drag).
 pub const MAX_TOWER_NODES: usize = 32;
 /// Aerodynamic states per blade element: the dynamic-wake filter (intermediate and filtered
-/// induced velocity, axial and tangential: 4) and the dynamic-stall separation function (1).
-pub const AERO_STATES: usize = 5;
+/// induced velocity, axial and tangential: 4), the dynamic-stall separation function (1), and
+/// the Beddoes–Leishman lags of [`AERO_HGM`] (two downwash memories and the pressure's angle:
+/// 3, `kernel::hgm`).
+pub const AERO_STATES: usize = 8;
 
 /// `Params::aero_flags` bit: potential-flow tower shadow upwind, wake deficit downwind.
 pub const AERO_TOWER_SHADOW: u32 = 1;
@@ -68,6 +70,10 @@ pub const AERO_NO_AXIAL_DRAG: u32 = 256;
 /// `Params::aero_flags` bit: the tangential induction takes the lift's share of the tangential
 /// force alone (AeroDyn's `TIDrag` false; `[rotor] tangential_induction_drag`).
 pub const AERO_NO_TANGENTIAL_DRAG: u32 = 512;
+/// `Params::aero_flags` bit: with [`AERO_DYNAMIC_STALL`], the dynamic stall is Beddoes–Leishman's
+/// in Hansen, Gaunaa and Madsen's four-state form (AeroDyn's `UA_Mod 4`, `kernel::hgm`)
+/// instead of Øye's: the attached flow's lift lags too.
+pub const AERO_HGM: u32 = 1024;
 /// The turbine's `AERO_*` bits (how its BEM treats drag), set from `turbine.toml` and kept by
 /// every evaluation that chooses the other bits.
 pub const AERO_INDUCTION_DRAG: u32 = AERO_NO_AXIAL_DRAG | AERO_NO_TANGENTIAL_DRAG;
@@ -77,6 +83,7 @@ pub const AERO_ALL: u32 = AERO_TOWER_SHADOW
     | AERO_SKEW
     | AERO_DYNAMIC_WAKE
     | AERO_DYNAMIC_STALL
+    | AERO_HGM
     | AERO_UA_EQUILIBRIUM;
 
 /// `Params::shear_law`: uniform wind over the rotor.

@@ -28,7 +28,7 @@
 use super::clampf;
 use super::lanes::V;
 use super::mathf::{atan2_v, sincos_k, sincos_v};
-use super::types::{Element, Params, PolarRow};
+use super::types::{AERO_STATES, Element, Params, PolarRow};
 
 /// Largest wake skew angle the correction takes (rad): tan(χ/2) stays finite.
 pub const CHI_MAX: f32 = 1.4;
@@ -83,7 +83,12 @@ pub fn wake_time_constants(p: &Params, a: f32, rr: f32, v0: f32) -> [f32; 2] {
 
 /// Derivatives of the dynamic-wake states `y` = (h axial, h tangential, W axial,
 /// W tangential) (m/s) for the quasi-steady induced velocity `wqs` (m/s).
-pub fn wake_derivative(p: &Params, y: &[f32; 5], wqs: [f32; 2], tau: [f32; 2]) -> [f32; 4] {
+pub fn wake_derivative(
+    p: &Params,
+    y: &[f32; AERO_STATES],
+    wqs: [f32; 2],
+    tau: [f32; 2],
+) -> [f32; 4] {
     let k = p.dw_k;
     [
         ((1.0 - k) * wqs[0] - y[0]) / tau[0],
@@ -133,6 +138,14 @@ fn blend_cosine(x: f32, lo: f32, hi: f32) -> f32 {
     }
 }
 
+/// Weight (-) of AeroDyn's unsteady aerodynamics against the static polar at the angle of
+/// attack `alpha` (rad) and relative speed `w` (m/s): 1, but for cosine blends to 0 from
+/// |α| = 40° to 45° ([`UA_BLEND_FROM`], [`UA_CUTOUT`]) and below 1 m/s ([`UA_U_FULL`]).
+pub fn ua_weight(alpha: f32, w: f32) -> f32 {
+    (1.0 - blend_cosine(alpha.abs(), UA_BLEND_FROM, UA_CUTOUT))
+        * blend_cosine(w.abs(), UA_U_MIN, UA_U_FULL)
+}
+
 /// Lift and drag coefficients `[C_l, C_d]` (-) of the Beddoes–Leishman model in equilibrium,
 /// as AeroDyn's UA_Mod 3 (Minnema/Pierce, `FLookup` true) settles in steady flow, for the
 /// static polar `row` interpolated at the angle of attack `row.alpha` (rad, -π..π) and the
@@ -163,8 +176,7 @@ fn blend_cosine(x: f32, lo: f32, hi: f32) -> f32 {
 /// `tests/aerodyn_elements.rs`). Where `ua_cn_alpha` is 0 the static polar is returned.
 pub fn ua_equilibrium(p: &Params, el: &Element, row: &PolarRow, w: f32) -> [f32; 2] {
     let alpha = row.alpha;
-    let weight = (1.0 - blend_cosine(alpha.abs(), UA_BLEND_FROM, UA_CUTOUT))
-        * blend_cosine(w.abs(), UA_U_MIN, UA_U_FULL);
+    let weight = ua_weight(alpha, w);
     if el.ua_cn_alpha == 0.0 || weight == 0.0 {
         return [row.cl, row.cd];
     }

@@ -227,6 +227,12 @@ fn switch_note(ad: &InputFile) -> Result<(String, String), TurbineError> {
             })
             .unwrap_or(false)
     };
+    let ua_mod = ["UA_Mod", "UAMod"]
+        .iter()
+        .find_map(|k| ad.string(k).ok())
+        .unwrap_or_default()
+        .trim()
+        .to_string();
     let keys = [
         (
             "tower_shadow",
@@ -239,11 +245,18 @@ fn switch_note(ad: &InputFile) -> Result<(String, String), TurbineError> {
             on(&["DBEMT_Mod"], "0") || ad.string("WakeMod").is_ok_and(|v| v == "2"),
         ),
         ("dynamic_stall", on(&["UA_Mod", "UAMod"], "0")),
-        ("ua_equilibrium", on(&["UA_Mod", "UAMod"], "0")),
+        // The discrete Beddoes-Leishman models (UA_Mod 1..3) settle on their own equilibrium
+        // (`kernel::unsteady::ua_equilibrium`); the continuous ones on about the static polar.
+        ("ua_equilibrium", matches!(ua_mod.as_str(), "1" | "2" | "3")),
     ];
-    let aero_keys: String = keys.iter().map(|(k, v)| format!("{k} = {v}\n")).collect();
+    let mut aero_keys: String = keys.iter().map(|(k, v)| format!("{k} = {v}\n")).collect();
+    // Øye's model is UA_Mod 6; every other gets gale's Beddoes-Leishman lags (`kernel::hgm`).
+    if !matches!(ua_mod.as_str(), "" | "0") {
+        let model = if ua_mod == "6" { "oye" } else { "hgm" };
+        aero_keys += &format!("stall_model = \"{model}\"\n");
+    }
     let note = format!(
-        "{}: AeroDyn switches: {}. gale's BEM always has Prandtl tip and hub loss and tangential induction; turbine.toml's [rotor] follows AIDrag and TIDrag; spec.toml's [aero] follows the rest: {} (gale's dynamic stall is Øye's; AeroDyn's UA_Mod is its own)",
+        "{}: AeroDyn switches: {}. gale's BEM always has Prandtl tip and hub loss and tangential induction; turbine.toml's [rotor] follows AIDrag and TIDrag; spec.toml's [aero] follows the rest: {} (UA_Mod 6 maps to gale's Øye model, the other UA_Mods to its Beddoes-Leishman lags in HGM's four-state form, AeroDyn's UA_Mod 4; the discrete UA_Mod 2 and 3 also to their equilibrium on the loads)",
         ad.origin,
         list.join(", "),
         aero_keys.trim_end().replace('\n', ", ")

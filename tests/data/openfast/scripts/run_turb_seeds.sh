@@ -4,29 +4,33 @@
 # 1018); seeds 2..6 take RandSeed1 = 1012 + 1000 s + W, all else of the same input. Run in the
 # folder of the edited v5 deck after run_turb.sh (which wrote t<W>_ED.dat, t<W>_IW.dat, t<W>.fst).
 # OPENFAST, TURBSIM: the binaries; TURB: where the fields go; HERE: this folder.
-# With UA0=1 it runs the same cases with AeroDyn's UA_Mod 0 (quasi-steady static polars) on the
-# fields already made, all six seeds, into ../openfast_5mw_turbulent_seeds_ua0.csv.
+# With UA=0 (or UA0=1) it runs the same cases with AeroDyn's UA_Mod 0 (quasi-steady static
+# polars) on the fields already made, all six seeds, into ../openfast_5mw_turbulent_seeds_ua0.csv;
+# with UA=4 with UA_Mod 4 (Beddoes-Leishman, HGM's four states) into ..._seeds_ua4.csv.
 OPENFAST=${OPENFAST:-openfast}
 TURBSIM=${TURBSIM:-turbsim}
 TURB=${TURB:-.}
 HERE=$(cd "$(dirname "$0")" && pwd)
-if [ "${UA0:-0}" = 1 ]; then
-  sed -e 's/^ *3 *UA_Mod /0                      UA_Mod /' NRELOffshrBsline5MW_Onshore_AeroDyn.dat > ua0_AD.dat
+[ "${UA0:-0}" = 1 ] && UA=0
+if [ -n "${UA:-}" ]; then
+  m=$UA
+  sed -e "s/^ *3 *UA_Mod /$m                      UA_Mod /" NRELOffshrBsline5MW_Onshore_AeroDyn.dat > ua${m}_AD.dat
+  p=u; [ "$m" != 0 ] && p=u$m
   for w in 12 18; do
     for s in 1 2 3 4 5 6; do
       f=k${w}_s$s.fst; [ $s = 1 ] && f=t$w.fst
-      sed -e 's#"NRELOffshrBsline5MW_Onshore_AeroDyn.dat"#"ua0_AD.dat"#' $f > u${w}_s$s.fst
-      "$OPENFAST" u${w}_s$s.fst > u${w}_s$s.log 2>&1
-      echo "UA_Mod 0, $w m/s seed $s rc=$?"
+      sed -e "s#\"NRELOffshrBsline5MW_Onshore_AeroDyn.dat\"#\"ua${m}_AD.dat\"#" $f > ${p}_${w}_s$s.fst
+      "$OPENFAST" ${p}_${w}_s$s.fst > ${p}_${w}_s$s.log 2>&1
+      echo "UA_Mod $m, $w m/s seed $s rc=$?"
     done
   done
   {
-    head -1 "$HERE/../openfast_5mw_turbulent_seeds_ua0.csv"
+    head -1 "$HERE/../openfast_5mw_turbulent_seeds_ua$m.csv" 2>/dev/null || echo "# (header: see README)"
     echo "wind_speed,seed,channel,m,mean,std,del"
     for w in 12 18; do
-      for s in 1 2 3 4 5 6; do python3 "$HERE/compare_turbulent.py" --rows $w $s u${w}_s$s.out; done
+      for s in 1 2 3 4 5 6; do python3 "$HERE/compare_turbulent.py" --rows $w $s ${p}_${w}_s$s.out; done
     done
-  } > openfast_5mw_turbulent_seeds_ua0.csv
+  } > openfast_5mw_turbulent_seeds_ua$m.csv
   exit 0
 fi
 for s in 2 3 4 5 6; do

@@ -1,0 +1,61 @@
+// Beddoes–Leishman dynamic stall in Hansen, Gaunaa and Madsen's four-state form (AeroDyn's
+// UA_Mod 4). Twin of kernel::hgm, which documents the model; keep the two in sync.
+
+const HGM_A1: f32 = 0.3;
+const HGM_A2: f32 = 0.7;
+const HGM_A_DIRECT: f32 = 0.0;
+const HGM_B1: f32 = 0.14;
+const HGM_B2: f32 = 0.53;
+const HGM_TF0: f32 = 3.0;
+const HGM_TP: f32 = 1.7;
+const HGM_TU_MIN: f32 = 0.001;
+const HGM_TU_MAX: f32 = 50.0;
+const HGM_X1: u32 = 5u;
+const HGM_X2: u32 = 6u;
+const HGM_AF: u32 = 7u;
+const HGM_F: u32 = 4u;
+
+fn wrap_pi(a: f32) -> f32 {
+    let two_pi = 2.0 * PI;
+    if a > PI {
+        return a - two_pi;
+    } else if a < -PI {
+        return a + two_pi;
+    }
+    return a;
+}
+
+fn hgm_tu(chord: f32, w: f32) -> f32 {
+    return clamp(chord / (2.0 * max(w, UA_U_MIN)), HGM_TU_MIN, HGM_TU_MAX);
+}
+
+fn hgm_equilibrium(alpha: f32, f_st: f32) -> vec4<f32> {
+    return vec4<f32>(f_st, HGM_A1 * alpha, HGM_A2 * alpha, alpha);
+}
+
+fn hgm_alpha_e(alpha: f32, y: array<f32, 8>) -> f32 {
+    return wrap_pi(HGM_A_DIRECT * alpha + y[HGM_X1] + y[HGM_X2]);
+}
+
+fn hgm_derivative(alpha: f32, alpha_e: f32, y: array<f32, 8>, f_st_f: f32, tu: f32) -> vec4<f32> {
+    let f = clamp(y[HGM_F], 0.0, 1.0);
+    return vec4<f32>(
+        (f_st_f - f) / (HGM_TF0 * tu),
+        HGM_B1 / tu * HGM_A1 * wrap_pi(alpha - y[HGM_X1] / HGM_A1),
+        HGM_B2 / tu * HGM_A2 * wrap_pi(alpha - y[HGM_X2] / HGM_A2),
+        wrap_pi(alpha_e - y[HGM_AF]) / (HGM_TP * tu),
+    );
+}
+
+fn hgm_change(el: Element, row: PolarRow, row_e: PolarRow, alpha_e: f32, f_in: f32, w: f32) -> vec2<f32> {
+    let weight = ua_weight(row.alpha, w);
+    if el.ua_cn_alpha == 0.0 || weight == 0.0 {
+        return vec2<f32>(0.0, 0.0);
+    }
+    let f = clamp(f_in, 0.0, 1.0);
+    let f_e = max(row_e.f_st, 0.0);
+    let cl = row_e.cl + (f - f_e) * (row_e.cl_inv - row_e.cl_fs);
+    let dcd = 0.5 * (sqrt(f_e) - sqrt(f)) - 0.25 * (f_e - f);
+    let cd = row_e.cd + wrap_pi(row.alpha - alpha_e) * cl + (row_e.cd - el.ua_cd0) * dcd;
+    return vec2<f32>(weight * (cl - row.cl), weight * (cd - row.cd));
+}

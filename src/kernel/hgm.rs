@@ -1,0 +1,140 @@
+//! Beddoes–Leishman dynamic stall in the four-state continuous form of Hansen, Gaunaa and
+//! Madsen (2004, Risø-R-1354), as AeroDyn's `UA_Mod 4` takes it (Branlard et al. 2022,
+//! "A multipurpose lifting-line flow solver for arbitrary wind energy concepts", and
+//! OpenFAST's UA theory page): CPU twin of `shaders/shared/hgm.wgsl`.
+//!
+//! Øye's model ([`super::unsteady::stall_lift`]) lags only the separation point, so in
+//! attached flow its lift follows the angle of attack at once. This one lags the attached
+//! flow too: the shed wake's downwash (Wagner's indicial response in two exponentials), the
+//! leading-edge pressure, and the separation point, each a first-order filter whose time
+//! constant scales with the time T_u = c / (2 W) the flow takes over half the chord:
+//!
+//! - x1' = (b1 / T_u)(A1 α − x1), x2' = (b2 / T_u)(A2 α − x2): the effective angle
+//!   α_E = (1 − A1 − A2) α + x1 + x2;
+//! - α_F' = (α_E − α_F) / (T_p T_u): the angle whose attached lift the lagged pressure
+//!   gives (AeroDyn's state x3 = C_l,α (α_F − α0), kept here as the angle so that the lift
+//!   slope drops out);
+//! - f' = (f_st(α_F) − f) / (T_f0 T_u), f held within 0..1 where it is used;
+//! - C_l = f C_l,inv(α_E) + (1 − f) C_l,fs(α_E), written as the static C_l(α_E) plus
+//!   (f − f_st(α_E))(C_l,inv − C_l,fs) from the polar's Øye columns (`aero::stall`);
+//! - C_d = C_d(α_E) + (α − α_E) C_l + (C_d(α_E) − C_d0) ΔC_d'', with
+//!   ΔC_d'' = ½(√f_st(α_E) − √f) − ¼(f_st(α_E) − f).
+//!
+//! In steady flow every state settles on the static polar (α_E = α_F = α, f = f_st(α)), so
+//! the model changes only the dynamics; where the loads take the Beddoes–Leishman
+//! equilibrium ([`super::unsteady::ua_equilibrium`]) this model's change from the static
+//! polar is added to it, as Øye's is. The change is blended out as AeroDyn blends its
+//! unsteady aerodynamics ([`super::unsteady::ua_weight`]), and is 0 on airfoils without
+//! Beddoes–Leishman coefficients (`ua_cn_alpha` 0: AeroDyn turns its model off there).
+//!
+//! Not modelled: the section's pitching rate ω (AeroDyn adds π T_u ω to the lift and takes
+//! α at three-quarter chord; on the NREL 5-MW T_u ω stays below 0.006 at the pitch
+//! actuator's 8°/s), and per-airfoil constants: gale takes AeroDyn's defaults
+//! ([`HGM_A1`]..[`HGM_TP`]), which every airfoil of the NREL 5-MW and 2.8-127 decks uses.
+
+use super::clampf;
+use super::types::{AERO_STATES, Element, PolarRow};
+use super::unsteady::{UA_U_MIN, ua_weight};
+
+/// Amplitude of Wagner's first exponential (-), AeroDyn's default `A1`.
+pub const HGM_A1: f32 = 0.3;
+/// Amplitude of Wagner's second exponential (-), AeroDyn's default `A2`.
+pub const HGM_A2: f32 = 0.7;
+/// The part of the angle of attack the effective angle takes at once, 1 − A1 − A2 (-),
+/// written out (0 with the defaults) so that both twins use the same number.
+pub const HGM_A_DIRECT: f32 = 0.0;
+/// Rate of Wagner's first exponential in half-chord times (-), AeroDyn's default `b1`.
+pub const HGM_B1: f32 = 0.14;
+/// Rate of Wagner's second exponential in half-chord times (-), AeroDyn's default `b2`.
+pub const HGM_B2: f32 = 0.53;
+/// Time constant of the separation point in half-chord times (-), AeroDyn's default `T_f0`.
+pub const HGM_TF0: f32 = 3.0;
+/// Time constant of the leading-edge pressure in half-chord times (-), AeroDyn's `T_p`.
+pub const HGM_TP: f32 = 1.7;
+/// Smallest half-chord time (s), as AeroDyn bounds it.
+pub const HGM_TU_MIN: f32 = 0.001;
+/// Largest half-chord time (s), as AeroDyn bounds it.
+pub const HGM_TU_MAX: f32 = 50.0;
+
+/// Index of x1, the first downwash memory (rad), in an element's states.
+pub const HGM_X1: usize = 5;
+/// Index of x2, the second downwash memory (rad).
+pub const HGM_X2: usize = 6;
+/// Index of α_F, the angle of the lagged leading-edge pressure (rad).
+pub const HGM_AF: usize = 7;
+/// Index of f, the lagged separation point (-): the state Øye's model uses too.
+pub const HGM_F: usize = 4;
+
+/// `a` (rad) wrapped into −π..π by one turn at most.
+pub fn wrap_pi(a: f32) -> f32 {
+    let two_pi = 2.0 * std::f32::consts::PI;
+    if a > std::f32::consts::PI {
+        a - two_pi
+    } else if a < -std::f32::consts::PI {
+        a + two_pi
+    } else {
+        a
+    }
+}
+
+/// Time c / (2 W) (s) the flow takes over half the chord `chord` (m) at the relative speed
+/// `w` (m/s, held at `UA_U_MIN` or more), within [`HGM_TU_MIN`]..[`HGM_TU_MAX`].
+pub fn hgm_tu(chord: f32, w: f32) -> f32 {
+    clampf(chord / (2.0 * w.max(UA_U_MIN)), HGM_TU_MIN, HGM_TU_MAX)
+}
+
+/// The states (f, x1, x2, α_F) in steady flow at the angle of attack `alpha` (rad) with the
+/// static separation function `f_st` (-).
+pub fn hgm_equilibrium(alpha: f32, f_st: f32) -> [f32; 4] {
+    [f_st, HGM_A1 * alpha, HGM_A2 * alpha, alpha]
+}
+
+/// Effective angle of attack α_E (rad, −π..π) for the angle of attack `alpha` (rad) and the
+/// element's states `y`.
+pub fn hgm_alpha_e(alpha: f32, y: &[f32; AERO_STATES]) -> f32 {
+    wrap_pi(HGM_A_DIRECT * alpha + y[HGM_X1] + y[HGM_X2])
+}
+
+/// Rates of the states (f, x1, x2, α_F) (1/s, rad/s) for the angle of attack `alpha` (rad),
+/// the effective angle `alpha_e` (rad), the states `y`, the static separation function at
+/// α_F `f_st_f` (-) and the half-chord time `tu` (s). Angle differences are taken within
+/// ±π, so that a lag across the ±180° seam takes the short way.
+pub fn hgm_derivative(
+    alpha: f32,
+    alpha_e: f32,
+    y: &[f32; AERO_STATES],
+    f_st_f: f32,
+    tu: f32,
+) -> [f32; 4] {
+    let f = clampf(y[HGM_F], 0.0, 1.0);
+    [
+        (f_st_f - f) / (HGM_TF0 * tu),
+        HGM_B1 / tu * HGM_A1 * wrap_pi(alpha - y[HGM_X1] / HGM_A1),
+        HGM_B2 / tu * HGM_A2 * wrap_pi(alpha - y[HGM_X2] / HGM_A2),
+        wrap_pi(alpha_e - y[HGM_AF]) / (HGM_TP * tu),
+    ]
+}
+
+/// Change `[ΔC_l, ΔC_d]` (-) of the model's lift and drag from the static polar `row` at the
+/// angle of attack `row.alpha` (rad), for the polar `row_e` at the effective angle `alpha_e`
+/// (rad), the separation state `f` (-) and the relative speed `w` (m/s), weighted by
+/// [`ua_weight`]; `[0, 0]` where the airfoil has no Beddoes–Leishman coefficients.
+pub fn hgm_change(
+    el: &Element,
+    row: &PolarRow,
+    row_e: &PolarRow,
+    alpha_e: f32,
+    f: f32,
+    w: f32,
+) -> [f32; 2] {
+    let weight = ua_weight(row.alpha, w);
+    if el.ua_cn_alpha == 0.0 || weight == 0.0 {
+        return [0.0, 0.0];
+    }
+    let f = clampf(f, 0.0, 1.0);
+    let f_e = row_e.f_st.max(0.0);
+    let cl = row_e.cl + (f - f_e) * (row_e.cl_inv - row_e.cl_fs);
+    let dcd = 0.5 * (f_e.sqrt() - f.sqrt()) - 0.25 * (f_e - f);
+    let cd = row_e.cd + wrap_pi(row.alpha - alpha_e) * cl + (row_e.cd - el.ua_cd0) * dcd;
+    [weight * (cl - row.cl), weight * (cd - row.cd)]
+}
