@@ -17,20 +17,14 @@ fn spec(extra: &str) -> String {
     )
 }
 
-/// Every case's DEL of every load channel within 1 % of the every-stage evaluation's, and the
-/// mean power and rotor speed within 0.1 %, the mean pitch within 0.01°. Measured when
-/// written: RtAeroMxh up to +0.77 %, YawBrMxp +0.77 %, LSShftTq +0.75 %, TwrBsMxt +0.59 %
-/// (12–20 m/s); the blade roots and the tower's fore-aft moment within 0.4 %; means within
-/// 0.02 %; again on 2026-12-24 the largest 0.786 % (YawBrMxp at 12 m/s). RotTorq had a 3 %
-/// bound (+1.0 to +2.1 %) while it was the aerodynamic torque less the rotor's inertia times
-/// its acceleration; it is now ElastoDyn's, the shaft torque LSShftTq. The bounds, set from
-/// these figures, say what a user of the option gives up on these cases; a case with faster
-/// loads, or a longer step, can differ more.
-#[test]
-fn once_per_step_stays_within_a_percent_of_every_stage() {
-    let every = common::run_cpu(&common::prepared(&spec("")), false);
+/// Every case's DEL of every load channel within `bound` of the every-stage evaluation's, and
+/// the mean power and rotor speed within 0.1 %, the mean pitch within 0.01°, with `model` as
+/// the dynamic-stall model. Returns the largest DEL difference (-) and where it is.
+fn once_against_every_stage(model: &str, bound: f64) -> (f64, String) {
+    let aero = format!("[aero]\nstall_model = {model:?}\n");
+    let every = common::run_cpu(&common::prepared(&spec(&aero)), false);
     let once = common::run_cpu(
-        &common::prepared(&spec("[aero]\nonce_per_step = true\n")),
+        &common::prepared(&spec(&format!("{aero}once_per_step = true\n"))),
         false,
     );
     let mut worst = (0.0f64, String::new());
@@ -47,8 +41,8 @@ fn once_per_step_stays_within_a_percent_of_every_stage() {
                     worst = (d, format!("{} {}", a.case.id, info.name));
                 }
                 assert!(
-                    d < 0.01,
-                    "{} {}: DEL {db} against {da}",
+                    d < bound,
+                    "{model}: {} {}: DEL {db} against {da}",
                     a.case.id,
                     info.name
                 );
@@ -57,7 +51,7 @@ fn once_per_step_stays_within_a_percent_of_every_stage() {
                 let (ma, mb) = (a.channels[k].stats.mean(), b.channels[k].stats.mean());
                 assert!(
                     (mb / ma - 1.0).abs() < 1e-3,
-                    "{} {}: mean {mb} against {ma}",
+                    "{model}: {} {}: mean {mb} against {ma}",
                     a.case.id,
                     info.name
                 );
@@ -66,18 +60,43 @@ fn once_per_step_stays_within_a_percent_of_every_stage() {
                 let (ma, mb) = (a.channels[k].stats.mean(), b.channels[k].stats.mean());
                 assert!(
                     (mb - ma).abs() < 0.01,
-                    "{}: mean pitch {mb} against {ma}",
+                    "{model}: {}: mean pitch {mb} against {ma}",
                     a.case.id
                 );
             }
         }
     }
     eprintln!(
-        "once per step against every stage: largest DEL difference {:.3} % ({})",
+        "{model}: once per step against every stage: largest DEL difference {:.3} % ({})",
         100.0 * worst.0,
         worst.1
     );
     assert!(differs, "the option changed nothing");
+    worst
+}
+
+/// With Øye's dynamic stall: measured when written, RtAeroMxh up to +0.77 %, YawBrMxp
+/// +0.77 %, LSShftTq +0.75 %, TwrBsMxt +0.59 % (12–20 m/s); the blade roots and the tower's
+/// fore-aft moment within 0.4 %; means within 0.02 %; on 2026-12-24 the largest 0.786 %
+/// (YawBrMxp at 12 m/s), and with Øye's results unchanged bit for bit by the HGM commit,
+/// 0.664 % (RtAeroMxh at 20 m/s) after it. RotTorq had a 3 % bound (+1.0 to +2.1 %) while it was the
+/// aerodynamic torque less the rotor's inertia times its acceleration; it is now ElastoDyn's,
+/// the shaft torque LSShftTq. The bounds, set from these figures, say what a user of the
+/// option gives up on these cases; a case with faster loads, or a longer step, can differ
+/// more.
+#[test]
+fn once_per_step_stays_within_a_percent_of_every_stage_with_oye() {
+    once_against_every_stage("oye", 0.01);
+}
+
+/// With Beddoes–Leishman's lags (the default since 2026-12-24) the option gives up more: its
+/// held loads and Euler-stepped states meet lags whose time constants at the tip (about
+/// 0.015 s) are near the 0.0125 s step. Measured when written: the largest DEL difference
+/// 3.33 % (YawBrMxp at 16 m/s); an exact step of each lag with its input held made it 4.1 %,
+/// so plain Euler stays. Bound 4 %.
+#[test]
+fn once_per_step_stays_within_four_percent_of_every_stage_with_hgm() {
+    once_against_every_stage("hgm", 0.04);
 }
 
 /// The GPU backend and the FEM tower refuse the option by name (neither implements it yet),

@@ -56,7 +56,7 @@ fn gale_series(mean_deg: f64, amp_deg: f64) -> Vec<[f64; 5]> {
     let alpha = |t: f64| {
         ((mean_deg + amp_deg * (2.0 * std::f64::consts::PI * FREQ * t).sin()).to_radians()) as f32
     };
-    let tu = hgm_tu(CHORD, SPEED);
+    let tu = hgm_tu(CHORD, SPEED, DT as f32);
     let deriv = |y: &[f32; AERO_STATES], a: f32| -> [f32; 4] {
         let ae = hgm_alpha_e(a, y);
         hgm_derivative(a, ae, y, row_at(y[HGM_AF]).f_st, tu)

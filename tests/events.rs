@@ -192,9 +192,16 @@ fn the_rotor_energy_balance_closes_over_a_startup_and_a_shutdown() {
     // extrapolated from the two samples before it instead of read from the next sample
     // (under the new pitch). With a new pitch every step, the trapezoid across each change
     // would count half of it as work: 9 kN·m on the 5-MW pitching at 2°/s.
+    //
+    // With Øye's dynamic stall. Beddoes–Leishman's lags (the default) answer each pitch change
+    // with a transient of the attached flow's lift over 0.02–0.2 s, which the trapezoid over
+    // the 0.0125 s samples follows less closely: the shutdown's balance then misses by 4.5e-5
+    // of the gross work (measured 2026-12-24); with the step and samples at 0.003125 s it
+    // closes to 3.7e-6, so the miss is the quadrature's, not the model's.
     let rigid = "controller_dt_s = 0.1\n[model]\ntower = \"rigid\"\nblades = \"rigid\"\ndrivetrain = \"rigid\"\n";
     for (mode, duration) in [("startup", 70.0), ("shutdown", 50.0), ("grid_loss", 40.0)] {
-        let text = spec(mode, "[13.4]", duration, "").replace("[aero]", &format!("{rigid}[aero]"));
+        let text = spec(mode, "[13.4]", duration, "stall_model = \"oye\"\n")
+            .replace("[aero]", &format!("{rigid}[aero]"));
         let (prep, cases) = traces(&text);
         let p = &prep.model.params;
         let j = p.inertia_rotor as f64 + (p.gear_ratio as f64).powi(2) * p.inertia_gen as f64;

@@ -67,7 +67,12 @@ drivetrain = "rigid"
 [aero]
 dynamic_wake = false
 tower_shadow = false
+shear = "none"
 "#;
+    // `shear = "none"`: the element states start in the steady inflow of the mean wind with
+    // the spec's profile (`model::initial::initial_aero`), and this field is uniform. With the
+    // default power law they start 1 % off in thrust, Beddoes–Leishman's lags settle in 0.2 s
+    // and the kick sets the pitch loop swinging (±11 kN of thrust at 0.07 Hz).
     let path = dir.join("spec.toml");
     std::fs::write(&path, spec).unwrap();
     let s = gale::ensemble::Spec::read(&path).unwrap();

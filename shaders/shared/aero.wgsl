@@ -308,7 +308,7 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
             let dc = hgm_change(el, row, row_e, alpha_e, y[HGM_F], wr);
             cl += dc.x;
             cd += dc.y;
-            k_hgm = hgm_derivative(row.alpha, alpha_e, y, row_f.f_st, hgm_tu(el.chord, wr));
+            k_hgm = hgm_derivative(row.alpha, alpha_e, y, row_f.f_st, hgm_tu(el.chord, wr, inp.dt));
         }
     } else if ds {
         if stage != STAGE_INIT {

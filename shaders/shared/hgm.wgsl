@@ -10,6 +10,7 @@ const HGM_TF0: f32 = 3.0;
 const HGM_TP: f32 = 1.7;
 const HGM_TU_MIN: f32 = 0.001;
 const HGM_TU_MAX: f32 = 50.0;
+const HGM_TU_STEPS: f32 = 0.6;
 const HGM_X1: u32 = 5u;
 const HGM_X2: u32 = 6u;
 const HGM_AF: u32 = 7u;
@@ -25,8 +26,9 @@ fn wrap_pi(a: f32) -> f32 {
     return a;
 }
 
-fn hgm_tu(chord: f32, w: f32) -> f32 {
-    return clamp(chord / (2.0 * max(w, UA_U_MIN)), HGM_TU_MIN, HGM_TU_MAX);
+fn hgm_tu(chord: f32, w: f32, dt: f32) -> f32 {
+    let tu = clamp(chord / (2.0 * max(w, UA_U_MIN)), HGM_TU_MIN, HGM_TU_MAX);
+    return max(tu, HGM_TU_STEPS * dt);
 }
 
 fn hgm_equilibrium(alpha: f32, f_st: f32) -> vec4<f32> {

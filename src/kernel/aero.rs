@@ -552,7 +552,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
                     let [dl, dd] = hgm_change(&el, &row, &row_e, alpha_e, y[HGM_F], w);
                     cl += dl;
                     cd += dd;
-                    let tu = hgm_tu(el.chord, w);
+                    let tu = hgm_tu(el.chord, w, inp.dt);
                     k_hgm = hgm_derivative(row.alpha, alpha_e, &y, row_f.f_st, tu);
                 }
             } else if ds {

@@ -27,6 +27,9 @@
 //! unsteady aerodynamics ([`super::unsteady::ua_weight`]), and is 0 on airfoils without
 //! Beddoes–Leishman coefficients (`ua_cn_alpha` 0: AeroDyn turns its model off there).
 //!
+//! The half-chord time is held at [`HGM_TU_STEPS`] of the time step or more (the lags are
+//! stiff on small chords).
+//!
 //! Not modelled: the section's pitching rate ω (AeroDyn adds π T_u ω to the lift and takes
 //! α at three-quarter chord; on the NREL 5-MW T_u ω stays below 0.006 at the pitch
 //! actuator's 8°/s), and per-airfoil constants: gale takes AeroDyn's defaults
@@ -77,10 +80,21 @@ pub fn wrap_pi(a: f32) -> f32 {
     }
 }
 
+/// Least half-chord time in steps (-): T_u is held at this fraction of the time step or
+/// more, so that the fastest lag (T_p T_u, 1.7 T_u) is no shorter than the step and RK4 (and
+/// the once-per-step Euler) stay stable and monotone. It acts only where the chord is small
+/// against the relative speed times the step: on the NREL 2.8-127's last two nodes (chords
+/// 0.73 and 0.2 m; their 2–4 ms lags become 13 ms at a 0.0125 s step, which RK4 took to
+/// infinity before), on none of the NREL 5-MW's at its rated speed. AeroDyn, which integrates
+/// the same states, bounds T_u at 1 ms only and notes that the model may need small steps.
+pub const HGM_TU_STEPS: f32 = 0.6;
+
 /// Time c / (2 W) (s) the flow takes over half the chord `chord` (m) at the relative speed
-/// `w` (m/s, held at `UA_U_MIN` or more), within [`HGM_TU_MIN`]..[`HGM_TU_MAX`].
-pub fn hgm_tu(chord: f32, w: f32) -> f32 {
-    clampf(chord / (2.0 * w.max(UA_U_MIN)), HGM_TU_MIN, HGM_TU_MAX)
+/// `w` (m/s, held at `UA_U_MIN` or more), within [`HGM_TU_MIN`]..[`HGM_TU_MAX`] and held at
+/// [`HGM_TU_STEPS`] of the time step `dt` (s) or more.
+pub fn hgm_tu(chord: f32, w: f32, dt: f32) -> f32 {
+    let tu = clampf(chord / (2.0 * w.max(UA_U_MIN)), HGM_TU_MIN, HGM_TU_MAX);
+    tu.max(HGM_TU_STEPS * dt)
 }
 
 /// The states (f, x1, x2, α_F) in steady flow at the angle of attack `alpha` (rad) with the
