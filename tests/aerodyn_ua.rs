@@ -183,3 +183,33 @@ fn dynamic_stall_lags_as_aerodyn_hgm() {
     assert!(cd < 0.002, "drag {cd}");
     assert!(hy < 0.015, "hysteresis {hy}");
 }
+
+/// The downwash memories follow the angle the short way round, so a memory that followed it
+/// across the ±180° seam settles a turn away (x1/A1 = α + 2π, a state the lags hold: every
+/// rate 0). The effective angle must not see the turn: summed as they stand, x1 + x2 would put
+/// it 0.6π (108°) off the angle for good, as it did on inboard nodes after a start-up from
+/// feathered idling (ROSCO's start-up ended at 0.88 of rated torque instead of 0.95,
+/// `tests/rosco_builtin.rs`).
+#[test]
+fn a_memory_a_turn_away_leaves_the_effective_angle_alone() {
+    use gale::kernel::hgm::{HGM_A1, HGM_A2, HGM_X1, HGM_X2, wrap_pi};
+    let turn = 2.0 * std::f32::consts::PI;
+    for alpha_deg in [-175.0f32, -30.0, 0.0, 12.0, 179.0] {
+        let alpha = alpha_deg.to_radians();
+        for (k1, k2) in [(1.0f32, 0.0f32), (0.0, 1.0), (-1.0, 1.0), (2.0, -1.0)] {
+            let mut y = [0.0f32; AERO_STATES];
+            y[4] = 1.0;
+            y[HGM_X1] = HGM_A1 * (alpha + k1 * turn);
+            y[HGM_X2] = HGM_A2 * (alpha + k2 * turn);
+            y[HGM_AF] = alpha;
+            let ae = hgm_alpha_e(alpha, &y);
+            assert!(
+                wrap_pi(ae - alpha).abs() < 2e-5,
+                "alpha {alpha_deg} deg, turns ({k1}, {k2}): alpha_E {} deg",
+                ae.to_degrees()
+            );
+            let k = hgm_derivative(alpha, ae, &y, 1.0, 0.01);
+            assert!(k.iter().all(|r| r.abs() < 2e-2), "{k:?}");
+        }
+    }
+}

@@ -494,3 +494,46 @@ fn gale_import_writes_a_turbine_folder() {
         }
     }
 }
+
+/// AeroDyn's `UA_Mod` maps to gale's dynamic stall: 0 none, 6 (Øye's) `"oye"`, the
+/// Beddoes–Leishman models `"hgm"`, and only the discrete ones (1–3) with their equilibrium
+/// on the loads (`kernel::unsteady::ua_equilibrium`).
+#[test]
+fn ua_mod_maps_to_the_stall_model() {
+    let gale = env!("CARGO_BIN_EXE_gale");
+    for (ua, stall, model, equilibrium) in [
+        ("0", false, "hgm", false),
+        ("2", true, "hgm", true),
+        ("4", true, "hgm", false),
+        ("6", true, "oye", false),
+    ] {
+        let (dir, fst) = edited("NRELOffshrBsline5MW_Onshore_AeroDyn.dat", |t: &str| {
+            t.replace(
+                "\n3                      UA_Mod ",
+                &format!("\n{ua}                      UA_Mod "),
+            )
+        });
+        let out = dir.path().join("t");
+        let o = std::process::Command::new(gale)
+            .args([
+                "import",
+                fst.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = std::fs::read_to_string(out.join("spec.toml")).unwrap();
+        let spec = gale::ensemble::Spec::parse(&text, "spec.toml").unwrap();
+        assert_eq!(
+            (
+                spec.aero.dynamic_stall,
+                spec.aero.stall_model.as_str(),
+                spec.aero.ua_equilibrium
+            ),
+            (stall, model, equilibrium),
+            "UA_Mod {ua}"
+        );
+    }
+}

@@ -3,7 +3,6 @@
 
 const HGM_A1: f32 = 0.3;
 const HGM_A2: f32 = 0.7;
-const HGM_A_DIRECT: f32 = 0.0;
 const HGM_B1: f32 = 0.14;
 const HGM_B2: f32 = 0.53;
 const HGM_TF0: f32 = 3.0;
@@ -18,12 +17,10 @@ const HGM_F: u32 = 4u;
 
 fn wrap_pi(a: f32) -> f32 {
     let two_pi = 2.0 * PI;
-    if a > PI {
-        return a - two_pi;
-    } else if a < -PI {
-        return a + two_pi;
+    if abs(a) <= PI {
+        return a;
     }
-    return a;
+    return a - two_pi * floor((a + PI) / two_pi);
 }
 
 fn hgm_tu(chord: f32, w: f32, dt: f32) -> f32 {
@@ -36,7 +33,11 @@ fn hgm_equilibrium(alpha: f32, f_st: f32) -> vec4<f32> {
 }
 
 fn hgm_alpha_e(alpha: f32, y: array<f32, 8>) -> f32 {
-    return wrap_pi(HGM_A_DIRECT * alpha + y[HGM_X1] + y[HGM_X2]);
+    return wrap_pi(
+        alpha
+            + HGM_A1 * wrap_pi(y[HGM_X1] / HGM_A1 - alpha)
+            + HGM_A2 * wrap_pi(y[HGM_X2] / HGM_A2 - alpha),
+    );
 }
 
 fn hgm_derivative(alpha: f32, alpha_e: f32, y: array<f32, 8>, f_st_f: f32, tu: f32) -> vec4<f32> {

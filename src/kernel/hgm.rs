@@ -10,7 +10,7 @@
 //! constant scales with the time T_u = c / (2 W) the flow takes over half the chord:
 //!
 //! - x1' = (b1 / T_u)(A1 α − x1), x2' = (b2 / T_u)(A2 α − x2): the effective angle
-//!   α_E = (1 − A1 − A2) α + x1 + x2;
+//!   α_E = (1 − A1 − A2) α + x1 + x2 (A1 + A2 = 1 here);
 //! - α_F' = (α_E − α_F) / (T_p T_u): the angle whose attached lift the lagged pressure
 //!   gives (AeroDyn's state x3 = C_l,α (α_F − α0), kept here as the angle so that the lift
 //!   slope drops out);
@@ -43,9 +43,6 @@ use super::unsteady::{UA_U_MIN, ua_weight};
 pub const HGM_A1: f32 = 0.3;
 /// Amplitude of Wagner's second exponential (-), AeroDyn's default `A2`.
 pub const HGM_A2: f32 = 0.7;
-/// The part of the angle of attack the effective angle takes at once, 1 − A1 − A2 (-),
-/// written out (0 with the defaults) so that both twins use the same number.
-pub const HGM_A_DIRECT: f32 = 0.0;
 /// Rate of Wagner's first exponential in half-chord times (-), AeroDyn's default `b1`.
 pub const HGM_B1: f32 = 0.14;
 /// Rate of Wagner's second exponential in half-chord times (-), AeroDyn's default `b2`.
@@ -68,15 +65,14 @@ pub const HGM_AF: usize = 7;
 /// Index of f, the lagged separation point (-): the state Øye's model uses too.
 pub const HGM_F: usize = 4;
 
-/// `a` (rad) wrapped into −π..π by one turn at most.
+/// `a` (rad) wrapped into −π..π by whole turns: a − 2π ⌊(a + π) / 2π⌋, `a` itself (bit for
+/// bit) where it lies in −π..π already.
 pub fn wrap_pi(a: f32) -> f32 {
     let two_pi = 2.0 * std::f32::consts::PI;
-    if a > std::f32::consts::PI {
-        a - two_pi
-    } else if a < -std::f32::consts::PI {
-        a + two_pi
-    } else {
+    if a.abs() <= std::f32::consts::PI {
         a
+    } else {
+        a - two_pi * ((a + std::f32::consts::PI) / two_pi).floor()
     }
 }
 
@@ -104,9 +100,18 @@ pub fn hgm_equilibrium(alpha: f32, f_st: f32) -> [f32; 4] {
 }
 
 /// Effective angle of attack α_E (rad, −π..π) for the angle of attack `alpha` (rad) and the
-/// element's states `y`.
+/// element's states `y`: (1 − A1 − A2) α + x1 + x2, written as
+/// α + A1 wrap(x1/A1 − α) + A2 wrap(x2/A2 − α) with each memory's lag taken within ±π. The
+/// memories follow the angle the short way round ([`hgm_derivative`]), so one that has
+/// followed it across the ±180° seam settles a turn away (x1/A1 = α + 2π); summed as they
+/// stand, the two would then put α_E 0.6π off the angle for good (seen in a start-up from
+/// feathered idling, whose inboard nodes pass through reversed flow).
 pub fn hgm_alpha_e(alpha: f32, y: &[f32; AERO_STATES]) -> f32 {
-    wrap_pi(HGM_A_DIRECT * alpha + y[HGM_X1] + y[HGM_X2])
+    wrap_pi(
+        alpha
+            + HGM_A1 * wrap_pi(y[HGM_X1] / HGM_A1 - alpha)
+            + HGM_A2 * wrap_pi(y[HGM_X2] / HGM_A2 - alpha),
+    )
 }
 
 /// Rates of the states (f, x1, x2, α_F) (1/s, rad/s) for the angle of attack `alpha` (rad),
