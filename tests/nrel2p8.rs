@@ -9,6 +9,8 @@
 //!   `RotatingBlade.from_elastodyn` on the model's ElastoDyn files with RotSpeed 0), whose
 //!   frequencies are copied below.
 
+mod common;
+
 use gale::aero::rotor_coefficients;
 use gale::structure::report::modes;
 use gale::turbine::{TowerTopSpec, Turbine};
@@ -62,6 +64,57 @@ fn cp_ct_match_the_ccblade_table() {
         worst = (worst.0.max(dcp.abs()), worst.1.max(dct.abs()));
     }
     eprintln!("largest |ΔCp| {:.4}, |ΔCt| {:.4}", worst.0, worst.1);
+}
+
+/// The rotor against AeroDyn's own BEM (its driver, OpenFAST v5.0.0; static polars, no skew
+/// model, no tower; `tests/data/nrel2p8/aerodyn_2p8_cp.csv`, made by `make_aerodyn_cp.sh` there):
+/// with the blade straight, as gale has it, and the shaft level, Cp within 0.6 % and Ct within
+/// 0.3 % of AeroDyn's where Cp > 0.3 when this test was written (−0.40, −0.57, −0.46 %; Ct
+/// −0.22, −0.22, −0.29 %); below, −1.35 % at TSR 10.62, pitch 8.276° (Cp 0.22) and −7.3 % at
+/// TSR 11, pitch 10° (Cp 0.036). Bounds: 1 % on Cp and 0.5 % on Ct where Cp > 0.3, 2 % on Cp
+/// at Cp 0.22. Not compared (AeroDyn's own differences, in the file): its prebend changes its
+/// Cp by −0.6 to −1.9 % (+0.2 % at TSR 6, −17 % at Cp 0.03), and its 5° tilt without the skew
+/// model leaves its Cp within 0.01 % at TSR 8 (gale's falls by 1.2 %). So at the CCBlade
+/// table's worst point (TSR 10.62, pitch 8.276°: 0.2057) AeroDyn with the prebend and the tilt
+/// gives 0.2143, 4.2 % above CCBlade, and gale 0.2131, 3.6 % above.
+#[test]
+fn cp_ct_match_aerodyn_with_the_blade_straight() {
+    let (h, rows) = common::csv_table(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/nrel2p8/aerodyn_2p8_cp.csv"
+    ));
+    let c = |name: &str| h.iter().position(|x| x == name).unwrap();
+    let mut s = gale::model::StepSettings::default();
+    s.aero.flags &= !gale::kernel::types::AERO_UA_EQUILIBRIUM;
+    let mut t = Turbine::nrel2p8();
+    t.rotor.shaft_tilt_deg = 0.0;
+    let m = gale::model::build(&t, &s).unwrap();
+    let mut checked = 0;
+    for r in rows
+        .iter()
+        .filter(|r| r[c("blade")] == 0.0 && r[c("tilt_deg")] == 0.0)
+    {
+        let (tsr, pitch, cp, ct) = (r[c("tsr")], r[c("pitch_deg")], r[c("cp")], r[c("ct")]);
+        let g = rotor_coefficients(&m, tsr, pitch.to_radians(), 8.0);
+        let (dcp, dct) = (g.cp / cp - 1.0, g.ct / ct - 1.0);
+        eprintln!(
+            "TSR {tsr:5.2} pitch {pitch:6.3}: Cp {:.4} vs AeroDyn {cp:.4} ({:+.2} %), Ct {:.4} vs {ct:.4} ({:+.2} %)",
+            g.cp,
+            100.0 * dcp,
+            g.ct,
+            100.0 * dct
+        );
+        if cp > 0.3 {
+            assert!(
+                dcp.abs() < 0.01 && dct.abs() < 0.005,
+                "TSR {tsr} pitch {pitch}"
+            );
+            checked += 1;
+        } else if cp > 0.2 {
+            assert!(dcp.abs() < 0.02, "TSR {tsr} pitch {pitch}: ΔCp {dcp}");
+        }
+    }
+    assert_eq!(checked, 3);
 }
 
 /// The blade's first five modes (clamped, not rotating) within 1.5 % of pyBModes': 0.8082,
