@@ -51,7 +51,11 @@
 //! limit, then 8e-6 to 3.1e-5 once the PI loop acts), while the channels the drag feeds
 //! directly stayed at f32 rounding (TwrAeroFxt, TwrAeroMyt within 8e-7, TTDspSS within 3.2e-6
 //! over the whole run) and every early difference within 6.8e-6: the whole-run bound is now
-//! 3.5e-5 (measured on lavapipe).
+//! 3.5e-5 (measured on lavapipe). With Beddoes–Leishman's lags as the default dynamic stall
+//! (2026-12-24, `kernel::hgm`; two more polar lookups and three more states per element) the
+//! largest were 1.43e-5 in the steady ensemble (BldPitch1), 1.90e-5 in the turbulent one
+//! (YawBrMyp), 6.4e-6 on 132 instances (which run Øye's model), and every early difference
+//! within 6.4e-6 (lavapipe).
 
 #![allow(
     clippy::needless_range_loop,
@@ -128,7 +132,8 @@ fn dump(name: &str, data: &[Vec<f32>]) -> String {
 /// by 2.8e-4 of its scale ringing down from there (measured on lavapipe after the field time
 /// became InflowWind's, 2026-12-24, which moved every trajectory); without it the largest
 /// difference is 1.03e-5. The equilibrium's twins are compared in the steady, many, start-up,
-/// shutdown and idling ensembles.
+/// shutdown and idling ensembles. With Beddoes–Leishman's lags (the default since) the
+/// turbulent ensemble's largest is 1.90e-5.
 const TURBULENT: &str = r#"
 name = "parity-turbulent"
 wind_speeds = [9.0, 16.0]
