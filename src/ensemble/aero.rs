@@ -37,7 +37,7 @@ pub struct AeroSpec {
     pub stall_model: String,
     /// The Beddoes–Leishman equilibrium lift and drag (AeroDyn's UA_Mod 3 in steady flow) on
     /// the loads, for the airfoils with `[airfoil_ua.<name>]` coefficients in `turbine.toml`;
-    /// off, the loads take the static polars. The dynamics are Øye's either way.
+    /// off, the loads take the static polars. The dynamics are `stall_model`'s either way.
     #[serde(default = "on", skip_serializing_if = "is_on")]
     pub ua_equilibrium: bool,
     /// Profile of steady wind: `power`, `log` or `none`. A turbulence field carries its own

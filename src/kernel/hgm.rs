@@ -31,8 +31,11 @@
 //! stiff on small chords).
 //!
 //! Not modelled: the section's pitching rate ω (AeroDyn adds π T_u ω to the lift and takes
-//! α at three-quarter chord; on the NREL 5-MW T_u ω stays below 0.006 at the pitch
-//! actuator's 8°/s), and per-airfoil constants: gale takes AeroDyn's defaults
+//! α at three-quarter chord; on the NREL 5-MW at rated speed T_u is largest, 0.135 s, on the
+//! innermost node with Beddoes–Leishman coefficients (DU40, r = 11.75 m), so at the pitch
+//! actuator's 8°/s T_u ω reaches 0.019 there, π T_u ω 0.06 in C_l, less outboard; computed
+//! from the blade table with 8 m/s of axial inflow, not measured in a run), and per-airfoil
+//! constants: gale takes AeroDyn's defaults
 //! ([`HGM_A1`]..[`HGM_TP`]), which every airfoil of the NREL 5-MW and 2.8-127 decks uses.
 
 use super::clampf;

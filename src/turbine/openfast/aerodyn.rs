@@ -233,6 +233,7 @@ fn switch_note(ad: &InputFile) -> Result<(String, String), TurbineError> {
         .unwrap_or_default()
         .trim()
         .to_string();
+    let ua_on = !matches!(ua_mod.as_str(), "" | "0");
     let keys = [
         (
             "tower_shadow",
@@ -244,14 +245,14 @@ fn switch_note(ad: &InputFile) -> Result<(String, String), TurbineError> {
             "dynamic_wake",
             on(&["DBEMT_Mod"], "0") || ad.string("WakeMod").is_ok_and(|v| v == "2"),
         ),
-        ("dynamic_stall", on(&["UA_Mod", "UAMod"], "0")),
+        ("dynamic_stall", ua_on),
         // The discrete Beddoes-Leishman models (UA_Mod 1..3) settle on their own equilibrium
         // (`kernel::unsteady::ua_equilibrium`); the continuous ones on about the static polar.
         ("ua_equilibrium", matches!(ua_mod.as_str(), "1" | "2" | "3")),
     ];
     let mut aero_keys: String = keys.iter().map(|(k, v)| format!("{k} = {v}\n")).collect();
     // Øye's model is UA_Mod 6; every other gets gale's Beddoes-Leishman lags (`kernel::hgm`).
-    if !matches!(ua_mod.as_str(), "" | "0") {
+    if ua_on {
         let model = if ua_mod == "6" { "oye" } else { "hgm" };
         aero_keys += &format!("stall_model = \"{model}\"\n");
     }
