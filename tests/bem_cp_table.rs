@@ -116,4 +116,31 @@ fn aeromap_command() {
         .unwrap();
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--tsr"));
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_gale"))
+        .args(["aeromap", "--tsr", "4:12:4", "--shear", "1.5"])
+        .output()
+        .unwrap();
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--shear"));
+    // `--shear A` is `rotor_coefficients_sheared` with A; 0.2 changes the map.
+    let sheared = std::process::Command::new(env!("CARGO_BIN_EXE_gale"))
+        .args([
+            "aeromap", "--tsr", "8:8:1", "--pitch", "0:0:1", "--shear", "0.2",
+        ])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(sheared.stdout).unwrap();
+    let r: Vec<f64> = text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let c = gale::aero::rotor_coefficients_sheared(&m, 8.0, 0.0, 11.4, 0.2);
+    assert!(
+        (r[2] - c.cp).abs() < 1e-6 && (r[3] - c.ct).abs() < 1e-6,
+        "{r:?} {c:?}"
+    );
+    assert!((c.cp - rotor_coefficients(&m, 8.0, 0.0, 11.4).cp).abs() > 1e-3);
 }

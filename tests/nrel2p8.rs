@@ -3,15 +3,16 @@
 //! references:
 //!
 //! - its rotor-performance table `NREL-2p8-127_Cp_Ct_Cq.txt` (ROSCO 2.10.6 release, written by
-//!   the ROSCO toolbox with CCBlade from the same blade and polars; points copied below as
-//!   tip-speed ratio, pitch in deg, Cp, Ct);
+//!   the ROSCO toolbox with CCBlade in July 2021; points copied below as tip-speed ratio, pitch
+//!   in deg, Cp, Ct), and CCBlade run here on the model's files as the toolbox sets it up
+//!   (`tests/data/nrel2p8/ccblade_2p8_cp.csv`);
 //! - the pyBModes modal code (PyPI `pybmodes` 1.19.1, `Tower.from_elastodyn` and
 //!   `RotatingBlade.from_elastodyn` on the model's ElastoDyn files with RotSpeed 0), whose
 //!   frequencies are copied below.
 
 mod common;
 
-use gale::aero::rotor_coefficients;
+use gale::aero::{rotor_coefficients, rotor_coefficients_sheared};
 use gale::structure::report::modes;
 use gale::turbine::{TowerTopSpec, Turbine};
 
@@ -37,7 +38,9 @@ const CCBLADE: [(f64, f64, f64, f64); 12] = [
 /// high TSR) have Cp within 3.8 %, so the issue's 3 % holds only where Cp > 0.3. Bounds: 3 % on
 /// Cp and Ct where the reference Cp > 0.3, 4 % below (set from that survey, not tighter than
 /// it). At these points the largest were 1.3 % (Cp > 0.3) and 3.0 % (Cp at TSR 10.28, pitch
-/// 8.3°, Cp 0.22) when this test was written.
+/// 8.3°, Cp 0.22) when this test was written. The table's own CCBlade, run here on the shipped
+/// files, misses it by as much (`cp_ct_match_ccblade_run_like_the_rosco_toolbox`), and gale
+/// is within 1.7 % of that run.
 #[test]
 fn cp_ct_match_the_ccblade_table() {
     let mut s = gale::model::StepSettings::default();
@@ -64,6 +67,64 @@ fn cp_ct_match_the_ccblade_table() {
         worst = (worst.0.max(dcp.abs()), worst.1.max(dct.abs()));
     }
     eprintln!("largest |ΔCp| {:.4}, |ΔCt| {:.4}", worst.0, worst.1);
+}
+
+/// Cp and Ct against CCBlade run on the model's own files, set up as the ROSCO toolbox sets it
+/// up for its tables (`tests/data/nrel2p8/ccblade_2p8_cp.csv`, made by `make_ccblade_cp.py`
+/// there with wisdem 4.2.9's CCBlade: the blade straight, static polars, 8 sectors, the tilt
+/// and precone, 10.68 m/s), in the toolbox's power-law shear 0.2 and in uniform wind. Every point
+/// of the table's grid with TSR 4–11, pitch −2° to 15° and CCBlade Cp > 0.2: Cp and Ct within
+/// issue 20's 3 %, and the mean |ΔCp| within 1 %. When written: 192 points sheared and 195
+/// uniform; Cp within −1.58 % and −1.68 % (TSR 10.97, pitch −0.17°), mean 0.44 % and 0.49 %;
+/// Ct within 0.81 % and 0.86 %. The shipped table is not this run: CCBlade reproduces it within
+/// 2.8 % in uniform wind and 5.9 % in the shear (TSR 6.83, pitch −1.38°: table 0.4177, CCBlade
+/// 0.3930 sheared, 0.4204 uniform), so the table was made from other inputs than the ones
+/// shipped with it; see `cp_ct_match_the_ccblade_table` for gale against the table itself.
+#[test]
+fn cp_ct_match_ccblade_run_like_the_rosco_toolbox() {
+    let (h, rows) = common::csv_table(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/nrel2p8/ccblade_2p8_cp.csv"
+    ));
+    let c = |name: &str| h.iter().position(|x| x == name).unwrap();
+    let mut s = gale::model::StepSettings::default();
+    s.aero.flags &= !gale::kernel::types::AERO_UA_EQUILIBRIUM;
+    let mut t = Turbine::nrel2p8();
+    t.rotor.end_node_loads = gale::turbine::EndNodeLoads::Zero;
+    let m = gale::model::build(&t, &s).unwrap();
+    for shear in [0.2, 0.0] {
+        let (mut n, mut sum, mut worst_cp, mut worst_ct) = (0usize, 0.0f64, 0.0f64, 0.0f64);
+        for r in rows
+            .iter()
+            .filter(|r| r[c("shear")] == shear && r[c("cp")] > 0.2)
+        {
+            let (tsr, pitch, cp, ct) = (r[c("tsr")], r[c("pitch_deg")], r[c("cp")], r[c("ct")]);
+            let g = rotor_coefficients_sheared(&m, tsr, pitch.to_radians(), 10.68, shear);
+            let (dcp, dct) = (g.cp / cp - 1.0, g.ct / ct - 1.0);
+            assert!(
+                dcp.abs() <= 0.03 && dct.abs() <= 0.03,
+                "shear {shear}, TSR {tsr} pitch {pitch}: Cp {:.4} vs CCBlade {cp:.4}, Ct {:.4} vs {ct:.4}",
+                g.cp,
+                g.ct
+            );
+            n += 1;
+            sum += dcp.abs();
+            worst_cp = worst_cp.max(dcp.abs());
+            worst_ct = worst_ct.max(dct.abs());
+        }
+        eprintln!(
+            "shear {shear}: {n} points, |ΔCp| mean {:.2} % largest {:.2} %, |ΔCt| largest {:.2} %",
+            100.0 * sum / n as f64,
+            100.0 * worst_cp,
+            100.0 * worst_ct
+        );
+        assert!(n > 150, "shear {shear}: only {n} points");
+        assert!(
+            sum / (n as f64) < 0.01,
+            "shear {shear}: mean |ΔCp| {}",
+            sum / n as f64
+        );
+    }
 }
 
 /// The rotor against AeroDyn's own BEM (its driver, OpenFAST v5.0.0; static polars, no skew

@@ -4,7 +4,7 @@
 pub mod stall;
 
 use crate::kernel::aero::{RotorInput, STAGE_READ, rotor_loads};
-use crate::kernel::types::{AERO_INDUCTION_DRAG, AERO_UA_EQUILIBRIUM, SHEAR_NONE};
+use crate::kernel::types::{AERO_INDUCTION_DRAG, AERO_UA_EQUILIBRIUM, SHEAR_NONE, SHEAR_POWER};
 use crate::model::ModelData;
 
 /// Steady rotor coefficients at one operating point.
@@ -31,9 +31,29 @@ pub const MAP_AZIMUTHS: u32 = 6;
 /// over the revolution; they are averaged over [`MAP_AZIMUTHS`] azimuths of one blade passage
 /// (as CCBlade averages azimuthal sectors).
 pub fn rotor_coefficients(m: &ModelData, tsr: f64, pitch: f64, wind: f64) -> RotorCoefficients {
+    rotor_coefficients_sheared(m, tsr, pitch, wind, 0.0)
+}
+
+/// [`rotor_coefficients`] in a power-law shear V(z) = V_hub (z / z_hub)^α of exponent
+/// `shear_exp` α (-) about the hub height, the coefficients still referred to the hub-height
+/// wind `wind` (m/s). ROSCO's toolbox makes its rotor-performance tables with CCBlade in
+/// α = 0.2 (`rosco.toolbox.turbine`, `shearExp`, fixed in the code), averaged over eight
+/// azimuthal sectors. α = 0 is uniform wind.
+pub fn rotor_coefficients_sheared(
+    m: &ModelData,
+    tsr: f64,
+    pitch: f64,
+    wind: f64,
+    shear_exp: f64,
+) -> RotorCoefficients {
     let steady = crate::kernel::types::Params {
         wind_mode: 0,
-        shear_law: SHEAR_NONE,
+        shear_law: if shear_exp == 0.0 {
+            SHEAR_NONE
+        } else {
+            SHEAR_POWER
+        },
+        shear_exp: shear_exp as f32,
         flow_h: 0.0,
         flow_v: 0.0,
         aero_flags: m.params.aero_flags & (AERO_UA_EQUILIBRIUM | AERO_INDUCTION_DRAG),

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 
-use gale::aero::rotor_coefficients;
+use gale::aero::rotor_coefficients_sheared;
 use gale::io::write_atomic;
 use gale::kernel::types::AERO_UA_EQUILIBRIUM;
 use gale::model::{StepSettings, build};
@@ -28,6 +28,11 @@ pub struct Args {
     /// effects gives the same coefficients at any speed.
     #[arg(long, default_value_t = 11.4)]
     pub wind: f64,
+    /// Power-law shear exponent α of the wind about the hub height (-), the coefficients
+    /// referred to the hub-height wind; 0 (the default) is uniform wind. ROSCO's toolbox
+    /// makes its Cp/Ct/Cq tables with CCBlade in α = 0.2, averaged over the revolution.
+    #[arg(long, default_value_t = 0.0)]
+    pub shear: f64,
     /// Output CSV (`tsr,pitch_deg,cp,ct,cq`); standard output if absent.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -123,7 +128,8 @@ fn compare(args: &Args, model: &gale::model::ModelData, path: &std::path::Path) 
             {
                 continue;
             }
-            let c = rotor_coefficients(model, tsr, pitch.to_radians(), args.wind);
+            let c =
+                rotor_coefficients_sheared(model, tsr, pitch.to_radians(), args.wind, args.shear);
             let (dcp, dct) = (c.cp - t.cp[i][j], c.ct - t.ct[i][j]);
             n += 1;
             sum_cp += dcp.abs();
@@ -190,6 +196,11 @@ pub fn run(args: &Args) -> Result<()> {
         args.wind > 0.0 && args.wind.is_finite(),
         "--wind: expected a positive speed (m/s)"
     );
+    anyhow::ensure!(
+        args.shear.is_finite() && (0.0..=1.0).contains(&args.shear),
+        "--shear: expected a power-law exponent from 0 to 1 (-), found {}",
+        args.shear
+    );
     let mut turbine = Turbine::load(&args.turbine)?;
     if args.zero_end_loads {
         turbine.rotor.end_node_loads = gale::turbine::EndNodeLoads::Zero;
@@ -206,7 +217,7 @@ pub fn run(args: &Args) -> Result<()> {
     w.write_record(["tsr", "pitch_deg", "cp", "ct", "cq"])?;
     for &p in &pitches {
         for &t in &tsrs {
-            let c = rotor_coefficients(&model, t, p.to_radians(), args.wind);
+            let c = rotor_coefficients_sheared(&model, t, p.to_radians(), args.wind, args.shear);
             w.write_record([
                 format!("{t}"),
                 format!("{p}"),
