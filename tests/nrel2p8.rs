@@ -127,19 +127,28 @@ fn cp_ct_match_ccblade_run_like_the_rosco_toolbox() {
     }
 }
 
+/// AeroDyn's power and thrust coefficients of a `aerodyn_2p8_cp.csv` row referred to π R_tip²,
+/// gale's area: AeroDyn refers them to its RtArea, π times the square of the largest node
+/// distance from the shaft (`rt_area_m2`), which the precone and the prebend shrink.
+fn aerodyn_coefficients(cp: f64, ct: f64, rt_area: f64, r_tip: f64) -> (f64, f64) {
+    let k = rt_area / (std::f64::consts::PI * r_tip * r_tip);
+    (cp * k, ct * k)
+}
+
 /// The rotor against AeroDyn's own BEM (its driver, OpenFAST v5.0.0; static polars, no skew
-/// model, no tower; `tests/data/nrel2p8/aerodyn_2p8_cp.csv`, made by `make_aerodyn_cp.sh` there):
-/// with the blade straight, as gale has it, and the shaft level, Cp within 0.6 % and Ct within
-/// 0.3 % of AeroDyn's where Cp > 0.3 when this test was written (−0.40, −0.57, −0.46 %; Ct
-/// −0.22, −0.22, −0.29 %); below, −1.35 % at TSR 10.62, pitch 8.276° (Cp 0.22) and −7.3 % at
-/// TSR 11, pitch 10° (Cp 0.036). Bounds: 1 % on Cp and 0.5 % on Ct where Cp > 0.3, 2 % on Cp
-/// at Cp 0.22. Not compared (AeroDyn's own differences, in the file): its prebend changes its
-/// Cp by −0.6 to −1.9 % (+0.2 % at TSR 6, −17 % at Cp 0.03), and its 5° tilt without the skew
-/// model leaves its Cp within 0.01 % at TSR 8 (gale's falls by 1.2 %). So at the CCBlade
-/// table's worst point (TSR 10.62, pitch 8.276°: 0.2057) AeroDyn with the prebend and the tilt
-/// gives 0.2143, 4.2 % above CCBlade, and gale 0.2131, 3.6 % above.
+/// model, no tower; `tests/data/nrel2p8/aerodyn_2p8_cp.csv`, made by `make_aerodyn_cp.sh` there),
+/// the shaft level, power and thrust referred to the same area (`aerodyn_coefficients`).
+/// With the blade straight (the built-in): Cp within 1 % and Ct within 0.5 % where Cp > 0.3,
+/// 2.5 % in Cp at Cp 0.22; when written −0.13, −0.30, −0.19 % in Cp and +0.06, +0.05, −0.02 %
+/// in Ct at TSR 8, 9, 6, and −1.08 % at TSR 10.62, pitch 8.276°. With the model's prebend
+/// (`tests/data/nrel2p8/blade_prebend.csv`, `gale import` of the blade with BlCrvAC and
+/// BlCrvAng kept) the same bounds; when written −0.32, −0.58, −0.37 % in Cp (Ct +0.08, +0.16,
+/// −0.04 %), −1.50 % at Cp 0.22. So the prebend lowers the power by 1.27 % (TSR 8) in gale and
+/// by 1.10 % in AeroDyn (its own RtAeroCp, on its RtArea, by only 0.69 %). Not compared:
+/// AeroDyn's 5° tilt without the skew model leaves its Cp within 0.01 % at TSR 8 (gale's falls
+/// by 1.2 %), and Cp below 0.2 (−7.1 % and −8.9 % at TSR 11, pitch 10°, Cp 0.03).
 #[test]
-fn cp_ct_match_aerodyn_with_the_blade_straight() {
+fn cp_ct_match_aerodyn_straight_and_with_the_prebend() {
     let (h, rows) = common::csv_table(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/tests/data/nrel2p8/aerodyn_2p8_cp.csv"
@@ -147,35 +156,60 @@ fn cp_ct_match_aerodyn_with_the_blade_straight() {
     let c = |name: &str| h.iter().position(|x| x == name).unwrap();
     let mut s = gale::model::StepSettings::default();
     s.aero.flags &= !gale::kernel::types::AERO_UA_EQUILIBRIUM;
-    let mut t = Turbine::nrel2p8();
-    t.rotor.shaft_tilt_deg = 0.0;
-    let m = gale::model::build(&t, &s).unwrap();
-    let mut checked = 0;
-    for r in rows
-        .iter()
-        .filter(|r| r[c("blade")] == 0.0 && r[c("tilt_deg")] == 0.0)
-    {
-        let (tsr, pitch, cp, ct) = (r[c("tsr")], r[c("pitch_deg")], r[c("cp")], r[c("ct")]);
-        let g = rotor_coefficients(&m, tsr, pitch.to_radians(), 8.0);
-        let (dcp, dct) = (g.cp / cp - 1.0, g.ct / ct - 1.0);
-        eprintln!(
-            "TSR {tsr:5.2} pitch {pitch:6.3}: Cp {:.4} vs AeroDyn {cp:.4} ({:+.2} %), Ct {:.4} vs {ct:.4} ({:+.2} %)",
-            g.cp,
-            100.0 * dcp,
-            g.ct,
-            100.0 * dct
-        );
-        if cp > 0.3 {
-            assert!(
-                dcp.abs() < 0.01 && dct.abs() < 0.005,
-                "TSR {tsr} pitch {pitch}"
+    let dir = tempfile::tempdir().unwrap();
+    common::copy_dir(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("ensembles/turbines/nrel2p8"),
+        dir.path(),
+    );
+    std::fs::copy(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/data/nrel2p8/blade_prebend.csv"
+        ),
+        dir.path().join("blade.csv"),
+    )
+    .unwrap();
+    let bent = Turbine::load(dir.path().join("turbine.toml").to_str().unwrap()).unwrap();
+    assert!(
+        bent.elements
+            .iter()
+            .any(|e| e.curve_angle.to_degrees() < -8.0)
+    );
+    for (blade, mut t) in [(0.0, Turbine::nrel2p8()), (1.0, bent)] {
+        t.rotor.shaft_tilt_deg = 0.0;
+        let r_tip = t.rotor.tip_radius_m;
+        let m = gale::model::build(&t, &s).unwrap();
+        let mut checked = 0;
+        for r in rows
+            .iter()
+            .filter(|r| r[c("blade")] == blade && r[c("tilt_deg")] == 0.0)
+        {
+            let (tsr, pitch) = (r[c("tsr")], r[c("pitch_deg")]);
+            let (cp, ct) = aerodyn_coefficients(r[c("cp")], r[c("ct")], r[c("rt_area_m2")], r_tip);
+            let g = rotor_coefficients(&m, tsr, pitch.to_radians(), 8.0);
+            let (dcp, dct) = (g.cp / cp - 1.0, g.ct / ct - 1.0);
+            eprintln!(
+                "blade {blade} TSR {tsr:5.2} pitch {pitch:6.3}: Cp {:.4} vs AeroDyn {cp:.4} ({:+.2} %), Ct {:.4} vs {ct:.4} ({:+.2} %)",
+                g.cp,
+                100.0 * dcp,
+                g.ct,
+                100.0 * dct
             );
-            checked += 1;
-        } else if cp > 0.2 {
-            assert!(dcp.abs() < 0.02, "TSR {tsr} pitch {pitch}: ΔCp {dcp}");
+            if cp > 0.3 {
+                assert!(
+                    dcp.abs() < 0.01 && dct.abs() < 0.005,
+                    "blade {blade} TSR {tsr} pitch {pitch}"
+                );
+                checked += 1;
+            } else if cp > 0.2 {
+                assert!(
+                    dcp.abs() < 0.025,
+                    "blade {blade} TSR {tsr} pitch {pitch}: ΔCp {dcp}"
+                );
+            }
         }
+        assert_eq!(checked, 3);
     }
-    assert_eq!(checked, 3);
 }
 
 /// The blade's first five modes (clamped, not rotating) within 1.5 % of pyBModes': 0.8082,

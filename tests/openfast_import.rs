@@ -302,9 +302,9 @@ fn unsupported_features_are_named() {
             "{key}: the message names no file: {msg}"
         );
     }
-    // A curve angle (the sections turned, which gale does not model) is an error with the
-    // sizes of all three columns, unless `ignore_prebend` drops them; the deck's own AC offsets
-    // (BlCrvAC, BlSwpAC, curve angle 0) import as they are.
+    // A curve angle (the section turned by the prebend's slope) is imported as it is, in
+    // degrees, with the offsets; `ignore_prebend` drops all three with a note of their sizes.
+    // The deck's own AC offsets (BlCrvAC, BlSwpAC, curve angle 0) import as they are.
     let blade = "NRELOffshrBsline5MW_AeroDyn_blade.dat";
     let curved = |t: &str| {
         t.replacen(
@@ -314,27 +314,49 @@ fn unsupported_features_are_named() {
         )
     };
     let (_dir, path) = edited(blade, curved);
-    let msg = error_of(&path, ImportOptions::default());
+    let bent = import(&path, &ImportOptions::default())
+        .unwrap()
+        .turbine(&path)
+        .unwrap();
+    let turned: Vec<f64> = bent
+        .elements
+        .iter()
+        .map(|e| e.curve_angle.to_degrees())
+        .filter(|a| *a != 0.0)
+        .collect();
+    assert_eq!(turned.len(), 1, "{turned:?}");
+    assert!((turned[0] - 1.25).abs() < 1e-9, "{turned:?}");
+    assert!(bent.elements.iter().any(|e| e.sweep_ac != 0.0));
+    let dropped = import(&path, &all).unwrap();
     assert!(
-        msg.contains("BlCrvAng")
-            && msg.contains("0.1157 m")
-            && msg.contains("1.250 deg")
-            && msg.contains("--ignore-prebend")
-            && msg.contains(blade),
-        "{msg}"
+        dropped
+            .notes
+            .iter()
+            .any(|n| n.contains("1.250 deg (BlCrvAng)")
+                && n.contains("0.1157 m")
+                && n.contains(blade)),
+        "{:?}",
+        dropped.notes
     );
-    let straight = import(&path, &all).unwrap().turbine(&path).unwrap();
+    let straight = dropped.turbine(&path).unwrap();
     assert!(
         straight
             .elements
             .iter()
-            .all(|e| e.curve_ac == 0.0 && e.sweep_ac == 0.0)
+            .all(|e| e.curve_ac == 0.0 && e.sweep_ac == 0.0 && e.curve_angle == 0.0)
     );
-    // `turbine = "Model.fst"` reads with the default options, and says how to go on.
-    let msg = Turbine::load(path.to_str().unwrap())
-        .unwrap_err()
-        .to_string();
-    assert!(msg.contains("gale import --ignore-prebend"), "{msg}");
+    // `turbine = "Model.fst"` reads it with the default options.
+    assert!(Turbine::load(path.to_str().unwrap()).is_ok());
+    // A curve angle of 45 deg or more is refused, naming the file and the key.
+    let (_dir2, steep) = edited(blade, |t: &str| {
+        t.replacen(
+            "-5.4850833E-01 0.0000000E+00",
+            "-5.4850833E-01 5.0000000E+01",
+            1,
+        )
+    });
+    let msg = error_of(&steep, ImportOptions::default());
+    assert!(msg.contains("BlCrvAng") && msg.contains(blade), "{msg}");
     assert!(Turbine::load(deck().to_str().unwrap()).is_ok());
 }
 

@@ -29,8 +29,10 @@ fn files_on_disk_equal_the_built_in_turbine() {
     let t = Turbine::load(dir.join("turbine.toml").to_str().unwrap()).expect("loads");
     assert_eq!(t, Turbine::nrel5mw());
     // 19 AeroDyn nodes, the root's and the tip's included (AeroDyn's end-node loads): their
-    // trapezoidal weights cover the 61.5 m blade; without the end nodes (CCBlade's zero end
-    // loads) the other 17 keep theirs.
+    // trapezoidal weights cover the 61.5 m blade along the line through the aerodynamic
+    // centres (BlCrvAC up to 0.116 m, BlSwpAC up to 0.570 m: 61.517 m, the sum of the distances
+    // between the centres); without the end nodes (CCBlade's zero end loads) the other 17 keep
+    // theirs.
     assert_eq!(t.elements.len(), 19);
     let length: f64 = t.elements.iter().map(|e| e.dspan).sum();
     assert_eq!(t.aero_elements().len(), 19);
@@ -40,7 +42,22 @@ fn files_on_disk_equal_the_built_in_turbine() {
     assert_eq!(inner.len(), 17);
     assert_eq!(inner[0], t.elements[1]);
     assert_eq!(inner[16], t.elements[17]);
-    assert!((length - 61.5).abs() < 1e-9, "{length}");
+    let e = &t.elements;
+    let line: f64 = e
+        .windows(2)
+        .map(|w| {
+            let d = [
+                w[1].span - w[0].span,
+                w[1].curve_ac - w[0].curve_ac,
+                w[1].sweep_ac - w[0].sweep_ac,
+            ];
+            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+        })
+        .sum::<f64>()
+        + e[0].span
+        + (61.5 - e[18].span);
+    assert!((length - line).abs() < 1e-9, "{length} vs {line}");
+    assert!(line > 61.5 && line < 61.52, "{line}");
 }
 
 #[test]

@@ -219,7 +219,8 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
     var dtn = 0.0;
     var vn = 0.0;
     var vt = 0.0;
-    var sn = 0.0;
+    // The prebend's slope, then the deflection's (kernel::aero::flap_slope).
+    var sn = el.ac_slope * cpt;
     for (var jm = 0u; jm < MAX_BLADE_MODES; jm++) {
         sn += inp.blade_q[b * MAX_BLADE_MODES + jm] * (el.dphi_x[jm] * cpt - el.dphi_y[jm] * spt);
         pn[jm] = el.phi_x[jm] * cpt - el.phi_y[jm] * spt;

@@ -201,6 +201,7 @@ struct Element {
     dphi_y: array<f32, 3>,
     ac_x: f32,
     ac_y: f32,
+    ac_slope: f32,
 }
 
 // Rust twin: kernel::types::PolarRow

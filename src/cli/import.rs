@@ -17,8 +17,8 @@ pub struct Args {
     /// files, `spec.toml` (one case that follows the model's settings) and `import-notes.md`.
     #[arg(long)]
     pub out: PathBuf,
-    /// Drop AeroDyn's prebend and sweep (BlCrvAC, BlSwpAC, BlCrvAng), which gale does not
-    /// model; the import states their size.
+    /// Drop AeroDyn's prebend and sweep (BlCrvAC, BlSwpAC, BlCrvAng; otherwise modelled): the
+    /// blade becomes straight, and the import notes their size.
     #[arg(long)]
     pub ignore_prebend: bool,
     /// Replace files already in `--out`.

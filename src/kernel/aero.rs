@@ -248,10 +248,11 @@ fn ac_offset_nt(el: &Element, cpt: f32, spt: f32) -> [f32; 2] {
     [el.ac_x * cpt - el.ac_y * spt, el.ac_x * spt + el.ac_y * cpt]
 }
 
-/// Slope along the span of blade `b`'s deflection along the element normal n at the element
-/// (m/m): Σ q_k dφ_k/ds along n, the mode slopes turned by the pitch as the shapes are.
+/// Slope along the span of blade `b`'s axis along the element normal n at the element (m/m):
+/// the prebend's (`Element::ac_slope`) plus the deflection's Σ q_k dφ_k/ds, turned by the
+/// pitch as the shapes and the centre's offsets are.
 fn flap_slope(el: &Element, inp: &RotorInput, b: usize, cpt: f32, spt: f32) -> f32 {
-    let mut sn = 0.0f32;
+    let mut sn = el.ac_slope * cpt;
     for jm in 0..MAX_BLADE_MODES {
         sn += inp.blade_q[b * MAX_BLADE_MODES + jm] * (el.dphi_x[jm] * cpt - el.dphi_y[jm] * spt);
     }

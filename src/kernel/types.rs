@@ -470,6 +470,9 @@ pub struct Element {
     /// Offset of the aerodynamic centre from the pitch axis along the blade's y axis (m):
     /// −`BlSwpAC` (AeroDyn's sweep is positive towards the trailing edge).
     pub ac_y: f32,
+    /// Slope of the prebend along the blade's x axis at the node (m/m): tan(`BlCrvAng`). The
+    /// section's normal turns with it as with the deflection's slope ([`Element::dphi_x`]).
+    pub ac_slope: f32,
 }
 
 /// One row of a polar. WGSL twin: `PolarRow`.

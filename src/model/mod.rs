@@ -407,6 +407,7 @@ pub fn build(turbine: &Turbine, s: &StepSettings) -> Result<ModelData, ModelErro
                 ua_cd0: ua.map_or(0.0, |u| u.cd0 as f32),
                 ac_x: e.curve_ac as f32,
                 ac_y: -e.sweep_ac as f32,
+                ac_slope: e.curve_angle.tan() as f32,
                 ..Element::default()
             }
         })

@@ -42,6 +42,10 @@ pub struct BladeElement {
     /// In-plane offset of the aerodynamic centre from the pitch axis at zero pitch, positive
     /// towards the trailing edge (m): AeroDyn's `BlSwpAC`.
     pub sweep_ac: f64,
+    /// Curve angle of the section, the slope of the prebend, positive when the blade curves
+    /// downwind towards the tip (rad): AeroDyn's `BlCrvAng`. It turns the section's normal
+    /// out of the rotor plane, as the deflection's slope does.
+    pub curve_angle: f64,
 }
 
 /// A static airfoil polar: lift, drag and moment coefficients over angle of attack.

@@ -228,11 +228,26 @@ const BLADE_HEADER_AC: [&str; 6] = [
     "curve_ac_m",
     "sweep_ac_m",
 ];
+/// The blade table with the offsets and the sections' curve angle, AeroDyn's `BlCrvAng`.
+const BLADE_HEADER_CURVE: [&str; 7] = [
+    "span_m",
+    "twist_deg",
+    "chord_m",
+    "airfoil",
+    "curve_ac_m",
+    "sweep_ac_m",
+    "curve_angle_deg",
+];
 const AIRFOIL_HEADER: [&str; 4] = ["alpha_deg", "cl", "cd", "cm"];
 
 fn airfoil_names(blade: &Source) -> Result<Vec<String>, TurbineError> {
     let mut names: Vec<String> = Vec::new();
-    for (_, f) in rows_of(blade, &[&BLADE_HEADER, &BLADE_HEADER_AC])?.1 {
+    for (_, f) in rows_of(
+        blade,
+        &[&BLADE_HEADER, &BLADE_HEADER_AC, &BLADE_HEADER_CURVE],
+    )?
+    .1
+    {
         if !names.contains(&f[3]) {
             names.push(f[3].clone());
         }
@@ -309,23 +324,32 @@ pub const END_NODE_M: f64 = 1e-4;
 /// integrates. [`Turbine::aero_elements`](super::Turbine::aero_elements) drops those nodes
 /// for [`EndNodeLoads::Zero`](super::EndNodeLoads::Zero), which leaves the other nodes'
 /// weights as they are: with zero load at the root and tip the trapezoid gives them the same.
-fn node_weights(nodes: &[(f64, f64, f64, usize, [f64; 2])], blade_len: f64) -> Vec<BladeElement> {
+/// Between two nodes the distance is the one between their aerodynamic centres (span and the
+/// offsets `curve_ac`, `sweep_ac`), the length of the curved line AeroDyn integrates its loads
+/// along; past the first and the last node, the span to the root and to the tip.
+fn node_weights(nodes: &[(f64, f64, f64, usize, [f64; 3])], blade_len: f64) -> Vec<BladeElement> {
+    let seg = |i: usize| {
+        let (a, b) = (&nodes[i], &nodes[i + 1]);
+        let d = [b.0 - a.0, b.4[0] - a.4[0], b.4[1] - a.4[1]];
+        (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+    };
     let mut out = Vec::new();
     for (i, n) in nodes.iter().enumerate() {
-        let before = if i == 0 { 0.0 } else { nodes[i - 1].0 };
+        let before = if i == 0 { n.0 } else { seg(i - 1) };
         let after = if i + 1 == nodes.len() {
-            blade_len
+            blade_len - n.0
         } else {
-            nodes[i + 1].0
+            seg(i)
         };
         out.push(BladeElement {
             span: n.0,
-            dspan: 0.5 * (after - before),
+            dspan: 0.5 * (after + before),
             twist: n.1,
             chord: n.2,
             airfoil: n.3,
             curve_ac: n.4[0],
             sweep_ac: n.4[1],
+            curve_angle: n.4[2],
         });
     }
     out
@@ -427,9 +451,14 @@ pub(super) fn assemble(
         raw.environment.speed_of_sound_m_s,
     )?;
     let blade_len = r.tip_radius_m - r.hub_radius_m;
-    // Nodes: (span, twist, chord, airfoil index, [curve_ac, sweep_ac]).
-    let mut nodes: Vec<(f64, f64, f64, usize, [f64; 2])> = Vec::new();
-    for (line, f) in rows_of(blade, &[&BLADE_HEADER, &BLADE_HEADER_AC])?.1 {
+    // Nodes: (span, twist, chord, airfoil index, [curve_ac, sweep_ac, curve angle (rad)]).
+    let mut nodes: Vec<(f64, f64, f64, usize, [f64; 3])> = Vec::new();
+    for (line, f) in rows_of(
+        blade,
+        &[&BLADE_HEADER, &BLADE_HEADER_AC, &BLADE_HEADER_CURVE],
+    )?
+    .1
+    {
         let span = number(blade, line, "span_m", &f[0])?;
         let increasing = nodes.last().is_none_or(|n| span > n.0);
         if !(0.0..=blade_len + 1e-9).contains(&span) || !increasing {
@@ -450,9 +479,9 @@ pub(super) fn assemble(
         };
         let twist = number(blade, line, "twist_deg", &f[1])?.to_radians();
         let chord = number(blade, line, "chord_m", &f[2])?;
-        let mut ac = [0.0; 2];
-        if f.len() == BLADE_HEADER_AC.len() {
-            for (k, v) in ac.iter_mut().enumerate() {
+        let mut ac = [0.0; 3];
+        if f.len() >= BLADE_HEADER_AC.len() {
+            for (k, v) in ac.iter_mut().take(2).enumerate() {
                 let column = BLADE_HEADER_AC[4 + k];
                 *v = number(blade, line, column, &f[4 + k])?;
                 if v.abs() > 0.1 * blade_len {
@@ -465,6 +494,19 @@ pub(super) fn assemble(
                     });
                 }
             }
+        }
+        if f.len() == BLADE_HEADER_CURVE.len() {
+            let deg = number(blade, line, "curve_angle_deg", &f[6])?;
+            if deg.abs() >= 45.0 {
+                return Err(TurbineError::Table {
+                    path: blade.origin.clone(),
+                    line,
+                    message: format!(
+                        "curve_angle_deg {deg}: a section's curve angle must lie within ±45 deg"
+                    ),
+                });
+            }
+            ac[2] = deg.to_radians();
         }
         nodes.push((span, twist, chord, airfoil, ac));
     }

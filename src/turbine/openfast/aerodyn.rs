@@ -364,11 +364,23 @@ fn blade_table(
         swp = swp.max(r[2].abs());
         ang = ang.max(r[3].abs());
     }
-    // The aerodynamic centres' offsets are modelled (element positions, velocities and load
-    // arms, as OpenFAST maps ElastoDyn's straight blade onto AeroDyn's nodes); the curve angle,
-    // which turns the sections, is not.
+    // The aerodynamic centres' offsets (element positions, velocities and load arms, as
+    // OpenFAST maps ElastoDyn's straight blade onto AeroDyn's nodes) and the curve angle (the
+    // section's normal turned out of the rotor plane) are modelled.
     let offsets = !opts.ignore_prebend && (crv > PREBEND_TOL_M || swp > PREBEND_TOL_M);
-    let mut csv = if offsets {
+    let curved = !opts.ignore_prebend && ang > PREBEND_TOL_M;
+    if ang >= 45.0 {
+        return Err(blade.err(
+            "BlCrvAng",
+            format!("{ang} deg: a section's curve angle must lie within ±45 deg"),
+        ));
+    }
+    let mut csv = if curved {
+        format!(
+            "# Blade of the AeroDyn blade file {} (gale import): BlSpn, BlTwist, BlChord, BlAFID, BlCrvAC, BlSwpAC, BlCrvAng\nspan_m,twist_deg,chord_m,airfoil,curve_ac_m,sweep_ac_m,curve_angle_deg\n",
+            blade.origin
+        )
+    } else if offsets {
         format!(
             "# Blade of the AeroDyn blade file {} (gale import): BlSpn, BlTwist, BlChord, BlAFID, BlCrvAC, BlSwpAC\nspan_m,twist_deg,chord_m,airfoil,curve_ac_m,sweep_ac_m\n",
             blade.origin
@@ -414,22 +426,18 @@ fn blade_table(
             num(r[5]),
             names[id as usize - 1]
         );
-        if offsets {
+        if offsets || curved {
             let _ = write!(csv, ",{},{}", num(r[1]), num(r[2]));
+        }
+        if curved {
+            let _ = write!(csv, ",{}", num(r[3]));
         }
         csv.push('\n');
     }
-    if ang > PREBEND_TOL_M || (opts.ignore_prebend && (crv > PREBEND_TOL_M || swp > PREBEND_TOL_M))
-    {
+    if opts.ignore_prebend && (ang > PREBEND_TOL_M || crv > PREBEND_TOL_M || swp > PREBEND_TOL_M) {
         let size = format!(
             "prebend up to {crv:.4} m (BlCrvAC), sweep up to {swp:.4} m (BlSwpAC), curve angle up to {ang:.3} deg (BlCrvAng)"
         );
-        if !opts.ignore_prebend {
-            return Err(blade.err(
-                "BlCrvAng",
-                format!("{size}: gale models the aerodynamic centres' offsets (BlCrvAC, BlSwpAC) but not the sections' curve angle; `gale import --ignore-prebend MODEL.fst --out DIR` drops all three (the blade becomes straight), and `DIR/turbine.toml` is then the turbine"),
-            ));
-        }
         notes.push(format!(
             "{}: {size} dropped (--ignore-prebend): the blade is straight in gale",
             blade.origin

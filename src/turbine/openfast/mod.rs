@@ -25,8 +25,8 @@ use super::parse::Source;
 /// Choices of an import.
 #[derive(Clone, Debug, Default)]
 pub struct ImportOptions {
-    /// Drop AeroDyn's prebend and sweep (BlCrvAC, BlSwpAC, BlCrvAng), which gale does not
-    /// model; without this such a blade is an error that states their size.
+    /// Drop AeroDyn's prebend and sweep (BlCrvAC, BlSwpAC, BlCrvAng; otherwise modelled): the
+    /// blade becomes straight, and a note states their size.
     pub ignore_prebend: bool,
     /// The controller library to call (`[controller] kind = "dll"`), in place of ServoDyn's
     /// `DLL_FileName` (often a Windows build or a placeholder).
