@@ -120,10 +120,13 @@ fn failures_name_the_file() {
 /// to (`NREL-2.8-127_pitch-speed.csv`, ROSCO toolbox, from CCBlade). Above rated (12, 16,
 /// 20 m/s) the pitch within 0.3° and the rotor speed within 1 % of the schedule; below rated
 /// (6 m/s) the rotor speed within 3 % (ROSCO tracks its estimate of the wind, made with the
-/// CCBlade table, on gale's rotor). When written: pitch +0.10°, +0.07°, +0.02°; rotor speed
-/// +0.65 %, +0.76 %, +0.91 % (the schedule's 12.039 rpm; PC_RefSpd is 12.1 rpm) and +2.2 % at
-/// 6 m/s. Not met and not asserted: at 8–9 m/s the schedule's peak shaving (0.6° and 4.1°)
-/// does not start in gale (0°), and at 4 m/s the rotor is 3.1 % slow.
+/// CCBlade table, on gale's rotor). With the prebend (since the built-in keeps it): pitch
+/// +0.11°, 0.00°, −0.11°; rotor speed +0.65 %, +0.76 %, +0.87 % (the schedule's 12.039 rpm;
+/// PC_RefSpd is 12.1 rpm) and +2.3 % at 6 m/s (straight: +0.10°, +0.07°, +0.02°; +0.65,
+/// +0.76, +0.91 %, +2.2 %). Not asserted: the schedule's peak shaving at 8–9 m/s (0.6° and
+/// 4.1°), which this DISCON.IN does not do (OpenFAST with the same library holds 0° up to
+/// 9.5 m/s: `nrel2p8_with_its_rosco_matches_openfast`), and 4 m/s, where the straight rotor
+/// was 3.1 % slow.
 #[test]
 fn nrel2p8_with_its_rosco_follows_its_schedule() {
     let Some(lib) = rosco_lib() else { return };
@@ -177,6 +180,86 @@ fn nrel2p8_with_its_rosco_follows_its_schedule() {
                 at(w, 2)
             );
         }
+    }
+}
+
+/// The NREL 2.8-127 (built in, with its prebend) with ROSCO 2.10.6 and its own DISCON.IN
+/// against OpenFAST flying the same library on the model as shipped (prebend, flexible blades,
+/// UA_Mod 3; `tests/data/nrel2p8/openfast_2p8_rosco_steady.csv`, made by
+/// `make_openfast_steady.py` there), steady uniform wind. Below rated neither pitches: this
+/// DISCON.IN's peak shaving (PS_BldPitchMin) starts at 9.37 m/s of estimated wind, and the
+/// pitch-speed schedule's 0.6° and 4.1° at 8 and 9 m/s belong to another tuning. Bounds, as
+/// issue 18's for the 5-MW: rotor speed and power within 1 % below rated (7–9.5 m/s), pitch
+/// within 0.3° everywhere; above rated rotor speed and power within 0.5 % (the 90 s settling
+/// leaves 12.123 rpm at 10 m/s, 12.103 after 150 s). When written: rotor speed −0.08, −0.08,
+/// −0.04, +0.30 % and power −0.25, −0.22, −0.11, +0.30 % at 7, 8, 9, 9.5 m/s; pitch within
+/// 0.001° at 10 m/s. With the blade straight (the built-in before the prebend was modelled)
+/// the rotor was 0.37–0.61 % slow at 7–9 m/s and 1.5 % at 9.5 m/s, and the power 1.1–1.8 % low.
+#[test]
+fn nrel2p8_with_its_rosco_matches_openfast() {
+    let Some(lib) = rosco_lib() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    common::copy_dir(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("ensembles/turbines/nrel2p8"),
+        dir.path(),
+    );
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/rosco/nrel2p8");
+    let toml = dir.path().join("turbine.toml");
+    let mut text = std::fs::read_to_string(&toml).unwrap();
+    text.truncate(text.find("\n[controller]").unwrap());
+    text.push_str(&format!(
+        "\n[controller]\nkind = \"dll\"\nlibrary = {:?}\ninput = {:?}\n",
+        lib.display().to_string(),
+        data.join("NREL-2p8-127_DISCON.IN").display().to_string()
+    ));
+    std::fs::write(&toml, text).unwrap();
+    let (h, rows) = common::csv_table(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/nrel2p8/openfast_2p8_rosco_steady.csv"
+    ));
+    let c = |name: &str| h.iter().position(|x| x == name).unwrap();
+    let winds = [7.0, 8.0, 9.0, 9.5, 10.0, 12.0];
+    let out = steady(&toml, &format!("{winds:?}"));
+    for r in &out.results {
+        let w = r.case.wind_speed;
+        let of = rows
+            .iter()
+            .find(|x| (x[c("wind_speed")] - w).abs() < 1e-9)
+            .unwrap();
+        let mean = |name: &str| {
+            r.channels[gale::model::channels::index_of(name).unwrap()]
+                .stats
+                .mean()
+        };
+        let (rpm, pitch, power) = (mean("RotSpeed"), mean("BldPitch1"), mean("GenPwr"));
+        let (drpm, dpitch, dpower) = (
+            rpm / of[c("RotSpeed")] - 1.0,
+            pitch - of[c("BldPitch1")],
+            power / of[c("GenPwr")] - 1.0,
+        );
+        eprintln!(
+            "{w} m/s: {rpm:.4} rpm ({:+.2} %), pitch {pitch:.3}° ({dpitch:+.3}°), {power:.1} kW ({:+.2} %)",
+            100.0 * drpm,
+            100.0 * dpower
+        );
+        assert_eq!(r.status.as_str(), "ok");
+        assert!(
+            dpitch.abs() < 0.3,
+            "{w} m/s: pitch {pitch} vs {}",
+            of[c("BldPitch1")]
+        );
+        let bound = if w < 9.75 { 0.01 } else { 0.005 };
+        let (rpm_bound, power_bound) = (bound, bound);
+        assert!(
+            drpm.abs() < rpm_bound,
+            "{w} m/s: {rpm} rpm vs {}",
+            of[c("RotSpeed")]
+        );
+        assert!(
+            dpower.abs() < power_bound,
+            "{w} m/s: {power} kW vs {}",
+            of[c("GenPwr")]
+        );
     }
 }
 

@@ -16,6 +16,23 @@ use gale::aero::{rotor_coefficients, rotor_coefficients_sheared};
 use gale::structure::report::modes;
 use gale::turbine::{TowerTopSpec, Turbine};
 
+/// The built-in with its blade straightened (BlCrvAC, BlSwpAC and BlCrvAng zeroed), as the
+/// ROSCO toolbox hands the blade to CCBlade and as `gale import --ignore-prebend` makes it.
+/// The trapezoidal weights then follow the span alone (half the distances to the neighbours,
+/// the root and the tip), as the loader gives a straight blade.
+fn straight_nrel2p8() -> Turbine {
+    let mut t = Turbine::nrel2p8();
+    let span: Vec<f64> = t.elements.iter().map(|e| e.span).collect();
+    let length = t.rotor.tip_radius_m - t.rotor.hub_radius_m;
+    for (i, e) in t.elements.iter_mut().enumerate() {
+        let before = if i == 0 { 0.0 } else { span[i - 1] };
+        let after = span.get(i + 1).copied().unwrap_or(length);
+        e.dspan = 0.5 * (after - before);
+        (e.curve_ac, e.sweep_ac, e.curve_angle) = (0.0, 0.0, 0.0);
+    }
+    t
+}
+
 const CCBLADE: [(f64, f64, f64, f64); 12] = [
     (4.414, 5.862, 0.209785, 0.280948),
     (5.103, 2.241, 0.250893, 0.364797),
@@ -31,9 +48,10 @@ const CCBLADE: [(f64, f64, f64, f64); 12] = [
     (6.828, 10.69, 0.212716, 0.265249),
 ];
 
-/// Cp and Ct against CCBlade's, with static polars (as CCBlade computes) and the blade straight
-/// (the model's prebend, up to 2.5 m, is dropped). Over the whole table at TSR 4–11 and pitch
-/// −2° to 15° (`python3 tests/data/nrel2p8/compare_cp_table.py TABLE nrel2p8 0.3`): the 129 points with Cp > 0.3
+/// Cp and Ct against CCBlade's, with static polars (as CCBlade computes) and the blade
+/// straightened (the model's prebend, up to 2.5 m, which the ROSCO toolbox does not hand to
+/// CCBlade, dropped). Over the whole table at TSR 4–11 and pitch
+/// −2° to 15° (`python3 tests/data/nrel2p8/compare_cp_table.py TABLE S/turbine.toml 0.3`, S a `gale import --ignore-prebend` of the model): the 129 points with Cp > 0.3
 /// have Cp within 1.6 % and Ct within 1.1 %; the 65 more with 0.2 < Cp ≤ 0.3 (high pitch or
 /// high TSR) have Cp within 3.8 %, so the issue's 3 % holds only where Cp > 0.3. Bounds: 3 % on
 /// Cp and Ct where the reference Cp > 0.3, 4 % below (set from that survey, not tighter than
@@ -45,7 +63,7 @@ const CCBLADE: [(f64, f64, f64, f64); 12] = [
 fn cp_ct_match_the_ccblade_table() {
     let mut s = gale::model::StepSettings::default();
     s.aero.flags &= !gale::kernel::types::AERO_UA_EQUILIBRIUM;
-    let mut t = Turbine::nrel2p8();
+    let mut t = straight_nrel2p8();
     t.rotor.end_node_loads = gale::turbine::EndNodeLoads::Zero;
     let m = gale::model::build(&t, &s).unwrap();
     let mut worst = (0.0f64, 0.0f64);
@@ -71,7 +89,7 @@ fn cp_ct_match_the_ccblade_table() {
 
 /// Cp and Ct against CCBlade run on the model's own files, set up as the ROSCO toolbox sets it
 /// up for its tables (`tests/data/nrel2p8/ccblade_2p8_cp.csv`, made by `make_ccblade_cp.py`
-/// there with wisdem 4.2.9's CCBlade: the blade straight, static polars, 8 sectors, the tilt
+/// there with wisdem 4.2.9's CCBlade: the blade straightened in both, static polars, 8 sectors, the tilt
 /// and precone, 10.68 m/s), in the toolbox's power-law shear 0.2 and in uniform wind. Every point
 /// of the table's grid with TSR 4–11, pitch −2° to 15° and CCBlade Cp > 0.2: Cp and Ct within
 /// issue 20's 3 %, and the mean |ΔCp| within 1 %. When written: 192 points sheared and 195
@@ -89,7 +107,7 @@ fn cp_ct_match_ccblade_run_like_the_rosco_toolbox() {
     let c = |name: &str| h.iter().position(|x| x == name).unwrap();
     let mut s = gale::model::StepSettings::default();
     s.aero.flags &= !gale::kernel::types::AERO_UA_EQUILIBRIUM;
-    let mut t = Turbine::nrel2p8();
+    let mut t = straight_nrel2p8();
     t.rotor.end_node_loads = gale::turbine::EndNodeLoads::Zero;
     let m = gale::model::build(&t, &s).unwrap();
     for shear in [0.2, 0.0] {
@@ -138,11 +156,10 @@ fn aerodyn_coefficients(cp: f64, ct: f64, rt_area: f64, r_tip: f64) -> (f64, f64
 /// The rotor against AeroDyn's own BEM (its driver, OpenFAST v5.0.0; static polars, no skew
 /// model, no tower; `tests/data/nrel2p8/aerodyn_2p8_cp.csv`, made by `make_aerodyn_cp.sh` there),
 /// the shaft level, power and thrust referred to the same area (`aerodyn_coefficients`).
-/// With the blade straight (the built-in): Cp within 1 % and Ct within 0.5 % where Cp > 0.3,
+/// With the blade straightened: Cp within 1 % and Ct within 0.5 % where Cp > 0.3,
 /// 2.5 % in Cp at Cp 0.22; when written −0.13, −0.30, −0.19 % in Cp and +0.06, +0.05, −0.02 %
 /// in Ct at TSR 8, 9, 6, and −1.08 % at TSR 10.62, pitch 8.276°. With the model's prebend
-/// (`tests/data/nrel2p8/blade_prebend.csv`, `gale import` of the blade with BlCrvAC and
-/// BlCrvAng kept) the same bounds; when written −0.32, −0.58, −0.37 % in Cp (Ct +0.08, +0.16,
+/// (the built-in, BlCrvAC and BlCrvAng as imported) the same bounds; when written −0.32, −0.58, −0.37 % in Cp (Ct +0.08, +0.16,
 /// −0.04 %), −1.50 % at Cp 0.22. So the prebend lowers the power by 1.27 % (TSR 8) in gale and
 /// by 1.10 % in AeroDyn (its own RtAeroCp, on its RtArea, by only 0.69 %). Not compared:
 /// AeroDyn's 5° tilt without the skew model leaves its Cp within 0.01 % at TSR 8 (gale's falls
@@ -156,26 +173,13 @@ fn cp_ct_match_aerodyn_straight_and_with_the_prebend() {
     let c = |name: &str| h.iter().position(|x| x == name).unwrap();
     let mut s = gale::model::StepSettings::default();
     s.aero.flags &= !gale::kernel::types::AERO_UA_EQUILIBRIUM;
-    let dir = tempfile::tempdir().unwrap();
-    common::copy_dir(
-        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("ensembles/turbines/nrel2p8"),
-        dir.path(),
-    );
-    std::fs::copy(
-        concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/tests/data/nrel2p8/blade_prebend.csv"
-        ),
-        dir.path().join("blade.csv"),
-    )
-    .unwrap();
-    let bent = Turbine::load(dir.path().join("turbine.toml").to_str().unwrap()).unwrap();
+    let bent = Turbine::nrel2p8();
     assert!(
         bent.elements
             .iter()
             .any(|e| e.curve_angle.to_degrees() < -8.0)
     );
-    for (blade, mut t) in [(0.0, Turbine::nrel2p8()), (1.0, bent)] {
+    for (blade, mut t) in [(0.0, straight_nrel2p8()), (1.0, bent)] {
         t.rotor.shaft_tilt_deg = 0.0;
         let r_tip = t.rotor.tip_radius_m;
         let m = gale::model::build(&t, &s).unwrap();

@@ -4,7 +4,8 @@ Usage: python3 compare_cp_table.py TABLE.txt [TURBINE] [MIN_CP]
 Evaluates `gale aeromap --static-polars --zero-end-loads` (the debug binary, target/debug/gale, run from the
 repository root, or the binary in $GALE_BIN) at every table point with TSR 4-11, pitch -2..15 deg and reference Cp above
 MIN_CP (default 0.2), and prints the mean and largest relative differences. TURBINE defaults
-to nrel2p8. Made for tests/nrel2p8.rs; the table is ../shared/nrel2p8/NREL-2p8-127_Cp_Ct_Cq.txt.
+to nrel2p8, the built-in, which keeps the model's prebend; CCBlade's table has the blade
+straight, so pass the turbine.toml of `gale import MODEL.fst --out S --ignore-prebend`. Made for tests/nrel2p8.rs; the table is ../shared/nrel2p8/NREL-2p8-127_Cp_Ct_Cq.txt.
 """
 import os
 import subprocess
