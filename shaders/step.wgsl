@@ -72,7 +72,11 @@ fn write_sample(p: Params, s: InstanceState, ev: Evaluation, y: array<f32, 34>, 
     out[26] = ev.loads.thrust;
     out[27] = ev.loads.torque;
     let v = ev.loads.disk_vx / f32(p.n_blades * p.n_elements);
-    let rmax = p.r_tip * cos(p.precone);
+    // The tip nodes' largest radius, else the coned tip (kernel::step).
+    var rmax = p.r_tip * cos(p.precone);
+    if ev.loads.r_max > 0.0 {
+        rmax = ev.loads.r_max;
+    }
     let q = 0.5 * p.rho * PI * rmax * rmax * v * v;
     var coeff = vec3<f32>(0.0, 0.0, 0.0);
     if abs(v) >= ROTOR_V_MIN {

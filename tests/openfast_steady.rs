@@ -126,6 +126,10 @@ const OPERATING: &[Bound] = &[
 ///   load (RootMyc1 was 2–4 % high above rated, +2.6 % thrust at 18 m/s, before);
 ///   RootMxb1 = RootMxc1 cos θ − RootMyc1 sin θ carries RootMyc1's difference times sin θ at
 ///   high pitch (+25 % of a small moment at 25 m/s), so its bound there is absolute (60 kN·m).
+/// - RtAeroCp, RtAeroCt, RtTSR take AeroDyn's rotor radius, the tip nodes' largest distance
+///   from the shaft as deflected. gale's deflection does not shorten the blade (ElastoDyn's
+///   does), so its radius runs long: RtTSR +0.90 % at 10 m/s (+0.56 % with the coned
+///   undeflected tip used before), RtAeroCp +0.34 % (+1.01 %), RtAeroCt +0.11 % (+0.79 %).
 /// - IPDefl1/TipDyc1 (up to 6.6 % more in-plane deflection, 0.03 m) and TTDspFA (3.6 %): not
 ///   yet explained.
 /// - Compared only where they agree (the rest is an open finding of issue 18, in

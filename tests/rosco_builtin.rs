@@ -192,6 +192,17 @@ fn compare_demands(a: &[Demand], b: &[Demand], rt_tq: f64, what: &str) -> OpenLo
     r
 }
 
+/// The largest change of `a`'s demands from one call to the next: torque over `rt_tq` (-),
+/// pitch (deg).
+fn largest_step(a: &[Demand], rt_tq: f64) -> (f64, f64) {
+    a.windows(2).fold((0.0f64, 0.0f64), |(t, p), w| {
+        (
+            t.max((w[1].gen_torque as f64 - w[0].gen_torque as f64).abs() / rt_tq),
+            p.max((w[1].pitch as f64 - w[0].pitch as f64).abs().to_degrees()),
+        )
+    })
+}
+
 /// Feeds the states `hist` to a fresh copy of the library `lib` and to the built-in
 /// controller, both with `discon`.
 fn open_loop(
@@ -588,7 +599,12 @@ fn open_loop_shutdown_matches_the_library() {
 /// library's f64 in the second-order speed filter, the notch and the actuator, whose poles
 /// lie within ωΔt ≈ 0.01–0.04 of z = 1, so that they pile up the rounding of a 1,170 rad/s
 /// speed. Measured by editing DISCON.IN (CPU against the library): any two of the three on,
-/// 0.0042–0.0072°; all three and the shutdown off, 0.0006°.
+/// 0.0042–0.0072°; all three and the shutdown off, 0.0006°. From the shutdown on (60 s) the
+/// bounds grow by the library's largest change of demand from one call to the next: the
+/// shutdown's stages switch on the controller's own pitch demand crossing SD_StagePitch, and
+/// demands 0.005° apart cross 0.5 rad one call apart (seen when the 5-MW's blade line grew
+/// 0.03 %: torque 75 N·m apart, the two stages' rates over one call, 1.74e-3 of VS_RtTq, and
+/// pitch 0.096° on the last ramp to 90°, one call's 0.104°). Before 60 s the plain bounds.
 #[test]
 fn open_loop_gpu_twin_matches_the_cpu_twin_and_the_library() {
     let Some(lib) = common::rosco_lib() else {
@@ -621,16 +637,16 @@ fn open_loop_gpu_twin_matches_the_cpu_twin_and_the_library() {
     let (_d4, mode4) = edited_discon_keys(&[("VS_ControlMode", "4")]);
     let (_ds, startup) = startup_discon();
     // (name, DISCON.IN, wind (m/s) or 0 for `startup_histories`, the 2.8-127, pitch bound
-    // against the library (deg)).
-    let cases: [(&str, PathBuf, f64, bool, f64); 6] = [
-        ("5-MW", discon_5mw(), 13.0, false, 0.005),
-        ("2.8-127", discon_2p8(), 9.0, true, 0.005),
-        ("5-MW, every mode", edited, 13.0, false, 0.01),
-        ("5-MW, VS_ControlMode 1", mode1, 11.0, false, 0.005),
-        ("5-MW, VS_ControlMode 4", mode4, 9.0, false, 0.005),
-        ("5-MW, start-up", startup, 0.0, false, 0.005),
+    // against the library (deg), the shutdown's SD_Time (s) or 0).
+    let cases: [(&str, PathBuf, f64, bool, f64, f64); 6] = [
+        ("5-MW", discon_5mw(), 13.0, false, 0.005, 0.0),
+        ("2.8-127", discon_2p8(), 9.0, true, 0.005, 0.0),
+        ("5-MW, every mode", edited, 13.0, false, 0.01, 60.0),
+        ("5-MW, VS_ControlMode 1", mode1, 11.0, false, 0.005, 0.0),
+        ("5-MW, VS_ControlMode 4", mode4, 9.0, false, 0.005, 0.0),
+        ("5-MW, start-up", startup, 0.0, false, 0.005, 0.0),
     ];
-    for (name, discon, wind, is_2p8, pitch_bound) in cases {
+    for (name, discon, wind, is_2p8, pitch_bound, shutdown_s) in cases {
         let controller = library_controller(&lib, &discon);
         let (_dir, toml) = if is_2p8 {
             nrel2p8_with(&controller)
@@ -652,13 +668,40 @@ fn open_loop_gpu_twin_matches_the_cpu_twin_and_the_library() {
         let library = library_demands(&prep, &hist, &lib, &discon);
         let rt = params.vs_rt_tq as f64;
         let twin = compare_demands(&cpu, &gpu, rt, &format!("{name}: CPU twin against GPU"));
-        let oracle = compare_demands(&library, &gpu, rt, &format!("{name}: library against GPU"));
         let _ = compare_demands(&library, &cpu, rt, &format!("{name}: library against CPU"));
         assert!(twin.calls >= 9_600, "{twin:?}");
         assert!(twin.worst_tq < 1e-5, "{name}: {twin:?}");
         assert!(twin.worst_pitch < 1e-3, "{name}: {twin:?}");
+        let k = if shutdown_s > 0.0 {
+            (shutdown_s / dt as f64).round() as usize
+        } else {
+            library.len()
+        };
+        let oracle = compare_demands(
+            &library[..k],
+            &gpu[..k],
+            rt,
+            &format!("{name}: library against GPU"),
+        );
         assert!(oracle.worst_tq < 2e-4, "{name}: {oracle:?}");
         assert!(oracle.worst_pitch < pitch_bound, "{name}: {oracle:?}");
+        if k < library.len() {
+            let after = compare_demands(
+                &library[k..],
+                &gpu[k..],
+                rt,
+                &format!("{name}: library against GPU from the shutdown"),
+            );
+            let (step_tq, step_pitch) = largest_step(&library[k..], rt);
+            eprintln!(
+                "{name}: the library's largest step {step_tq:.3e} of VS_RtTq, {step_pitch:.4} deg"
+            );
+            assert!(after.worst_tq < 2e-4 + step_tq, "{name}: {after:?}");
+            assert!(
+                after.worst_pitch < pitch_bound + step_pitch,
+                "{name}: {after:?}"
+            );
+        }
     }
     // The step stage runs ROSCO with one invocation per instance; one workgroup per instance
     // is refused, before any pipeline is built.

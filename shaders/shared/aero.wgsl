@@ -31,6 +31,7 @@ struct RotorLoads {
     blade_force: array<f32, 9>,
     disk_vx: f32,
     hub_wind_x: f32,
+    r_max: f32,
 }
 
 fn dot3(a: vec3<f32>, b: vec3<f32>) -> f32 {
@@ -167,6 +168,7 @@ struct ElementLoads {
     myc: f32,
     bf: array<f32, 3>,
     vdx: f32,
+    r_disk: f32,
 }
 
 fn rotor_setup(p: Params, inp: RotorInput) -> RotorSetup {
@@ -257,6 +259,13 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
     let vx = dot3(rel, nl) - vn * nn;
     let vy = -dot3(rel, t) + vt;
     let vdx = dot3(rel, ex) - vn * cb;
+    // The tip node's distance from the shaft axis, AeroDyn's largest rLocal (kernel::aero).
+    var r_disk = 0.0;
+    if el.r >= p.r_tip - END_NODE_M {
+        let ax = dot3(arm, ex);
+        let rr = vec3<f32>(arm.x - ax * ex.x, arm.y - ax * ex.y, arm.z - ax * ex.z);
+        r_disk = sqrt(dot3(rr, rr));
+    }
     let theta = el.twist + inp.pitch;
     let j = b * p.n_elements + e;
     var hint = NO_HINT;
@@ -381,6 +390,7 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
         f_n * nn * (el.r - p.r_hub) * el.dr,
         bf,
         vdx,
+        r_disk,
     );
 }
 
@@ -399,11 +409,12 @@ fn add_element(loads_in: RotorLoads, b: u32, c: ElementLoads) -> RotorLoads {
         loads.blade_force[b * MAX_BLADE_MODES + jm] += c.bf[jm];
     }
     loads.disk_vx += c.vdx;
+    loads.r_max = max(loads.r_max, c.r_disk);
     return loads;
 }
 
 fn no_rotor_loads() -> RotorLoads {
-    return RotorLoads(0.0, 0.0, array<f32, 3>(), array<f32, 3>(), vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 0.0, 0.0), array<f32, 9>(), 0.0, 0.0);
+    return RotorLoads(0.0, 0.0, array<f32, 3>(), array<f32, 3>(), vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 0.0, 0.0), array<f32, 9>(), 0.0, 0.0, 0.0);
 }
 
 fn rotor_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput) -> RotorLoads {

@@ -25,8 +25,8 @@
     reason = "index loops kept comparable to the shader"
 )]
 use super::bem::{
-    BemRotor, ElementInflow, ElementLanes, ElementSolution, LANES, is_end_node, polar_row_in,
-    polar_rows_v, solve_batch,
+    BemRotor, END_NODE_M, ElementInflow, ElementLanes, ElementSolution, LANES, is_end_node,
+    polar_row_in, polar_rows_v, solve_batch,
 };
 use super::hgm::{
     HGM_AF, HGM_F, HGM_X1, HGM_X2, hgm_alpha_e, hgm_change, hgm_derivative, hgm_equilibrium, hgm_tu,
@@ -128,6 +128,10 @@ pub struct RotorLoads {
     /// Undisturbed wind along ground x at hub height on the yaw axis (m/s): InflowWind's
     /// `Wind1VelX` at (0, 0, hub height).
     pub hub_wind_x: f32,
+    /// Largest distance of a blade's tip node (its aerodynamic centre, deflected) from the
+    /// shaft axis (m): AeroDyn's largest `rLocal`, whose square times π is its `RtArea`; 0
+    /// where the elements have no tip node (`EndNodeLoads::Zero`).
+    pub r_max: f32,
 }
 
 /// a · b.
@@ -357,6 +361,10 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             // The aerodynamic centre from the rotor centre: on the pitch axis at r, offset by
             // the deflection and by the centre's own offset from the pitch axis (both turned
             // by the pitch), as OpenFAST maps ElastoDyn's blade onto AeroDyn's nodes.
+            // The offset keeps its direction as the section deflects: OpenFAST's mesh mapping
+            // turns it with the section (the tip 0.33 m outwards on the 2.8-127 at 8 m/s), and
+            // ElastoDyn shortens the deflected blade (its TipDzb1, −0.37 m there); gale models
+            // neither, and the two nearly cancel.
             let [an, at] = ac_offset_nt(&el, cpt, spt);
             let arm = [
                 el.r * eb[0] + (dn + an) * nrm[0] + (dtn + at) * t[0],
@@ -378,7 +386,8 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
                 w[1] - inp.omega * rot[1] - inp.hub_vel[1] - spin[1],
                 w[2] - inp.omega * rot[2] - inp.hub_vel[2] - spin[2],
             ];
-            // The deflected blade's normal: n turned towards the root by the flap slope.
+            // The deflected blade's normal: n turned towards the root by the prebend's slope
+            // and the deflection's.
             let nl = deflected_normal(nrm, eb, flap_slope(&el, inp, b, cpt, spt));
             let vx = dot(rel, nl) - vn * dot(nrm, nl);
             let vy = -dot(rel, t) + vt;
@@ -388,6 +397,15 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             normals[j] = nl;
             arms[j] = arm;
             loads.disk_vx += dot(rel, ex) - vn * cb;
+            if el.r >= p.r_tip - END_NODE_M {
+                let ax = dot(arm, ex);
+                let rr = [
+                    arm[0] - ax * ex[0],
+                    arm[1] - ax * ex[1],
+                    arm[2] - ax * ex[2],
+                ];
+                loads.r_max = loads.r_max.max(dot(rr, rr).sqrt());
+            }
             // The previous solve's angle, unless this is the first (a cold start).
             let mut hint = NO_HINT;
             if p.aero_stride > 0 && stage != STAGE_INIT {

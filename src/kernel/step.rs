@@ -78,9 +78,13 @@ pub fn write_sample(
     out[base + 26] = ev.loads.thrust;
     out[base + 27] = ev.loads.torque;
     // AeroDyn's rotor coefficients: the disk-averaged inflow along the shaft, the rotor's
-    // largest radius from the shaft axis and its swept area.
+    // largest radius from the shaft axis (its tip nodes', deflected; the undeflected coned tip
+    // where the elements have no tip node) and its swept area.
     let v = ev.loads.disk_vx / (p.n_blades * p.n_elements) as f32;
-    let rmax = p.r_tip * p.precone.cos();
+    let mut rmax = p.r_tip * p.precone.cos();
+    if ev.loads.r_max > 0.0 {
+        rmax = ev.loads.r_max;
+    }
     let q = 0.5 * p.rho * PI * rmax * rmax * v * v;
     let mut coeff = [0.0f32; 3];
     if v.abs() >= ROTOR_V_MIN {

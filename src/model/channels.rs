@@ -208,7 +208,7 @@ pub const CHANNELS: [Channel; N_CHANNELS] = [
     Channel {
         name: "RtAeroCp",
         units: "-",
-        description: "rotor power coefficient, aerodynamic torque times rotor speed over ½ρAV³, with AeroDyn's disk-averaged inflow V along the shaft (RtVAvgxh) and swept area A of the coned rotor; 0 where |V| < 0.04 m/s",
+        description: "rotor power coefficient, aerodynamic torque times rotor speed over ½ρAV³, with AeroDyn's disk-averaged inflow V along the shaft (RtVAvgxh) and its area A = π r_max², r_max the tip nodes' largest distance from the shaft axis (RtArea); 0 where |V| < 0.04 m/s",
         family: Family::Steel,
     },
     Channel {
@@ -220,7 +220,7 @@ pub const CHANNELS: [Channel; N_CHANNELS] = [
     Channel {
         name: "RtTSR",
         units: "-",
-        description: "tip-speed ratio, rotor speed times the coned tip radius over V (as for RtAeroCp)",
+        description: "tip-speed ratio, rotor speed times r_max over V (as for RtAeroCp)",
         family: Family::Steel,
     },
     Channel {
