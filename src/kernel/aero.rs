@@ -362,9 +362,9 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             // the deflection and by the centre's own offset from the pitch axis (both turned
             // by the pitch), as OpenFAST maps ElastoDyn's blade onto AeroDyn's nodes.
             // The offset keeps its direction as the section deflects: OpenFAST's mesh mapping
-            // turns it with the section (the tip 0.33 m outwards on the 2.8-127 at 8 m/s), and
-            // ElastoDyn shortens the deflected blade (its TipDzb1, −0.37 m there); gale models
-            // neither, and the two nearly cancel.
+            // turns it with the section (about 0.5 m outwards at the 2.8-127's tip at 8 m/s),
+            // and ElastoDyn shortens the deflected blade (its TipDzb1, −0.37 m there); gale
+            // models neither, and the two partly cancel (docs/import.md).
             let [an, at] = ac_offset_nt(&el, cpt, spt);
             let arm = [
                 el.r * eb[0] + (dn + an) * nrm[0] + (dtn + at) * t[0],
