@@ -161,9 +161,10 @@ fn aerodyn_coefficients(cp: f64, ct: f64, rt_area: f64, r_tip: f64) -> (f64, f64
 /// in Ct at TSR 8, 9, 6, and −1.08 % at TSR 10.62, pitch 8.276°. With the model's prebend
 /// (the built-in, BlCrvAC and BlCrvAng as imported) the same bounds; when written −0.32, −0.58, −0.37 % in Cp (Ct +0.08, +0.16,
 /// −0.04 %), −1.50 % at Cp 0.22. So the prebend lowers the power by 1.27 % (TSR 8) in gale and
-/// by 1.10 % in AeroDyn (its own RtAeroCp, on its RtArea, by only 0.69 %). Not compared:
-/// AeroDyn's 5° tilt without the skew model leaves its Cp within 0.01 % at TSR 8 (gale's falls
-/// by 1.2 %), and Cp below 0.2 (−7.1 % and −8.9 % at TSR 11, pitch 10°, Cp 0.03).
+/// by 1.10 % in AeroDyn (its own RtAeroCp, on its RtArea, by only 0.69 %). Not compared: the
+/// 5° tilt, which leaves AeroDyn's RtAeroCp within 0.01 % at TSR 8 because it refers to the
+/// wind along the shaft, V cos 5° (gale's Cp, on the horizontal wind, falls 1.20 %, of which
+/// cos³ 5° is 1.14 %), and Cp below 0.2 (−7.1 % and −8.9 % at TSR 11, pitch 10°, Cp 0.03).
 #[test]
 fn cp_ct_match_aerodyn_straight_and_with_the_prebend() {
     let (h, rows) = common::csv_table(concat!(
