@@ -185,16 +185,21 @@ fn nrel2p8_with_its_rosco_follows_its_schedule() {
 
 /// The NREL 2.8-127 (built in, with its prebend) with ROSCO 2.10.6 and its own DISCON.IN
 /// against OpenFAST flying the same library on the model as shipped (prebend, flexible blades,
-/// UA_Mod 3; `tests/data/nrel2p8/openfast_2p8_rosco_steady.csv`, made by
-/// `make_openfast_steady.py` there), steady uniform wind. Below rated neither pitches: this
+/// UA_Mod 3, tower DOFs off, TwrPotent 0, TwrAero False; gale with the same: `[model] tower =
+/// "rigid"`, no tower shadow or drag; `tests/data/nrel2p8/openfast_2p8_rosco_steady.csv`, made
+/// by `make_openfast_steady.py` there), steady uniform wind. Below rated neither pitches: this
 /// DISCON.IN's peak shaving (PS_BldPitchMin) starts at 9.37 m/s of estimated wind, and the
 /// pitch-speed schedule's 0.6° and 4.1° at 8 and 9 m/s belong to another tuning. Bounds, as
 /// issue 18's for the 5-MW: rotor speed and power within 1 % below rated (7–9.5 m/s), pitch
 /// within 0.3° everywhere; above rated rotor speed and power within 0.5 % (the 90 s settling
-/// leaves 12.123 rpm at 10 m/s, 12.103 after 150 s). When written: rotor speed −0.08, −0.08,
-/// −0.04, +0.30 % and power −0.25, −0.22, −0.11, +0.30 % at 7, 8, 9, 9.5 m/s; pitch within
-/// 0.001° at 10 m/s. With the blade straight (the built-in before the prebend was modelled)
-/// the rotor was 0.37–0.61 % slow at 7–9 m/s and 1.5 % at 9.5 m/s, and the power 1.1–1.8 % low.
+/// leaves 12.123 rpm at 10 m/s, 12.103 after 150 s); RtAeroCp, RtAeroCt and RtTSR within 1 %.
+/// When written: rotor speed −0.03, −0.02, +0.02, +0.49 % and power −0.08, −0.05, +0.07,
+/// +0.49 % at 7, 8, 9, 9.5 m/s; pitch +0.020° and −0.009° at 10 and 12 m/s; RtAeroCp within
+/// +0.43 %, RtAeroCt +0.62 %, RtTSR +0.54 % (9.5 m/s). With gale's default tower (flexible,
+/// potential flow and drag on) the power was −0.25..−0.11 % and RtAeroCp +0.7 % (the tower's
+/// potential flow slows the disk-averaged inflow by 0.22 %); with the blade straight (the
+/// built-in before the prebend was modelled) the rotor was 0.37–1.53 % slow and the power
+/// 1.1–1.8 % low.
 #[test]
 fn nrel2p8_with_its_rosco_matches_openfast() {
     let Some(lib) = rosco_lib() else { return };
@@ -218,8 +223,15 @@ fn nrel2p8_with_its_rosco_matches_openfast() {
         "/tests/data/nrel2p8/openfast_2p8_rosco_steady.csv"
     ));
     let c = |name: &str| h.iter().position(|x| x == name).unwrap();
+    // The deck's switches, as `gale import` writes them into its spec.toml: ElastoDyn's tower
+    // DOFs off, AeroDyn's TwrPotent 0 and TwrAero False.
     let winds = [7.0, 8.0, 9.0, 9.5, 10.0, 12.0];
-    let out = steady(&toml, &format!("{winds:?}"));
+    let spec = common::spec(&format!(
+        "name = \"dll\"\nturbine = {:?}\nwind_speeds = {winds:?}\nduration_s = 20.0\ntransient_s = 90.0\ndt_s = 0.0125\ndecimation = 4\n[model]\ntower = \"rigid\"\n[aero]\nshear = \"none\"\ntower_shadow = false\ntower_drag = false\n",
+        toml.display().to_string()
+    ));
+    let prep = gale::ensemble::prepare(&spec, "<test>").unwrap();
+    let out = common::run_cpu(&prep, false);
     for r in &out.results {
         let w = r.case.wind_speed;
         let of = rows
@@ -232,6 +244,21 @@ fn nrel2p8_with_its_rosco_matches_openfast() {
                 .mean()
         };
         let (rpm, pitch, power) = (mean("RotSpeed"), mean("BldPitch1"), mean("GenPwr"));
+        let (cp, ct, tsr) = (
+            mean("RtAeroCp") / of[c("RtAeroCp")] - 1.0,
+            mean("RtAeroCt") / of[c("RtAeroCt")] - 1.0,
+            mean("RtTSR") / of[c("RtTSR")] - 1.0,
+        );
+        eprintln!(
+            "{w} m/s: RtAeroCp {:+.2} %, RtAeroCt {:+.2} %, RtTSR {:+.2} %",
+            100.0 * cp,
+            100.0 * ct,
+            100.0 * tsr
+        );
+        assert!(
+            cp.abs() < 0.01 && ct.abs() < 0.01 && tsr.abs() < 0.01,
+            "{w} m/s: RtAeroCp {cp:+.4}, RtAeroCt {ct:+.4}, RtTSR {tsr:+.4}"
+        );
         let (drpm, dpitch, dpower) = (
             rpm / of[c("RotSpeed")] - 1.0,
             pitch - of[c("BldPitch1")],
