@@ -121,7 +121,7 @@ fn failures_name_the_file() {
 /// 20 m/s) the pitch within 0.3° and the rotor speed within 1 % of the schedule; below rated
 /// (6 m/s) the rotor speed within 3 % (ROSCO tracks its estimate of the wind, made with the
 /// CCBlade table, on gale's rotor). With the prebend (since the built-in keeps it): pitch
-/// +0.11°, −0.01°, −0.11°; rotor speed +0.65 %, +0.76 %, +0.87 % (the schedule's 12.039 rpm;
+/// +0.11°, 0.00°, −0.11°; rotor speed +0.65 %, +0.76 %, +0.87 % (the schedule's 12.039 rpm;
 /// PC_RefSpd is 12.1 rpm) and +2.3 % at 6 m/s (straight: +0.10°, +0.07°, +0.02°; +0.65,
 /// +0.76, +0.91 %, +2.2 %). Not asserted: the schedule's peak shaving at 8–9 m/s (0.6° and
 /// 4.1°), which this DISCON.IN does not do (OpenFAST with the same library holds 0° up to
