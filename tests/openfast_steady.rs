@@ -130,10 +130,8 @@ const OPERATING: &[Bound] = &[
 ///   from the shaft as deflected (with ElastoDyn's axial shortening): RtTSR +0.44 % at 10 m/s
 ///   (+0.56 % with the coned undeflected tip used before, +0.90 % without the shortening),
 ///   RtAeroCp +1.26 % (+1.01 %, +0.34 %), RtAeroCt +0.89 % (+0.79 %, +0.11 %). On the 2.8-127
-///   the same three agree within 0.53 % (`controller_library.rs`). Here, at 10 m/s, the aero
-///   power is 0.70 % high and the disk-averaged inflow 0.19 % low (derived from RtAeroCp and
-///   RtTSR: 9.887 against OpenFAST's RtVAvgxh 9.906 m/s, which its tower's potential flow
-///   takes 0.57 % below V cos 5°); not traced further.
+///   the same three agree within 0.53 % (`controller_library.rs`); here the power is 0.74 %
+///   high at 10 m/s and the rest of RtAeroCp's difference is not traced.
 /// - IPDefl1/TipDyc1 (up to 6.6 % more in-plane deflection, 0.03 m) and TTDspFA (3.6 %): not
 ///   yet explained.
 /// - Compared only where they agree (the rest is an open finding of issue 18, in
