@@ -193,12 +193,9 @@ fn nrel2p8_with_its_rosco_follows_its_schedule() {
 /// issue 18's for the 5-MW: rotor speed and power within 1 % below rated (7–9.5 m/s), pitch
 /// within 0.3° everywhere; above rated rotor speed and power within 0.5 % (the 90 s settling
 /// leaves 12.123 rpm at 10 m/s, 12.103 after 150 s); RtAeroCp, RtAeroCt and RtTSR within 1 %.
-/// When written: rotor speed −0.03, −0.02, +0.02, +0.49 % and power −0.09, −0.06, +0.06,
-/// +0.49 % at 7, 8, 9, 9.5 m/s; pitch +0.023° and −0.012° at 10 and 12 m/s; RtAeroCp within
-/// −0.23 %, RtAeroCt +0.46 %, RtTSR +0.53 % (9.5 m/s; 0.21 % elsewhere). Without the blade's
-/// axial shortening and the offset turning with the section (both second order, added after)
-/// the three were within +0.43, +0.62 and +0.54 %; with the shortening alone RtAeroCp was
-/// +1.05 % and RtTSR −0.62 % at 7 m/s. With gale's default tower (flexible,
+/// When written: rotor speed −0.03, −0.02, +0.02, +0.49 % and power −0.08, −0.05, +0.07,
+/// +0.49 % at 7, 8, 9, 9.5 m/s; pitch +0.020° and −0.009° at 10 and 12 m/s; RtAeroCp within
+/// +0.43 %, RtAeroCt +0.62 %, RtTSR +0.54 % (9.5 m/s). With gale's default tower (flexible,
 /// potential flow and drag on) the power was −0.25..−0.11 % and RtAeroCp +0.7 % (the tower's
 /// potential flow slows the disk-averaged inflow by 0.22 %); with the blade straight (the
 /// built-in before the prebend was modelled) the rotor was 0.37–1.53 % slow and the power

@@ -127,11 +127,9 @@ const OPERATING: &[Bound] = &[
 ///   RootMxb1 = RootMxc1 cos θ − RootMyc1 sin θ carries RootMyc1's difference times sin θ at
 ///   high pitch (+25 % of a small moment at 25 m/s), so its bound there is absolute (60 kN·m).
 /// - RtAeroCp, RtAeroCt, RtTSR take AeroDyn's rotor radius, the tip nodes' largest distance
-///   from the shaft as deflected (with ElastoDyn's axial shortening): RtTSR +0.44 % at 10 m/s
-///   (+0.56 % with the coned undeflected tip used before, +0.90 % without the shortening),
-///   RtAeroCp +1.26 % (+1.01 %, +0.34 %), RtAeroCt +0.89 % (+0.79 %, +0.11 %). On the 2.8-127
-///   the same three agree within 0.53 % (`controller_library.rs`); here the power is 0.74 %
-///   high at 10 m/s and the rest of RtAeroCp's difference is not traced.
+///   from the shaft as deflected. gale's deflection does not shorten the blade (ElastoDyn's
+///   does), so its radius runs long: RtTSR +0.90 % at 10 m/s (+0.56 % with the coned
+///   undeflected tip used before), RtAeroCp +0.34 % (+1.01 %), RtAeroCt +0.11 % (+0.79 %).
 /// - IPDefl1/TipDyc1 (up to 6.6 % more in-plane deflection, 0.03 m) and TTDspFA (3.6 %): not
 ///   yet explained.
 /// - Compared only where they agree (the rest is an open finding of issue 18, in

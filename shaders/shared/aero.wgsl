@@ -221,13 +221,10 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
     var dtn = 0.0;
     var vn = 0.0;
     var vt = 0.0;
-    // The deflection's slopes along n and t (kernel::aero::deflection_slopes).
-    var sdn = 0.0;
-    var sdt = 0.0;
+    // The prebend's slope, then the deflection's (kernel::aero::flap_slope).
+    var sn = el.ac_slope * cpt;
     for (var jm = 0u; jm < MAX_BLADE_MODES; jm++) {
-        let qm = inp.blade_q[b * MAX_BLADE_MODES + jm];
-        sdn += qm * (el.dphi_x[jm] * cpt - el.dphi_y[jm] * spt);
-        sdt += qm * (el.dphi_x[jm] * spt + el.dphi_y[jm] * cpt);
+        sn += inp.blade_q[b * MAX_BLADE_MODES + jm] * (el.dphi_x[jm] * cpt - el.dphi_y[jm] * spt);
         pn[jm] = el.phi_x[jm] * cpt - el.phi_y[jm] * spt;
         pt[jm] = el.phi_x[jm] * spt + el.phi_y[jm] * cpt;
         let k = b * MAX_BLADE_MODES + jm;
@@ -240,23 +237,10 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
     // the pitch axis, both turned by the pitch (kernel::aero).
     let an = el.ac_x * cpt - el.ac_y * spt;
     let at = el.ac_x * spt + el.ac_y * cpt;
-    // The deflected blade's shortening along its axis (kernel::aero::axial_reduction).
-    let q0 = inp.blade_q[b * MAX_BLADE_MODES];
-    let q1 = inp.blade_q[b * MAX_BLADE_MODES + 1u];
-    let q2 = inp.blade_q[b * MAX_BLADE_MODES + 2u];
-    let g = el.ax_red;
-    let shortening = g[0] * q0 * q0
-        + 2.0 * g[1] * q0 * q1
-        + 2.0 * g[2] * q0 * q2
-        + g[3] * q1 * q1
-        + 2.0 * g[4] * q1 * q2
-        + g[5] * q2 * q2;
-    // And the offset turned with the deflected section.
-    let ra = el.r - shortening - (an * sdn + at * sdt);
     let arm = vec3<f32>(
-        ra * eb.x + (dn + an) * nrm.x + (dtn + at) * t.x,
-        ra * eb.y + (dn + an) * nrm.y + (dtn + at) * t.y,
-        ra * eb.z + (dn + an) * nrm.z + (dtn + at) * t.z,
+        el.r * eb.x + (dn + an) * nrm.x + (dtn + at) * t.x,
+        el.r * eb.y + (dn + an) * nrm.y + (dtn + at) * t.y,
+        el.r * eb.z + (dn + an) * nrm.z + (dtn + at) * t.z,
     );
     let pos = vec3<f32>(hub.x + arm.x, hub.y + arm.y, hub.z + arm.z);
     var w = undisturbed_wind(p, wbase, pos, inp.x_t, inp.wind_speed);
@@ -270,7 +254,7 @@ fn element_loads(p: Params, wbase: u32, inst: u32, inp: RotorInput, su: RotorSet
         w.y - inp.omega * rot.y - inp.hub_vel.y - spin.y,
         w.z - inp.omega * rot.z - inp.hub_vel.z - spin.z,
     );
-    let nl = deflected_normal(nrm, eb, el.ac_slope * cpt + sdn);
+    let nl = deflected_normal(nrm, eb, sn);
     let nn = dot3(nrm, nl);
     let vx = dot3(rel, nl) - vn * nn;
     let vy = -dot3(rel, t) + vt;

@@ -202,7 +202,6 @@ struct Element {
     ac_x: f32,
     ac_y: f32,
     ac_slope: f32,
-    ax_red: array<f32, 6>,
 }
 
 // Rust twin: kernel::types::PolarRow

@@ -252,32 +252,15 @@ fn ac_offset_nt(el: &Element, cpt: f32, spt: f32) -> [f32; 2] {
     [el.ac_x * cpt - el.ac_y * spt, el.ac_x * spt + el.ac_y * cpt]
 }
 
-/// Slopes along the span of blade `b`'s deflection at the element, along the element normal n
-/// and along t (m/m): Σ q_k dφ_k/ds, the mode slopes turned by the pitch as the shapes are.
-fn deflection_slopes(el: &Element, inp: &RotorInput, b: usize, cpt: f32, spt: f32) -> [f32; 2] {
-    let mut s = [0.0f32; 2];
+/// Slope along the span of blade `b`'s axis along the element normal n at the element (m/m):
+/// the prebend's (`Element::ac_slope`) plus the deflection's Σ q_k dφ_k/ds, turned by the
+/// pitch as the shapes and the centre's offsets are.
+fn flap_slope(el: &Element, inp: &RotorInput, b: usize, cpt: f32, spt: f32) -> f32 {
+    let mut sn = el.ac_slope * cpt;
     for jm in 0..MAX_BLADE_MODES {
-        let q = inp.blade_q[b * MAX_BLADE_MODES + jm];
-        s[0] += q * (el.dphi_x[jm] * cpt - el.dphi_y[jm] * spt);
-        s[1] += q * (el.dphi_x[jm] * spt + el.dphi_y[jm] * cpt);
+        sn += inp.blade_q[b * MAX_BLADE_MODES + jm] * (el.dphi_x[jm] * cpt - el.dphi_y[jm] * spt);
     }
-    s
-}
-
-/// How far blade `b`'s deflection shortens it along its axis at the element (m): ElastoDyn's
-/// axial reduction, Σ q_j q_k ½ ∫₀ˢ φ'_j·φ'_k ds (`Element::ax_red`, the off-diagonal pairs
-/// twice).
-fn axial_reduction(el: &Element, inp: &RotorInput, b: usize) -> f32 {
-    let q0 = inp.blade_q[b * MAX_BLADE_MODES];
-    let q1 = inp.blade_q[b * MAX_BLADE_MODES + 1];
-    let q2 = inp.blade_q[b * MAX_BLADE_MODES + 2];
-    let g = el.ax_red;
-    g[0] * q0 * q0
-        + 2.0 * g[1] * q0 * q1
-        + 2.0 * g[2] * q0 * q2
-        + g[3] * q1 * q1
-        + 2.0 * g[4] * q1 * q2
-        + g[5] * q2 * q2
+    sn
 }
 
 /// The deflected blade's unit normal: `nrm` turned towards the root, away from `eb`, by the
@@ -378,17 +361,15 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             // The aerodynamic centre from the rotor centre: on the pitch axis at r, offset by
             // the deflection and by the centre's own offset from the pitch axis (both turned
             // by the pitch), as OpenFAST maps ElastoDyn's blade onto AeroDyn's nodes.
-            // Two second-order moves along the blade's axis, as OpenFAST has them: the deflected
-            // blade is shorter (ElastoDyn's axial reduction, its TipDzb1: Σ q_j q_k ax_red_jk
-            // towards the root), and the offset turns with the deflected section (OpenFAST's
-            // mesh mapping carries it as a rigid arm: −(on s_n + ot s_t) to first order).
+            // The offset keeps its direction as the section deflects: OpenFAST's mesh mapping
+            // turns it with the section (about 0.5 m outwards at the 2.8-127's tip at 8 m/s),
+            // and ElastoDyn shortens the deflected blade (its TipDzb1, −0.37 m there); gale
+            // models neither, and the two partly cancel (docs/import.md).
             let [an, at] = ac_offset_nt(&el, cpt, spt);
-            let [sdn, sdt] = deflection_slopes(&el, inp, b, cpt, spt);
-            let ra = el.r - axial_reduction(&el, inp, b) - (an * sdn + at * sdt);
             let arm = [
-                ra * eb[0] + (dn + an) * nrm[0] + (dtn + at) * t[0],
-                ra * eb[1] + (dn + an) * nrm[1] + (dtn + at) * t[1],
-                ra * eb[2] + (dn + an) * nrm[2] + (dtn + at) * t[2],
+                el.r * eb[0] + (dn + an) * nrm[0] + (dtn + at) * t[0],
+                el.r * eb[1] + (dn + an) * nrm[1] + (dtn + at) * t[1],
+                el.r * eb[2] + (dn + an) * nrm[2] + (dtn + at) * t[2],
             ];
             let pos = [hub[0] + arm[0], hub[1] + arm[1], hub[2] + arm[2]];
             let mut w = undisturbed_wind(p, wind, pos, inp.x_t, inp.wind_speed);
@@ -407,7 +388,7 @@ pub fn rotor_loads(m: &Buffers, wind: &[f32], aero: &mut [f32], inp: &RotorInput
             ];
             // The deflected blade's normal: n turned towards the root by the prebend's slope
             // and the deflection's.
-            let nl = deflected_normal(nrm, eb, el.ac_slope * cpt + sdn);
+            let nl = deflected_normal(nrm, eb, flap_slope(&el, inp, b, cpt, spt));
             let vx = dot(rel, nl) - vn * dot(nrm, nl);
             let vy = -dot(rel, t) + vt;
             let theta = el.twist + inp.pitch;

@@ -473,11 +473,6 @@ pub struct Element {
     /// Slope of the prebend along the blade's x axis at the node (m/m): tan(`BlCrvAng`). The
     /// section's normal turns with it as with the deflection's slope ([`Element::dphi_x`]).
     pub ac_slope: f32,
-    /// Axial-reduction integrals at the node, ½ ∫₀ˢ (φx'_j φx'_k + φy'_j φy'_k) ds from the
-    /// root, for the mode pairs (j, k) = (0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)
-    /// (m per modal unit²): the deflected blade's shortening along its axis at the node,
-    /// ElastoDyn's, is Σ q_j q_k of them (the off-diagonal pairs twice).
-    pub ax_red: [f32; 6],
 }
 
 /// One row of a polar. WGSL twin: `PolarRow`.

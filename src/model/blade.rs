@@ -51,10 +51,6 @@ pub fn blade_data(
     let r_hub = turbine.rotor.hub_radius_m;
     let nodes = &fem.mesh.nodes;
     let tip = nodes.len() - 1;
-    let shapes: Vec<Vec<f64>> = (0..n)
-        .map(|j| modal.phi.iter().map(|row| row[j]).collect())
-        .collect();
-    axial_reduction(nodes, &shapes, r_hub, elements);
     for (j, mode) in modes.iter_mut().take(n).enumerate() {
         let phi: Vec<f64> = modal.phi.iter().map(|row| row[j]).collect();
         let loads = inertial_loads(&fem, &phi);
@@ -108,86 +104,4 @@ pub fn blade_data(
         modes,
         modal: Some(modal),
     })
-}
-
-/// The mode pairs of [`Element::ax_red`]: (0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2).
-pub const AX_RED_PAIRS: [(usize, usize); 6] = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)];
-
-/// Each element's axial-reduction integrals (`Element::ax_red`): ½ ∫₀ˢ (φx'_j φx'_k +
-/// φy'_j φy'_k) ds from the root to its span s, over the FEM mesh with each segment's slope
-/// (the shapes are linear between nodes here), linear in s between the nodes.
-fn axial_reduction(nodes: &[f64], shapes: &[Vec<f64>], r_hub: f64, elements: &mut [Element]) {
-    let mut cum = vec![[0.0f64; 6]; nodes.len()];
-    for i in 1..nodes.len() {
-        let ds = nodes[i] - nodes[i - 1];
-        let slope = |j: usize, dof: usize| {
-            shapes.get(j).map_or(0.0, |phi| {
-                (phi[i * NODE_DOF + dof] - phi[(i - 1) * NODE_DOF + dof]) / ds
-            })
-        };
-        cum[i] = cum[i - 1];
-        for (p, &(j, k)) in AX_RED_PAIRS.iter().enumerate() {
-            let prod = slope(j, UX) * slope(k, UX) + slope(j, UY) * slope(k, UY);
-            cum[i][p] += 0.5 * prod * ds;
-        }
-    }
-    let tip = nodes.len() - 1;
-    for el in elements.iter_mut() {
-        let s = (el.r as f64 - r_hub).clamp(0.0, nodes[tip]);
-        let (k, t) = super::tower::bracket(nodes, s);
-        for (p, g) in el.ax_red.iter_mut().enumerate() {
-            *g = (cum[k - 1][p] * (1.0 - t) + cum[k][p] * t) as f32;
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Against the closed form: for φ = (s/L)² along x, ½ ∫₀ˢ (φ')² ds = (2/3) s³/L⁴; for
-    /// φ = (s/L)³ along y, ½ ∫₀ˢ (φ')² = (9/10) s⁵/L⁶; the cross term of shapes along x and y
-    /// is 0, and of (s/L)² and (s/L)³ both along x it is (3/4) s⁴/L⁵. The FEM's shapes
-    /// are taken linear between nodes (0.5 m apart here), so the sums carry O(h²).
-    #[test]
-    fn axial_reduction_matches_the_closed_form() {
-        let l = 50.0f64;
-        let nodes: Vec<f64> = (0..=100).map(|i| l * i as f64 / 100.0).collect();
-        let shape = |f: &dyn Fn(f64) -> [f64; 2]| -> Vec<f64> {
-            let mut v = vec![0.0; nodes.len() * NODE_DOF];
-            for (i, &s) in nodes.iter().enumerate() {
-                let [x, y] = f(s / l);
-                v[i * NODE_DOF + UX] = x;
-                v[i * NODE_DOF + UY] = y;
-            }
-            v
-        };
-        let shapes = vec![
-            shape(&|u| [u * u, 0.0]),
-            shape(&|u| [0.0, u * u * u]),
-            shape(&|u| [u * u * u, 0.0]),
-        ];
-        let r_hub = 2.0;
-        let mut el = [Element {
-            r: (r_hub + 40.0) as f32,
-            ..Element::default()
-        }];
-        axial_reduction(&nodes, &shapes, r_hub, &mut el);
-        let s = 40.0f64;
-        let expect = [
-            2.0 / 3.0 * s.powi(3) / l.powi(4),
-            0.0,
-            0.5 * 1.5 * s.powi(4) / l.powi(5),
-            0.9 * s.powi(5) / l.powi(6),
-            0.0,
-            0.9 * s.powi(5) / l.powi(6),
-        ];
-        for (p, (&got, want)) in el[0].ax_red.iter().zip(expect).enumerate() {
-            assert!(
-                (got as f64 - want).abs() <= 1e-3 * want.abs() + 1e-9,
-                "pair {:?}: {got} vs {want}",
-                AX_RED_PAIRS[p]
-            );
-        }
-    }
 }
