@@ -114,6 +114,28 @@ fn failures_name_the_file() {
     assert!(e.contains("CPU backend only"), "{e}");
 }
 
+/// The built-in NREL 2.8-127 in a temporary folder with its `[controller]` (the built-in
+/// ROSCO, the last section) replaced by the library `lib` and the deck's DISCON.IN
+/// (`tests/data/rosco/nrel2p8/`).
+fn nrel2p8_with_library(lib: &Path) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    common::copy_dir(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("ensembles/turbines/nrel2p8"),
+        dir.path(),
+    );
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/rosco/nrel2p8");
+    let toml = dir.path().join("turbine.toml");
+    let mut text = std::fs::read_to_string(&toml).unwrap();
+    text.truncate(text.find("\n[controller]").unwrap());
+    text.push_str(&format!(
+        "\n[controller]\nkind = \"dll\"\nlibrary = {:?}\ninput = {:?}\n",
+        lib.display().to_string(),
+        data.join("NREL-2p8-127_DISCON.IN").display().to_string()
+    ));
+    std::fs::write(&toml, text).unwrap();
+    (dir, toml)
+}
+
 /// The NREL 2.8-127 (built in) with its own ROSCO DISCON.IN (`tests/data/rosco/nrel2p8/`, the
 /// ROSCO 2.10.6 release's, IPC enabled: gale pitches the blades together to the mean of the
 /// three demands) and its 95.5 % gearbox, against the steady schedule that DISCON.IN was tuned
@@ -130,22 +152,7 @@ fn failures_name_the_file() {
 #[test]
 fn nrel2p8_with_its_rosco_follows_its_schedule() {
     let Some(lib) = rosco_lib() else { return };
-    let dir = tempfile::tempdir().unwrap();
-    common::copy_dir(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("ensembles/turbines/nrel2p8"),
-        dir.path(),
-    );
-    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/rosco/nrel2p8");
-    let toml = dir.path().join("turbine.toml");
-    let mut text = std::fs::read_to_string(&toml).unwrap();
-    // Its own [controller] (the built-in ROSCO) is the last section: replaced.
-    text.truncate(text.find("\n[controller]").unwrap());
-    text.push_str(&format!(
-        "\n[controller]\nkind = \"dll\"\nlibrary = {:?}\ninput = {:?}\n",
-        lib.display().to_string(),
-        data.join("NREL-2p8-127_DISCON.IN").display().to_string()
-    ));
-    std::fs::write(&toml, text).unwrap();
+    let (_dir, toml) = nrel2p8_with_library(&lib);
     let at = common::nrel2p8_schedule();
     let out = steady(&toml, "[6.0, 12.0, 16.0, 20.0]");
     for r in &out.results {
@@ -203,21 +210,7 @@ fn nrel2p8_with_its_rosco_follows_its_schedule() {
 #[test]
 fn nrel2p8_with_its_rosco_matches_openfast() {
     let Some(lib) = rosco_lib() else { return };
-    let dir = tempfile::tempdir().unwrap();
-    common::copy_dir(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("ensembles/turbines/nrel2p8"),
-        dir.path(),
-    );
-    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/rosco/nrel2p8");
-    let toml = dir.path().join("turbine.toml");
-    let mut text = std::fs::read_to_string(&toml).unwrap();
-    text.truncate(text.find("\n[controller]").unwrap());
-    text.push_str(&format!(
-        "\n[controller]\nkind = \"dll\"\nlibrary = {:?}\ninput = {:?}\n",
-        lib.display().to_string(),
-        data.join("NREL-2p8-127_DISCON.IN").display().to_string()
-    ));
-    std::fs::write(&toml, text).unwrap();
+    let (_dir, toml) = nrel2p8_with_library(&lib);
     let (h, rows) = common::csv_table(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/tests/data/nrel2p8/openfast_2p8_rosco_steady.csv"

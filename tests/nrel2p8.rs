@@ -16,21 +16,28 @@ use gale::aero::{rotor_coefficients, rotor_coefficients_sheared};
 use gale::structure::report::modes;
 use gale::turbine::{TowerTopSpec, Turbine};
 
-/// The built-in with its blade straightened (BlCrvAC, BlSwpAC and BlCrvAng zeroed), as the
-/// ROSCO toolbox hands the blade to CCBlade and as `gale import --ignore-prebend` makes it.
-/// The trapezoidal weights then follow the span alone (half the distances to the neighbours,
-/// the root and the tip), as the loader gives a straight blade.
+/// The built-in with its blade straightened (`Turbine::straighten_blade`), as the ROSCO
+/// toolbox hands the blade to CCBlade and as `gale import --ignore-prebend` makes it.
 fn straight_nrel2p8() -> Turbine {
     let mut t = Turbine::nrel2p8();
-    let span: Vec<f64> = t.elements.iter().map(|e| e.span).collect();
+    let bent: f64 = t.elements.iter().map(|e| e.dspan).sum();
+    t.straighten_blade();
+    // The straight blade's weights cover its length; the bent one's the longer curved line.
     let length = t.rotor.tip_radius_m - t.rotor.hub_radius_m;
-    for (i, e) in t.elements.iter_mut().enumerate() {
-        let before = if i == 0 { 0.0 } else { span[i - 1] };
-        let after = span.get(i + 1).copied().unwrap_or(length);
-        e.dspan = 0.5 * (after - before);
-        (e.curve_ac, e.sweep_ac, e.curve_angle) = (0.0, 0.0, 0.0);
-    }
+    let straight: f64 = t.elements.iter().map(|e| e.dspan).sum();
+    assert!(
+        (straight - length).abs() < 1e-9 && bent > length + 0.01,
+        "{straight} {bent}"
+    );
     t
+}
+
+/// Model settings with the static polars (no Beddoes–Leishman equilibrium), as CCBlade and
+/// AeroDyn with UA_Mod 0 compute.
+fn static_polars() -> gale::model::StepSettings {
+    let mut s = gale::model::StepSettings::default();
+    s.aero.flags &= !gale::kernel::types::AERO_UA_EQUILIBRIUM;
+    s
 }
 
 const CCBLADE: [(f64, f64, f64, f64); 12] = [
@@ -61,8 +68,7 @@ const CCBLADE: [(f64, f64, f64, f64); 12] = [
 /// is within 1.7 % of that run.
 #[test]
 fn cp_ct_match_the_ccblade_table() {
-    let mut s = gale::model::StepSettings::default();
-    s.aero.flags &= !gale::kernel::types::AERO_UA_EQUILIBRIUM;
+    let s = static_polars();
     let mut t = straight_nrel2p8();
     t.rotor.end_node_loads = gale::turbine::EndNodeLoads::Zero;
     let m = gale::model::build(&t, &s).unwrap();
@@ -105,8 +111,7 @@ fn cp_ct_match_ccblade_run_like_the_rosco_toolbox() {
         "/tests/data/nrel2p8/ccblade_2p8_cp.csv"
     ));
     let c = |name: &str| h.iter().position(|x| x == name).unwrap();
-    let mut s = gale::model::StepSettings::default();
-    s.aero.flags &= !gale::kernel::types::AERO_UA_EQUILIBRIUM;
+    let s = static_polars();
     let mut t = straight_nrel2p8();
     t.rotor.end_node_loads = gale::turbine::EndNodeLoads::Zero;
     let m = gale::model::build(&t, &s).unwrap();
@@ -172,8 +177,7 @@ fn cp_ct_match_aerodyn_straight_and_with_the_prebend() {
         "/tests/data/nrel2p8/aerodyn_2p8_cp.csv"
     ));
     let c = |name: &str| h.iter().position(|x| x == name).unwrap();
-    let mut s = gale::model::StepSettings::default();
-    s.aero.flags &= !gale::kernel::types::AERO_UA_EQUILIBRIUM;
+    let s = static_polars();
     let bent = Turbine::nrel2p8();
     assert!(
         bent.elements

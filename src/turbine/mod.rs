@@ -409,6 +409,17 @@ impl ControllerSpec {
 }
 
 impl Turbine {
+    /// Drops the blade's prebend and sweep (the offsets and the curve angle, AeroDyn's
+    /// BlCrvAC, BlSwpAC and BlCrvAng) and gives the nodes the weights of the straight blade,
+    /// as `gale import --ignore-prebend` and CCBlade's straight blade have it.
+    pub fn straighten_blade(&mut self) {
+        for e in &mut self.elements {
+            (e.curve_ac, e.sweep_ac, e.curve_angle) = (0.0, 0.0, 0.0);
+        }
+        let len = self.rotor.tip_radius_m - self.rotor.hub_radius_m;
+        parse::reweigh(&mut self.elements, len);
+    }
+
     /// The blade nodes the BEM evaluates: every node of [`Turbine::elements`], less those on
     /// the root or the tip where `[rotor] end_node_loads` is [`EndNodeLoads::Zero`].
     pub fn aero_elements(&self) -> Vec<BladeElement> {

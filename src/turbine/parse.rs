@@ -355,6 +355,26 @@ fn node_weights(nodes: &[(f64, f64, f64, usize, [f64; 3])], blade_len: f64) -> V
     out
 }
 
+/// `elements`' weights again by [`node_weights`] from their span and offsets, for a blade of
+/// length `blade_len` (m).
+pub(super) fn reweigh(elements: &mut [BladeElement], blade_len: f64) {
+    let nodes: Vec<(f64, f64, f64, usize, [f64; 3])> = elements
+        .iter()
+        .map(|e| {
+            (
+                e.span,
+                e.twist,
+                e.chord,
+                e.airfoil,
+                [e.curve_ac, e.sweep_ac, e.curve_angle],
+            )
+        })
+        .collect();
+    for (e, w) in elements.iter_mut().zip(node_weights(&nodes, blade_len)) {
+        e.dspan = w.dspan;
+    }
+}
+
 /// A built-in turbine from its embedded files: `turbine.toml`, `blade.csv`, the structure
 /// tables `(file name, text)` and the polars `(airfoil name, text)`, reported as
 /// `<built-in LABEL>/…`. They are part of the binary and covered by tests, so a parse failure
